@@ -1,0 +1,57 @@
+# aeroid: identification of nonlinear aircraft aerodynamic models from
+# flight-test archives. Top-level build: the library layers in pipeline/,
+# thin stage executables in stages/, tests/ and benchmarks in tools/.
+cmake_minimum_required(VERSION 3.22)
+project(aeroid VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(AEROID_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(AEROID_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(AEROID_BUILD_BENCHMARKS "Build the benchmark executables in tools/" ON)
+set(AEROID_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
+    "Folder with reference/ and data/ (the real flight data and DAVE-ML files)")
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
+if(AEROID_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(Ceres 2.1 REQUIRED)
+find_package(OpenSSL REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
+find_package(PkgConfig REQUIRED)
+find_package(tomlplusplus REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+find_package(pugixml REQUIRED)
+
+# Version string: project version plus the git commit, baked in at configure time.
+execute_process(COMMAND git describe --always --dirty --tags
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE AEROID_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT AEROID_GIT_DESCRIBE)
+  set(AEROID_GIT_DESCRIBE "unknown")
+endif()
+
+add_subdirectory(pipeline)
+add_subdirectory(stages)
+if(AEROID_BUILD_BENCHMARKS)
+  add_subdirectory(tools)
+endif()
+if(AEROID_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,12 @@
+# The aeroid library, bottom layer first. A layer links only layers listed
+# before it here; lower layers never include upper ones.
+#   core        units, frames, channels, maneuvers, options, errors, hashing
+#   io          HDF5 artifacts, raw flight-data readers, channel maps
+#   model       DAVE-ML, atmosphere, 6-DOF dynamics, trim, splines
+#   estimation  filters, Levenberg-Marquardt, subset regression, covariance
+#   stages      the Run<Stage> functions behind the executables
+add_subdirectory(core)
+add_subdirectory(io)
+# add_subdirectory(model)        (enabled when the layer has sources)
+# add_subdirectory(estimation)
+# add_subdirectory(stages)

@@ -1,0 +1,8 @@
+# Layer 2, io: HDF5 artifacts (atomic, schema-stamped, with provenance), raw
+# flight-data readers (delimited text, MATLAB .mat), channel maps, TOML config
+# reading. Depends on core.
+add_library(aeroid_io
+  options_toml.cc
+)
+target_link_libraries(aeroid_io PUBLIC aeroid_core tomlplusplus::tomlplusplus
+  PRIVATE hdf5::hdf5 PkgConfig::MATIO)
