@@ -7,6 +7,6 @@
 #   stages      the Run<Stage> functions behind the executables
 add_subdirectory(core)
 add_subdirectory(io)
-# add_subdirectory(model)        (enabled when the layer has sources)
-# add_subdirectory(estimation)
-# add_subdirectory(stages)
+add_subdirectory(model)
+add_subdirectory(estimation)
+add_subdirectory(stages)

@@ -22,3 +22,5 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(model)
+add_subdirectory(estimation)

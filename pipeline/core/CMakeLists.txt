@@ -5,6 +5,7 @@ add_library(aeroid_core
   channels.cc
   error.cc
   maneuver.cc
+  numeric_diff.cc
   options.cc
   parallel.cc
   progress.cc

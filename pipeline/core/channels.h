@@ -17,11 +17,20 @@
 
 namespace aeroid {
 
-enum class ChannelGroup { kTime, kControl, kEngine, kAirData, kInertial, kAttitude, kPosition, kMass };
+enum class ChannelGroup {
+  kTime,
+  kControl,
+  kEngine,
+  kAirData,
+  kInertial,
+  kAttitude,
+  kPosition,
+  kMass
+};
 
 struct ChannelInfo {
-  std::string_view name;         // canonical name, e.g. "alpha"
-  std::string_view unit;         // SI unit string, e.g. "rad"
+  std::string_view name;  // canonical name, e.g. "alpha"
+  std::string_view unit;  // SI unit string, e.g. "rad"
   ChannelGroup group;
   std::string_view description;  // one line, with axis/frame where it matters
   double plausible_min;          // SI; outside -> flagged at ingest

@@ -23,7 +23,8 @@ InputError::InputError(std::string where, std::string problem, std::string what_
       what_to_do_(std::move(what_to_do)) {}
 
 void FailCheck(const char* condition, const char* file, int line, const std::string& message) {
-  std::fprintf(stderr, "aeroid internal error (a bug, please report it): %s:%d: check '%s' failed%s%s\n",
+  std::fprintf(stderr,
+               "aeroid internal error (a bug, please report it): %s:%d: check '%s' failed%s%s\n",
                file, line, condition, message.empty() ? "" : ": ", message.c_str());
   std::fflush(stderr);
   std::abort();

@@ -30,12 +30,12 @@ class InputError : public std::runtime_error {
 
 }  // namespace aeroid
 
-#define AEROID_CHECK(cond)                                       \
-  do {                                                           \
+#define AEROID_CHECK(cond)                                           \
+  do {                                                               \
     if (!(cond)) ::aeroid::FailCheck(#cond, __FILE__, __LINE__, ""); \
   } while (0)
-#define AEROID_CHECK_MSG(cond, msg)                                 \
-  do {                                                              \
+#define AEROID_CHECK_MSG(cond, msg)                                     \
+  do {                                                                  \
     if (!(cond)) ::aeroid::FailCheck(#cond, __FILE__, __LINE__, (msg)); \
   } while (0)
 #ifdef NDEBUG

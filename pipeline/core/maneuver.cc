@@ -17,8 +17,9 @@ const Eigen::VectorXd& Maneuver::Require(const std::string& channel,
   if (it == channels.end()) {
     throw InputError(info.source_file.empty() ? info.id : info.source_file,
                      "channel '" + channel + "' is missing but " + needed_by + " needs it",
-                     "Map a source column to '" + channel + "' in the channel map, or leave this "
-                     "maneuver out");
+                     "Map a source column to '" + channel +
+                         "' in the channel map, or leave this "
+                         "maneuver out");
   }
   return it->second;
 }

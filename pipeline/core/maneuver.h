@@ -30,23 +30,23 @@ struct QualityIssue {
 };
 
 struct ManeuverInfo {
-  std::string id;              // unique within an archive, e.g. file stem
-  std::string source_file;     // path as given to ingest
-  std::string source_sha256;   // hash of the raw file
-  std::string aircraft;        // from the channel map
-  std::string maneuver_type;   // "doublet", "3211", "bank_to_bank", ... or "" if unknown
-  std::optional<double> mach;          // nominal flight condition, where known
-  std::optional<double> altitude;      // m
+  std::string id;                  // unique within an archive, e.g. file stem
+  std::string source_file;         // path as given to ingest
+  std::string source_sha256;       // hash of the raw file
+  std::string aircraft;            // from the channel map
+  std::string maneuver_type;       // "doublet", "3211", "bank_to_bank", ... or "" if unknown
+  std::optional<double> mach;      // nominal flight condition, where known
+  std::optional<double> altitude;  // m
   std::map<std::string, std::string> configuration;  // e.g. {"flaps": "up", "stores": "clean"}
-  double sample_rate = 0.0;    // Hz, of the uniform grid
-  double start_time = 0.0;     // s, time of the first sample in the source
+  double sample_rate = 0.0;                          // Hz, of the uniform grid
+  double start_time = 0.0;                           // s, time of the first sample in the source
 };
 
 struct Maneuver {
   ManeuverInfo info;
-  Eigen::VectorXd time;                              // s, uniform, strictly increasing
-  std::map<std::string, Eigen::VectorXd> channels;   // canonical name -> SI samples
-  std::map<std::string, SensorPosition> sensors;     // e.g. "alpha_vane", "accelerometer"
+  Eigen::VectorXd time;                             // s, uniform, strictly increasing
+  std::map<std::string, Eigen::VectorXd> channels;  // canonical name -> SI samples
+  std::map<std::string, SensorPosition> sensors;    // e.g. "alpha_vane", "accelerometer"
   std::vector<QualityIssue> quality;
 
   int num_samples() const { return static_cast<int>(time.size()); }

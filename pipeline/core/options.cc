@@ -2,8 +2,8 @@
 // round-trip exact for doubles.
 #include "core/options.h"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 
 namespace aeroid {
 

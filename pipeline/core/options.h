@@ -51,13 +51,20 @@ std::string FormatOptionValue(const std::vector<std::string>& v);
 
 template <typename T>
 constexpr const char* OptionTypeName() {
-  if constexpr (std::is_same_v<T, bool>) return "bool";
-  else if constexpr (std::is_same_v<T, int>) return "int";
-  else if constexpr (std::is_same_v<T, double>) return "double";
-  else if constexpr (std::is_same_v<T, std::string>) return "string";
-  else if constexpr (std::is_same_v<T, std::vector<double>>) return "array of double";
-  else if constexpr (std::is_same_v<T, std::vector<std::string>>) return "array of string";
-  else static_assert(sizeof(T) == 0, "unsupported Options field type");
+  if constexpr (std::is_same_v<T, bool>)
+    return "bool";
+  else if constexpr (std::is_same_v<T, int>)
+    return "int";
+  else if constexpr (std::is_same_v<T, double>)
+    return "double";
+  else if constexpr (std::is_same_v<T, std::string>)
+    return "string";
+  else if constexpr (std::is_same_v<T, std::vector<double>>)
+    return "array of double";
+  else if constexpr (std::is_same_v<T, std::vector<std::string>>)
+    return "array of string";
+  else
+    static_assert(sizeof(T) == 0, "unsupported Options field type");
 }
 
 namespace internal {

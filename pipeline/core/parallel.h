@@ -26,11 +26,12 @@ void ParallelFor(int n, int num_threads, Body&& body) {
   }
   tbb::task_arena arena(threads);
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, n, 1),
-                      [&](const tbb::blocked_range<int>& r) {
-                        for (int i = r.begin(); i < r.end(); ++i) body(i);
-                      },
-                      tbb::simple_partitioner());
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, n, 1),
+        [&](const tbb::blocked_range<int>& r) {
+          for (int i = r.begin(); i < r.end(); ++i) body(i);
+        },
+        tbb::simple_partitioner());
   });
 }
 

@@ -1,8 +1,8 @@
 // Rate-limited progress lines (see progress.h).
 #include "core/progress.h"
 
-#include <cstdio>
 #include <fmt/format.h>
+#include <cstdio>
 
 namespace aeroid {
 namespace {
@@ -31,8 +31,12 @@ ProgressSink SetProgressSink(ProgressSink sink) {
 }
 
 Progress::Progress(std::string task, int64_t total, std::string unit, double interval)
-    : task_(std::move(task)), unit_(std::move(unit)), total_(total), interval_(interval),
-      start_(std::chrono::steady_clock::now()), last_print_(start_) {}
+    : task_(std::move(task)),
+      unit_(std::move(unit)),
+      total_(total),
+      interval_(interval),
+      start_(std::chrono::steady_clock::now()),
+      last_print_(start_) {}
 
 Progress::~Progress() { Finish(); }
 

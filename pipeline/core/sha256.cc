@@ -1,9 +1,9 @@
 // SHA-256 over OpenSSL's EVP interface (see sha256.h).
 #include "core/sha256.h"
 
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <cerrno>
 #include <memory>
 #include <vector>
 
@@ -36,8 +36,9 @@ std::string Sha256Hex(std::string_view bytes) {
 
 std::string Sha256OfFile(const std::string& path) {
   std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!f) throw InputError(path, std::string("cannot open file: ") + std::strerror(errno),
-                           "Check the path and its permissions");
+  if (!f)
+    throw InputError(path, std::string("cannot open file: ") + std::strerror(errno),
+                     "Check the path and its permissions");
   std::unique_ptr<EVP_MD_CTX, MdCtxDeleter> ctx(EVP_MD_CTX_new());
   AEROID_CHECK(ctx && EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr) == 1);
   std::vector<char> buf(1 << 16);

@@ -87,9 +87,11 @@ const std::unordered_map<std::string, Atom>& Atoms() {
 ParsedUnit ParseUnit(std::string_view unit, std::string_view where) {
   std::string u(unit);
   // Trim and strip brackets some headers use: "[deg/s]", "(m)".
-  while (!u.empty() && (std::isspace(static_cast<unsigned char>(u.front())) || u.front() == '[' || u.front() == '('))
+  while (!u.empty() && (std::isspace(static_cast<unsigned char>(u.front())) || u.front() == '[' ||
+                        u.front() == '('))
     u.erase(u.begin());
-  while (!u.empty() && (std::isspace(static_cast<unsigned char>(u.back())) || u.back() == ']' || u.back() == ')'))
+  while (!u.empty() &&
+         (std::isspace(static_cast<unsigned char>(u.back())) || u.back() == ']' || u.back() == ')'))
     u.pop_back();
   if (u.empty()) Unknown(unit, where, "is empty");
 
@@ -119,8 +121,9 @@ ParsedUnit ParseUnit(std::string_view unit, std::string_view where) {
     std::string name = u.substr(start, i - start);
     int power = 1;
     if (i < u.size() && u[i] == '^') ++i;
-    if (i < u.size() && (std::isdigit(static_cast<unsigned char>(u[i])) ||
-                         (u[i] == '-' && i + 1 < u.size() && std::isdigit(static_cast<unsigned char>(u[i + 1]))))) {
+    if (i < u.size() &&
+        (std::isdigit(static_cast<unsigned char>(u[i])) ||
+         (u[i] == '-' && i + 1 < u.size() && std::isdigit(static_cast<unsigned char>(u[i + 1]))))) {
       size_t ps = i;
       if (u[i] == '-') ++i;
       while (i < u.size() && std::isdigit(static_cast<unsigned char>(u[i]))) ++i;
@@ -159,7 +162,8 @@ std::string SiUnitName(const Dimension& d) {
   return den.empty() ? num : num + "/" + den;
 }
 
-UnitConversion ConversionToSi(std::string_view unit, std::string_view si_unit, std::string_view where) {
+UnitConversion ConversionToSi(std::string_view unit, std::string_view si_unit,
+                              std::string_view where) {
   ParsedUnit from = ParseUnit(unit, where);
   ParsedUnit to = ParseUnit(si_unit, where);
   if (!(from.dimension == to.dimension)) {

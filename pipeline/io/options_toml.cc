@@ -51,9 +51,12 @@ void ReadTomlValue(const toml::node& n, const std::string& where, int* out) {
   *out = static_cast<int>(v);
 }
 void ReadTomlValue(const toml::node& n, const std::string& where, double* out) {
-  if (n.is_integer()) *out = static_cast<double>(n.as_integer()->get());
-  else if (n.is_floating_point()) *out = n.as_floating_point()->get();
-  else TypeError(where, "a number");
+  if (n.is_integer())
+    *out = static_cast<double>(n.as_integer()->get());
+  else if (n.is_floating_point())
+    *out = n.as_floating_point()->get();
+  else
+    TypeError(where, "a number");
 }
 void ReadTomlValue(const toml::node& n, const std::string& where, std::string* out) {
   if (!n.is_string()) TypeError(where, "a string");

@@ -39,7 +39,8 @@ struct TomlFieldReader {
   template <typename T>
   void operator()(const char* name, T& value, const char*, const char*) {
     known.insert(name);
-    if (const toml::node* n = table.get(name)) ReadTomlValue(*n, TomlWhere(where, *n) + " key '" + name + "'", &value);
+    if (const toml::node* n = table.get(name))
+      ReadTomlValue(*n, TomlWhere(where, *n) + " key '" + name + "'", &value);
   }
 };
 }  // namespace internal

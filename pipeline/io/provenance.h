@@ -2,7 +2,8 @@
 // inputs (each with its SHA-256), with which options, by which tool version
 // (added by the writer). Options arrive as the generic field list of the
 // Options visitor, so one struct serves every stage:
-//   Provenance p{"ingest", {{"raw/m001.csv", Sha256OfFile("raw/m001.csv")}}, OptionFields(options)};
+//   Provenance p{"ingest", {{"raw/m001.csv", Sha256OfFile("raw/m001.csv")}},
+//   OptionFields(options)};
 #pragma once
 
 #include <string>

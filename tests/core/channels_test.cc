@@ -27,10 +27,11 @@ TEST(Channels, HaveUniqueNamesAndParseableSiUnits) {
 }
 
 TEST(Channels, CoverEveryChannelOfThePapersTableTwo) {
-  for (const char* name : {"delta_a", "delta_r", "delta_e", "delta_sb", "delta_sweep", "delta_f",
-                           "temperature", "power_lever", "airspeed", "q", "alpha", "ax", "az",
-                           "theta", "altitude", "beta", "p", "r", "ay", "phi", "psi", "thrust",
-                           "mach", "qbar", "gear", "delta_sp"})
+  for (const char* name :
+       {"delta_a",     "delta_r",  "delta_e", "delta_sb", "delta_sweep", "delta_f", "temperature",
+        "power_lever", "airspeed", "q",       "alpha",    "ax",          "az",      "theta",
+        "altitude",    "beta",     "p",       "r",        "ay",          "phi",     "psi",
+        "thrust",      "mach",     "qbar",    "gear",     "delta_sp"})
     EXPECT_TRUE(FindChannel(name).has_value()) << name;
 }
 
@@ -39,7 +40,8 @@ TEST(Channels, AreDocumentedInSchemasChannelsMdWithTheSameUnits) {
   // Table rows look like: | `alpha` | rad | air data | ... |
   std::regex row(R"(\|\s*`([a-z_]+)`\s*\|\s*([^|]+?)\s*\|)");
   std::map<std::string, std::string> documented;
-  for (auto it = std::sregex_iterator(doc.begin(), doc.end(), row); it != std::sregex_iterator(); ++it)
+  for (auto it = std::sregex_iterator(doc.begin(), doc.end(), row); it != std::sregex_iterator();
+       ++it)
     documented[(*it)[1]] = (*it)[2];
   for (const auto& c : CanonicalChannels()) {
     auto d = documented.find(std::string(c.name));

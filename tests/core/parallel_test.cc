@@ -13,7 +13,8 @@ TEST(ParallelFor, VisitsEveryIndexExactlyOnceOnAnyThreadCount) {
   for (int threads : {1, 2, 4, 0}) {
     std::vector<std::atomic<int>> hits(1000);
     ParallelFor(1000, threads, [&](int i) { hits[i]++; });
-    for (int i = 0; i < 1000; ++i) ASSERT_EQ(hits[i].load(), 1) << "index " << i << " threads " << threads;
+    for (int i = 0; i < 1000; ++i)
+      ASSERT_EQ(hits[i].load(), 1) << "index " << i << " threads " << threads;
   }
 }
 

@@ -25,9 +25,9 @@ std::string ReadFileOrEmpty(const std::string& path);
 }  // namespace aeroid::testing
 
 // Sets `var` to the shared file's path, or skips the test saying what is absent.
-#define AEROID_REQUIRE_SHARED_FILE(var, relative)                                      \
-  std::string var = ::aeroid::testing::SharedPath(relative);                           \
-  if (!std::ifstream(var).good()) {                                                    \
+#define AEROID_REQUIRE_SHARED_FILE(var, relative)                                        \
+  std::string var = ::aeroid::testing::SharedPath(relative);                             \
+  if (!std::ifstream(var).good()) {                                                      \
     GTEST_SKIP() << "shared data absent: " << var << " (set AEROID_SHARED to the shared" \
-                 << " folder to run this test)";                                       \
+                 << " folder to run this test)";                                         \
   }

@@ -1,0 +1,90 @@
+// Reference frames and their rotations, templated on the scalar so that
+// automatic differentiation (ceres::Jet) passes through.
+//
+// Frames: NED = local north-east-down (flat earth, inertial here); body = x
+// forward, y right wing, z down; stability = body rotated by -alpha about y
+// (x along the projection of the airspeed vector on the symmetry plane); wind
+// = x along the airspeed vector. Euler angles (phi, theta, psi) are the 3-2-1
+// sequence from NED to body. Names say which frame a vector is expressed in:
+// vel_body, omega_body, vel_ned.
+#pragma once
+
+#include <cmath>
+
+#include <Eigen/Core>
+
+namespace aeroid {
+
+// Rotation taking NED-expressed vectors into body axes: v_body = R * v_ned.
+template <typename T>
+Eigen::Matrix<T, 3, 3> BodyFromNed(const T& phi, const T& theta, const T& psi) {
+  using std::cos;
+  using std::sin;
+  const T cf = cos(phi), sf = sin(phi), ct = cos(theta), st = sin(theta), cp = cos(psi),
+          sp = sin(psi);
+  Eigen::Matrix<T, 3, 3> r;
+  r << ct * cp, ct * sp, -st, sf * st * cp - cf * sp, sf * st * sp + cf * cp, sf * ct,
+      cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct;
+  return r;
+}
+
+// Gravity (NED (0,0,g)) expressed in body axes.
+template <typename T>
+Eigen::Matrix<T, 3, 1> GravityInBody(const T& phi, const T& theta, double g) {
+  using std::cos;
+  using std::sin;
+  return Eigen::Matrix<T, 3, 1>(-g * sin(theta), g * sin(phi) * cos(theta),
+                                g * cos(phi) * cos(theta));
+}
+
+// Euler angle rates (phidot, thetadot, psidot) from body rates.
+template <typename T>
+Eigen::Matrix<T, 3, 1> EulerRates(const T& phi, const T& theta,
+                                  const Eigen::Matrix<T, 3, 1>& omega_body) {
+  using std::cos;
+  using std::sin;
+  using std::tan;
+  const T p = omega_body[0], q = omega_body[1], r = omega_body[2];
+  const T sf = sin(phi), cf = cos(phi);
+  return Eigen::Matrix<T, 3, 1>(p + (q * sf + r * cf) * tan(theta), q * cf - r * sf,
+                                (q * sf + r * cf) / cos(theta));
+}
+
+// Airspeed, angle of attack and sideslip of an air-relative velocity in body axes.
+template <typename T>
+struct AirAngles {
+  T airspeed, alpha, beta;
+};
+template <typename T>
+AirAngles<T> AirAnglesFromVelocity(const Eigen::Matrix<T, 3, 1>& vel_body) {
+  using std::asin;
+  using std::atan2;
+  using std::sqrt;
+  const T v = sqrt(vel_body.squaredNorm());
+  return {v, atan2(vel_body[2], vel_body[0]), asin(vel_body[1] / v)};
+}
+
+// Body-axes velocity of airspeed v at (alpha, beta).
+template <typename T>
+Eigen::Matrix<T, 3, 1> VelocityFromAirAngles(const T& v, const T& alpha, const T& beta) {
+  using std::cos;
+  using std::sin;
+  return Eigen::Matrix<T, 3, 1>(v * cos(alpha) * cos(beta), v * sin(beta),
+                                v * sin(alpha) * cos(beta));
+}
+
+// Rotation taking body-expressed vectors into stability axes.
+template <typename T>
+Eigen::Matrix<T, 3, 3> StabilityFromBody(const T& alpha) {
+  using std::cos;
+  using std::sin;
+  const T ca = cos(alpha), sa = sin(alpha);
+  Eigen::Matrix<T, 3, 3> r;
+  r << ca, T(0), sa, T(0), T(1), T(0), -sa, T(0), ca;
+  return r;
+}
+
+// Euler angles (phi, theta, psi) of a body-from-NED rotation.
+Eigen::Vector3d EulerFromBodyFromNed(const Eigen::Matrix3d& body_from_ned);
+
+}  // namespace aeroid

@@ -1,0 +1,6 @@
+# Layer 5, stages: the typed Run<Stage>(options) -> Summary functions behind
+# the executables in /stages. Depends on every layer below.
+add_library(aeroid_stages
+  batch.cc
+)
+target_link_libraries(aeroid_stages PUBLIC aeroid_estimation aeroid_model aeroid_io aeroid_core)
