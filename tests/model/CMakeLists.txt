@@ -1,3 +1,7 @@
 aeroid_add_test(aeroid_model_test
   SOURCES frames_test.cc
   LIBS aeroid_model)
+# Flight dynamics: sensor model, atmosphere, 6-DOF, integrators, trim.
+aeroid_add_test(aeroid_dynamics_test
+  SOURCES sensor_model_test.cc
+  LIBS aeroid_model Ceres::ceres)
