@@ -1,3 +1,3 @@
 aeroid_add_test(aeroid_estimation_test
-  SOURCES noise_level_test.cc
-  LIBS aeroid_estimation)
+  SOURCES multi_maneuver_lm_test.cc noise_level_test.cc
+  LIBS aeroid_estimation Ceres::ceres)

@@ -1,0 +1,193 @@
+// Per-maneuver normal equations and their Schur reduction (see
+// maneuver_normal_equations.h).
+#include "estimation/maneuver_normal_equations.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include "core/error.h"
+#include "core/parallel.h"
+
+namespace aeroid::internal {
+namespace {
+
+// Maneuvers are summed in blocks of this many, in index order, whatever the
+// thread count: the grouping is fixed, so the floating-point sums are too.
+constexpr int kReduceBlock = 8;
+
+void ZeroFixed(const std::vector<bool>& fixed_g, const std::vector<bool>& fixed_l,
+               ManeuverNormals* n) {
+  for (int i = 0; i < static_cast<int>(fixed_g.size()); ++i) {
+    if (!fixed_g[i]) continue;
+    n->h_gg.row(i).setZero();
+    n->h_gg.col(i).setZero();
+    n->h_gl.row(i).setZero();
+    n->g_g[i] = 0.0;
+  }
+  for (int j = 0; j < static_cast<int>(fixed_l.size()); ++j) {
+    if (!fixed_l[j]) continue;
+    n->h_ll.row(j).setZero();
+    n->h_ll.col(j).setZero();
+    n->h_gl.col(j).setZero();
+    n->g_l[j] = 0.0;
+  }
+}
+
+// Solves (damped local block) X = B, robust to a singular block (unexcited
+// or fixed locals): a regularised Cholesky with a pseudo-inverse fallback.
+Eigen::MatrixXd SolveLocal(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  if (a.rows() == 0) return Eigen::MatrixXd::Zero(0, b.cols());
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(a);
+  if (ldlt.info() == Eigen::Success && ldlt.isPositive()) {
+    Eigen::VectorXd d = ldlt.vectorD();
+    if (d.minCoeff() > 1e-14 * std::max(1.0, d.maxCoeff())) return ldlt.solve(b);
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(a);
+  Eigen::VectorXd inv = eig.eigenvalues();
+  const double tol = 1e-12 * std::max(1e-300, inv.cwiseAbs().maxCoeff());
+  for (Eigen::Index i = 0; i < inv.size(); ++i) inv[i] = inv[i] > tol ? 1.0 / inv[i] : 0.0;
+  return eig.eigenvectors() * inv.asDiagonal() * (eig.eigenvectors().transpose() * b);
+}
+
+}  // namespace
+
+Eigen::MatrixXd Damped(const Eigen::MatrixXd& h, double lambda) {
+  Eigen::MatrixXd a = h;
+  if (h.rows() == 0) return a;
+  const double max_diag = h.diagonal().maxCoeff();
+  const double floor = 1e-9 * std::max(max_diag, 1e-300);
+  for (Eigen::Index i = 0; i < h.rows(); ++i) {
+    const double d = h(i, i);
+    // Fixed (zeroed) parameters get a unit diagonal so the block stays regular.
+    if (d == 0.0 && h.row(i).isZero()) {
+      a(i, i) = 1.0;
+      continue;
+    }
+    a(i, i) += lambda * std::max(d, floor);
+  }
+  return a;
+}
+
+void EvaluateNormals(const MultiManeuverProblem& problem, const MultiManeuverEstimate& estimate,
+                     const std::vector<bool>& skip, int num_threads,
+                     std::vector<ManeuverNormals>* normals) {
+  const int m = problem.num_maneuvers();
+  normals->assign(m, ManeuverNormals{});
+  ParallelFor(m, num_threads, [&](int k) {
+    if (skip[k]) return;
+    ManeuverResiduals r;
+    ManeuverNormals& n = (*normals)[k];
+    n.ok = problem.Evaluate(k, estimate.global, estimate.local[k], true, &r);
+    if (!n.ok || !r.residuals.allFinite() || !r.jac_global.allFinite() ||
+        !r.jac_local.allFinite()) {
+      n.ok = false;
+      return;
+    }
+    AEROID_CHECK(r.jac_global.rows() == r.residuals.size() &&
+                 r.jac_local.rows() == r.residuals.size());
+    AEROID_CHECK(r.jac_global.cols() == problem.num_global() &&
+                 r.jac_local.cols() == problem.num_local(k));
+    n.cost = 0.5 * r.residuals.squaredNorm();
+    n.num_residuals = static_cast<int>(r.residuals.size());
+    n.h_gg = r.jac_global.transpose() * r.jac_global;
+    n.h_gl = r.jac_global.transpose() * r.jac_local;
+    n.h_ll = r.jac_local.transpose() * r.jac_local;
+    n.g_g = r.jac_global.transpose() * r.residuals;
+    n.g_l = r.jac_local.transpose() * r.residuals;
+    static const std::vector<bool> none;
+    ZeroFixed(estimate.global_fixed, estimate.local_fixed.empty() ? none : estimate.local_fixed[k],
+              &n);
+  });
+}
+
+bool EvaluateCost(const MultiManeuverProblem& problem, const MultiManeuverEstimate& estimate,
+                  const std::vector<bool>& skip, int num_threads, double* cost,
+                  int* num_residuals) {
+  const int m = problem.num_maneuvers();
+  std::vector<double> costs(m, 0.0);
+  std::vector<int> counts(m, 0);
+  std::vector<char> ok(m, 1);
+  ParallelFor(m, num_threads, [&](int k) {
+    if (skip[k]) return;
+    ManeuverResiduals r;
+    if (!problem.Evaluate(k, estimate.global, estimate.local[k], false, &r) ||
+        !r.residuals.allFinite()) {
+      ok[k] = 0;
+      return;
+    }
+    costs[k] = 0.5 * r.residuals.squaredNorm();
+    counts[k] = static_cast<int>(r.residuals.size());
+  });
+  double total = 0.0;
+  int n = 0;
+  for (int k = 0; k < m; ++k) {
+    if (!ok[k]) return false;
+    total += costs[k];
+    n += counts[k];
+  }
+  *cost = total;
+  *num_residuals = n;
+  return true;
+}
+
+ReducedSystem ReduceToGlobals(const std::vector<ManeuverNormals>& normals,
+                              const std::vector<bool>& skip, const std::vector<bool>& global_fixed,
+                              double lambda, int num_threads) {
+  const int m = static_cast<int>(normals.size());
+  int g = -1;
+  for (const auto& n : normals)
+    if (n.ok) g = static_cast<int>(n.h_gg.rows());
+  AEROID_CHECK_MSG(g >= 0, "no maneuver to reduce");
+  const int blocks = (m + kReduceBlock - 1) / kReduceBlock;
+  std::vector<Eigen::MatrixXd> block_s(blocks, Eigen::MatrixXd::Zero(g, g));
+  std::vector<Eigen::VectorXd> block_b(blocks, Eigen::VectorXd::Zero(g));
+  ParallelFor(blocks, num_threads, [&](int blk) {
+    for (int k = blk * kReduceBlock; k < std::min(m, (blk + 1) * kReduceBlock); ++k) {
+      if (skip[k] || !normals[k].ok) continue;
+      const ManeuverNormals& n = normals[k];
+      block_s[blk] += n.h_gg;
+      block_b[blk] -= n.g_g;
+      if (n.h_ll.rows() == 0) continue;
+      Eigen::MatrixXd rhs(n.h_ll.rows(), g + 1);
+      rhs.leftCols(g) = n.h_gl.transpose();
+      rhs.col(g) = n.g_l;
+      Eigen::MatrixXd x = SolveLocal(Damped(n.h_ll, lambda), rhs);
+      block_s[blk].noalias() -= n.h_gl * x.leftCols(g);
+      block_b[blk].noalias() += n.h_gl * x.col(g);
+    }
+  });
+  ReducedSystem sys{Eigen::MatrixXd::Zero(g, g), Eigen::VectorXd::Zero(g)};
+  for (int blk = 0; blk < blocks; ++blk) {
+    sys.s += block_s[blk];
+    sys.b += block_b[blk];
+  }
+  sys.s = 0.5 * (sys.s + sys.s.transpose()).eval();
+  // Damping of the globals (Marquardt), and a unit diagonal for fixed ones.
+  Eigen::VectorXd diag_h = Eigen::VectorXd::Zero(g);
+  for (int k = 0; k < m; ++k)
+    if (!skip[k] && normals[k].ok) diag_h += normals[k].h_gg.diagonal();
+  const double floor = 1e-9 * std::max(diag_h.maxCoeff(), 1e-300);
+  for (int i = 0; i < g; ++i) {
+    if (i < static_cast<int>(global_fixed.size()) && global_fixed[i]) {
+      sys.s.row(i).setZero();
+      sys.s.col(i).setZero();
+      sys.s(i, i) = 1.0;
+      sys.b[i] = 0.0;
+      continue;
+    }
+    sys.s(i, i) += lambda * std::max(diag_h[i], floor);
+  }
+  return sys;
+}
+
+Eigen::VectorXd BackSubstituteLocal(const ManeuverNormals& n, const Eigen::VectorXd& global_step,
+                                    double lambda) {
+  if (n.h_ll.rows() == 0) return Eigen::VectorXd::Zero(0);
+  Eigen::VectorXd rhs = -n.g_l - n.h_gl.transpose() * global_step;
+  return SolveLocal(Damped(n.h_ll, lambda), rhs);
+}
+
+}  // namespace aeroid::internal
