@@ -1,5 +1,5 @@
 aeroid_add_test(aeroid_model_test
-  SOURCES frames_test.cc
+  SOURCES dryden_turbulence_test.cc frames_test.cc input_signals_test.cc
   LIBS aeroid_model)
 # Flight dynamics: sensor model, atmosphere, 6-DOF, integrators, trim.
 aeroid_add_test(aeroid_dynamics_test
