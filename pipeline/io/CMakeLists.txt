@@ -2,7 +2,13 @@
 # flight-data readers (delimited text, MATLAB .mat), channel maps, TOML config
 # reading. Depends on core.
 add_library(aeroid_io
+  artifact_atomic.cc
+  artifact_reader.cc
+  artifact_writer.cc
+  hdf5_support.cc
+  maneuver_artifact.cc
   options_toml.cc
+  schema_check.cc
 )
 target_link_libraries(aeroid_io PUBLIC aeroid_core tomlplusplus::tomlplusplus
   PRIVATE hdf5::hdf5 PkgConfig::MATIO)

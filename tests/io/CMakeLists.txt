@@ -1,3 +1,7 @@
 aeroid_add_test(aeroid_io_test
   SOURCES options_toml_test.cc
   LIBS aeroid_io)
+aeroid_add_test(aeroid_artifact_test
+  SOURCES artifact_test.cc artifact_read_errors_test.cc artifact_kill_test.cc
+    maneuver_artifact_test.cc schema_check_test.cc
+  LIBS aeroid_io)

@@ -1,0 +1,108 @@
+// Atomic replacement for real: a child process overwrites an artifact and is
+// SIGKILLed at moments spread over the whole write; the final name must
+// always hold a complete, valid artifact, the old one or the new one.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "io/artifact.h"
+#include "io/artifact_atomic.h"
+#include "support/test_support.h"
+
+namespace aeroid {
+namespace {
+namespace fs = std::filesystem;
+
+constexpr int kDatasets = 16;
+constexpr int kRows = 60000;  // 16 x 0.5 MB: a write takes long enough to be hit
+
+void WriteGeneration(const std::string& path, int generation) {
+  ArtifactWriter w(path, "aeroid.test", 1, {"kill_test", {}, {}});
+  w.SetAttribute("/", "generation", generation);
+  const Eigen::VectorXd values = Eigen::VectorXd::Constant(kRows, generation);
+  for (int d = 0; d < kDatasets; ++d) w.WriteVector("/payload/d" + std::to_string(d), values, "1");
+  w.Commit();
+}
+
+// Reads the whole artifact; returns its generation after checking every value.
+int CheckComplete(const std::string& path) {
+  ArtifactReader r(path, "aeroid.test", 1);
+  const int generation = r.ReadIntAttribute("/", "generation");
+  for (int d = 0; d < kDatasets; ++d) {
+    const Eigen::VectorXd v = r.ReadVector("/payload/d" + std::to_string(d), "1");
+    EXPECT_EQ(v.size(), kRows);
+    EXPECT_TRUE((v.array() == generation).all()) << "dataset d" << d;
+  }
+  return generation;
+}
+
+// Forks a child that writes generation 2 over `path`; kills it after `delay`
+// (or lets it finish if delay < 0). Returns the child's run time.
+double RunChild(const std::string& path, std::chrono::microseconds delay) {
+  const auto start = std::chrono::steady_clock::now();
+  const pid_t child = fork();
+  if (child == 0) {
+    WriteGeneration(path, 2);
+    _exit(0);
+  }
+  EXPECT_GT(child, 0);
+  if (delay.count() >= 0) {
+    std::this_thread::sleep_for(delay);
+    kill(child, SIGKILL);
+  }
+  int status = 0;
+  waitpid(child, &status, 0);
+  if (delay.count() < 0) {
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  }
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Removes temporary leftovers of a killed writer; returns how many there were.
+int RemoveLeftovers(const std::string& dir) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (IsTemporaryArtifactName(e.path().filename().string())) {
+      fs::remove(e.path());
+      ++n;
+    }
+  return n;
+}
+
+TEST(AtomicArtifactWrite, LeavesTheOldOrTheNewArtifactWheneverTheWriterIsKilled) {
+  const std::string dir = testing::ScratchDir();
+  const std::string path = dir + "/artifact.h5";
+  WriteGeneration(path, 1);
+  const double full = RunChild(path, std::chrono::microseconds(-1));
+  ASSERT_EQ(CheckComplete(path), 2);
+  std::printf("full write by the child: %.1f ms\n", full * 1e3);
+
+  const int moments = 12;
+  int old_kept = 0, new_found = 0, killed_mid_write = 0;
+  for (int k = 0; k < moments; ++k) {
+    WriteGeneration(path, 1);
+    const auto delay =
+        std::chrono::microseconds(static_cast<long>(full * 1e6 * 1.2 * k / (moments - 1)));
+    RunChild(path, delay);
+    killed_mid_write += RemoveLeftovers(dir) > 0;
+    const int generation = CheckComplete(path);
+    ASSERT_TRUE(generation == 1 || generation == 2) << "kill after " << delay.count() << " us";
+    (generation == 1 ? old_kept : new_found)++;
+  }
+  std::printf(
+      "kills: %d, old artifact kept: %d, new artifact complete: %d, killed while the "
+      "temporary file existed: %d\n",
+      moments, old_kept, new_found, killed_mid_write);
+  EXPECT_GE(old_kept, 1);
+  EXPECT_GE(killed_mid_write, 1) << "no kill landed inside the write; the test proved little";
+}
+
+}  // namespace
+}  // namespace aeroid
