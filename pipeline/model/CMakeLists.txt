@@ -2,8 +2,13 @@
 # measurement equations, trim, splines and the incremental model. Depends on
 # core and io.
 add_library(aeroid_model
+  air_data.cc
+  aircraft.cc
   dryden_turbulence.cc
+  equations_of_motion.cc
   frames.cc
   input_signals.cc
+  integrator.cc
 )
 target_link_libraries(aeroid_model PUBLIC aeroid_core aeroid_io PRIVATE pugixml::pugixml)
+target_link_libraries(aeroid_model PRIVATE Ceres::ceres)  # Jet autodiff of the 6-DOF equations

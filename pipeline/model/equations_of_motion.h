@@ -1,0 +1,61 @@
+// Flat-earth rigid-body 6-DOF equations of motion in body axes, driven by an
+// Aircraft's baseline aero + K_e * engine + increment (paper Eq. 1-2), and
+// their exact derivatives with respect to state, inputs, K_e and the
+// increment coefficients.
+//
+//   m (vdot + omega x v) = F + m g,       I omegadot + omega x (I omega) = M,
+//   Euler-angle rates from omega (model/frames.h),  NED position rate R^T v.
+//
+//   StateVector xdot = StateDerivative(f16, x, u);
+//   DynamicsJacobian jac;  StateDerivativeWithJacobian(f16, x, u, &jac);
+//   Eigen::MatrixXd a = jac.d_state();   // 12 x 12
+//
+// The derivatives are exact: forward-mode automatic differentiation of the
+// equations (ceres::Jet) chained through each model's own exact Jacobian.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "model/aircraft.h"
+#include "model/rigid_body_state.h"
+
+namespace aeroid {
+
+// Everything the measurement equations and reports need besides xdot.
+struct DynamicsOutputs {
+  FlightCondition<double> flight_condition;
+  Eigen::Vector3d specific_force_body;  // (F_aero + K_e F_engine + F_incr) / m at the CG, m/s^2
+  Eigen::Vector3d omega_dot_body;       // rad/s^2
+  Eigen::Vector3d aero_force_body;      // baseline + increment, N
+  Eigen::Vector3d aero_moment_body;     // about the CG, N m
+  Eigen::Vector3d engine_force_body;    // unscaled (K_e = 1), N
+  Eigen::Vector3d engine_moment_body;   // unscaled, about the CG, N m
+  Eigen::Matrix<double, 6, 1> aero_coefficients_body;  // CX CY CZ Cl Cm Cn, total, body axes
+};
+
+// Time derivative of state x (RigidBodyState layout) under inputs u
+// (Aircraft::inputs layout, SI).
+StateVector StateDerivative(const Aircraft& aircraft, const StateVector& x, const InputVector& u,
+                            DynamicsOutputs* outputs = nullptr);
+
+// Partial derivatives of [xdot (12); specific force at the CG (3)] with
+// respect to [x (12); u (num_inputs); K_e (1); increment coefficients (6: CX
+// CY CZ Cl Cm Cn, body axes, added to the total)].
+struct DynamicsJacobian {
+  static constexpr int kRows = kStateSize + 3;
+  Eigen::MatrixXd matrix;  // kRows x (kStateSize + num_inputs + 7)
+  int num_inputs = 0;
+
+  auto d_state() const { return matrix.block(0, 0, kStateSize, kStateSize); }
+  auto d_inputs() const { return matrix.block(0, kStateSize, kStateSize, num_inputs); }
+  auto d_engine_scale() const { return matrix.block(0, kStateSize + num_inputs, kStateSize, 1); }
+  auto d_increment() const { return matrix.block(0, kStateSize + num_inputs + 1, kStateSize, 6); }
+  // Rows of the specific force at the CG, all columns.
+  auto specific_force_rows() const { return matrix.bottomRows(3); }
+};
+
+StateVector StateDerivativeWithJacobian(const Aircraft& aircraft, const StateVector& x,
+                                        const InputVector& u, DynamicsJacobian* jacobian,
+                                        DynamicsOutputs* outputs = nullptr);
+
+}  // namespace aeroid
