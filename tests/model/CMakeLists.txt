@@ -4,4 +4,5 @@ aeroid_add_test(aeroid_model_test
 # Flight dynamics: sensor model, atmosphere, 6-DOF, integrators, trim.
 aeroid_add_test(aeroid_dynamics_test
   SOURCES sensor_model_test.cc atmosphere_test.cc equations_of_motion_test.cc
+          integrator_test.cc
   LIBS aeroid_model Ceres::ceres)
