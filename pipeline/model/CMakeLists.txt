@@ -9,6 +9,13 @@ add_library(aeroid_model
   frames.cc
   input_signals.cc
   integrator.cc
+  increment_forces.cc
+  increment_model.cc
+  increment_variables.cc
+  model_structure.cc
+  model_structure_writer.cc
+  multiplier.cc
+  natural_cubic_spline.cc
 )
 target_link_libraries(aeroid_model PUBLIC aeroid_core aeroid_io PRIVATE pugixml::pugixml)
 target_link_libraries(aeroid_model PRIVATE Ceres::ceres)  # Jet autodiff of the 6-DOF equations

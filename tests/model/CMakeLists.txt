@@ -6,3 +6,9 @@ aeroid_add_test(aeroid_dynamics_test
   SOURCES sensor_model_test.cc atmosphere_test.cc equations_of_motion_test.cc
           integrator_test.cc
   LIBS aeroid_model Ceres::ceres)
+# Incremental spline model: splines, multipliers, the model, body-axis
+# forces, the structure TOML and its presets.
+aeroid_add_test(aeroid_increment_test
+  SOURCES increment_forces_test.cc increment_model_test.cc model_structure_test.cc
+          multiplier_test.cc natural_cubic_spline_test.cc structure_presets_test.cc
+  LIBS aeroid_model)
