@@ -18,7 +18,9 @@ option(AEROID_BUILD_BENCHMARKS "Build the benchmark executables in tools/" ON)
 set(AEROID_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "Folder with reference/ and data/ (the real flight data and DAVE-ML files)")
 
-add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
+# -Wno-restrict: GCC 12 reports false positives inside libstdc++'s string
+# concatenation (GCC bug 105329).
+add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter -Wno-restrict)
 if(AEROID_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
