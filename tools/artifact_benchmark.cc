@@ -15,6 +15,7 @@
 
 #include "core/channels.h"
 #include "core/parallel.h"
+#include "io/artifact.h"
 #include "io/maneuver_artifact.h"
 
 namespace {
@@ -70,7 +71,7 @@ int main(int argc, char** argv) {
   const double csv_mb = (m.channels.size() + 1) * m.num_samples() * 12.0 / 1e6;
   std::printf("maneuver: %zu channels x %d samples (%.2f MB of doubles, ~%.2f MB as CSV)\n",
               m.channels.size(), m.num_samples(), payload_mb, csv_mb);
-  for (int threads : {1, 2}) {
+  for (int threads : {1, 2, 8}) {
     auto start = std::chrono::steady_clock::now();
     double cpu = CpuSeconds();
     aeroid::ParallelFor(files, threads, [&](int i) {
@@ -96,19 +97,47 @@ int main(int argc, char** argv) {
         threads, files, file_size / 1e6, write / files * 1e3, csv_mb * files / write,
         write_cpu / files * 1e3, read / files * 1e3, read_cpu / files * 1e3, check);
   }
-  // The disk's floor: the same number of bytes written and fsynced, no HDF5.
-  const std::string bytes(fs::file_size(folder / "m0.h5"), 'x');
-  auto start = std::chrono::steady_clock::now();
+  // Where the time of one write goes: opening (H5Fcreate, root attributes,
+  // provenance), the 40 channel datasets, and Commit (H5Fclose, fsync, rename).
+  double open_s = 0, data_s = 0, commit_s = 0;
   for (int i = 0; i < files; ++i) {
-    const std::string p = (folder / ("plain" + std::to_string(i))).string();
-    const int fd = ::open(p.c_str(), O_CREAT | O_WRONLY | O_TRUNC, 0644);
-    if (fd < 0 || ::write(fd, bytes.data(), bytes.size()) != static_cast<ssize_t>(bytes.size()) ||
-        ::fsync(fd) != 0)
-      std::perror("plain write");
-    ::close(fd);
+    auto t0 = std::chrono::steady_clock::now();
+    aeroid::ArtifactWriter w((folder / ("phase" + std::to_string(i) + ".h5")).string(),
+                             "aeroid.bench", 1, provenance);
+    auto t1 = std::chrono::steady_clock::now();
+    for (const auto& [name, samples] : m.channels) w.WriteVector("/channels/" + name, samples, "1");
+    auto t2 = std::chrono::steady_clock::now();
+    w.Commit();
+    auto t3 = std::chrono::steady_clock::now();
+    open_s += std::chrono::duration<double>(t1 - t0).count();
+    data_s += std::chrono::duration<double>(t2 - t1).count();
+    commit_s += std::chrono::duration<double>(t3 - t2).count();
   }
-  std::printf("plain write + fsync of the same size, 1 thread: %.2f ms/file\n",
-              Seconds(start) / files * 1e3);
+  std::printf("one write, 1 thread: open %.2f ms, 40 datasets %.2f ms, commit %.2f ms\n",
+              open_s / files * 1e3, data_s / files * 1e3, commit_s / files * 1e3);
+
+  // The disk's floor: the same number of bytes written and fsynced, no HDF5;
+  // then also renamed with the folder fsynced, as Commit does.
+  const std::string bytes(fs::file_size(folder / "m0.h5"), 'x');
+  for (bool publish : {false, true}) {
+    auto start = std::chrono::steady_clock::now();
+    for (int i = 0; i < files; ++i) {
+      const std::string p = (folder / ("plain" + std::to_string(i))).string();
+      const int fd = ::open(p.c_str(), O_CREAT | O_WRONLY | O_TRUNC, 0644);
+      if (fd < 0 || ::write(fd, bytes.data(), bytes.size()) != static_cast<ssize_t>(bytes.size()) ||
+          ::fsync(fd) != 0)
+        std::perror("plain write");
+      ::close(fd);
+      if (publish) {
+        std::rename(p.c_str(), (p + ".h5").c_str());
+        const int dir = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY);
+        if (dir < 0 || ::fsync(dir) != 0) std::perror("folder fsync");
+        ::close(dir);
+      }
+    }
+    std::printf("plain write + fsync of the same size%s, 1 thread: %.2f ms/file\n",
+                publish ? " + rename + folder fsync" : "", Seconds(start) / files * 1e3);
+  }
   fs::remove_all(folder);
   return 0;
 }

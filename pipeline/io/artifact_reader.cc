@@ -163,7 +163,7 @@ ArtifactReader::ArtifactReader(std::string path, const std::string& schema, int 
   if (H5Fis_hdf5(s.path.c_str()) <= 0)
     throw InputError(s.path, "not an HDF5 file",
                      "Give an artifact written by aeroid (expected \"" + schema + "\")");
-  s.file = Handle(H5Fopen(s.path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  s.file = Handle(H5Fopen(s.path.c_str(), H5F_ACC_RDONLY, hdf5::FileAccess().get()));
   if (!s.file.valid())
     throw InputError(s.path, "cannot open the HDF5 file (" + hdf5::LastErrorText() + ")",
                      "Check that it is complete and readable");

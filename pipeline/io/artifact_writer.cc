@@ -200,9 +200,7 @@ ArtifactWriter::ArtifactWriter(std::string path, std::string schema, int schema_
   {
     auto lock = hdf5::Lock();
     Handle fcpl = NoTimestamps(H5P_FILE_CREATE);
-    Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
-    H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18);
-    H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
+    Handle fapl = hdf5::FileAccess();
     state_->file = Handle(H5Fcreate(state_->temp.c_str(), H5F_ACC_EXCL, fcpl.get(), fapl.get()));
     if (!state_->file.valid())
       throw InputError(

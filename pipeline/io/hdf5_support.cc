@@ -130,6 +130,15 @@ std::vector<std::string> AttributeNames(hid_t object) {
   return names;
 }
 
+Handle FileAccess() {
+  auto lock = Lock();
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
+  H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18);
+  H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
+  H5Pset_file_locking(fapl.get(), false, true);
+  return fapl;
+}
+
 Handle FixedStringType(size_t size) {
   auto lock = Lock();
   Handle type(H5Tcopy(H5T_C_S1));

@@ -70,6 +70,12 @@ std::vector<std::string> ChildNames(hid_t group);
 // Names of the attributes of an object, in name order.
 std::vector<std::string> AttributeNames(hid_t object);
 
+// File access properties of every aeroid file: the HDF5 1.8 file format (so
+// output does not depend on the library's default), all objects closed with
+// the file, and no HDF5 file locking (artifacts are never written in place, and
+// locking fails on some network file systems).
+Handle FileAccess();
+
 // A fixed-length UTF-8 string type of `size` bytes (at least 1), NUL-padded.
 Handle FixedStringType(size_t size);
 
