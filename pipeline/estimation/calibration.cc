@@ -1,0 +1,119 @@
+// Applying a kinematic calibration to a maneuver (see calibration.h).
+#include "estimation/calibration.h"
+
+#include <cmath>
+
+#include <Eigen/LU>
+
+#include "core/error.h"
+#include "estimation/kinematic_data.h"
+
+namespace aeroid {
+namespace {
+// y(t_i + tau) by linear interpolation, held at the ends.
+Eigen::VectorXd Advance(const Eigen::VectorXd& y, double tau, double dt) {
+  const Eigen::Index n = y.size();
+  Eigen::VectorXd out(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double s = std::clamp(i + tau / dt, 0.0, static_cast<double>(n - 1));
+    const Eigen::Index lo = std::min<Eigen::Index>(static_cast<Eigen::Index>(s), n - 2);
+    const double f = s - lo;
+    out[i] = y[lo] + (y[lo + 1] - y[lo]) * f;
+  }
+  return out;
+}
+
+Eigen::Vector3d SensorOrCg(const Maneuver& m, const char* name) {
+  auto it = m.sensors.find(name);
+  return it == m.sensors.end() ? Eigen::Vector3d::Zero() : it->second.position_body;
+}
+}  // namespace
+
+double Calibration::Value(const std::string& name) const {
+  const int i = FindKinematicGlobal(name);
+  AEROID_CHECK_MSG(i >= 0, "unknown calibration parameter " + name);
+  return value[i];
+}
+
+void ApplyCalibration(const Calibration& cal, Maneuver* m) {
+  using namespace kin;
+  for (const QualityIssue& q : m->quality)
+    if (q.check == "calibrated")
+      throw InputError("maneuver " + m->info.id, "the calibration has been applied already",
+                       "Apply a calibration once, to maneuvers as ingest wrote them");
+  const int n = m->num_samples();
+  if (n < 2) return;
+  const double dt = (m->time[n - 1] - m->time[0]) / (n - 1);
+  const Eigen::VectorXd& g = cal.value;
+  for (int a = 0; a < kKinInputs; ++a) {
+    auto it = m->channels.find(kKinInputChannels[a]);
+    if (it == m->channels.end()) continue;
+    it->second = (it->second.array() - g[kBiasIn + a]) / (1.0 + g[kScaleIn + a]);
+  }
+  const std::array<const char*, 3> accel = {"pdot", "qdot", "rdot"};
+  for (int a = 0; a < 3; ++a)
+    if (m->has(accel[a])) m->channels[accel[a]] /= (1.0 + g[kScaleIn + 3 + a]);
+  for (int j = 0; j < kKinOutputs; ++j) {
+    auto it = m->channels.find(kKinOutputChannels[j]);
+    if (it == m->channels.end()) continue;
+    Eigen::VectorXd y =
+        g[kDelayOut + j] != 0.0 ? Advance(it->second, g[kDelayOut + j], dt) : it->second;
+    it->second = (y.array() - g[kBiasOut + j]) / (1.0 + g[kScaleOut + j]);
+  }
+
+  // Air data to the CG: solve the sensor equations for the CG air velocity
+  // (Newton on the model's own output equations, exact Jacobian).
+  const bool rates = m->has("p") && m->has("q") && m->has("r");
+  const Eigen::Vector3d air_offset = g.segment<3>(kAirOffset);
+  if (rates && m->has("airspeed") && m->has("alpha") && m->has("beta")) {
+    KinematicData d;
+    d.r_airspeed = SensorOrCg(*m, "airspeed_probe") + air_offset;
+    d.r_alpha = SensorOrCg(*m, "alpha_vane") + air_offset;
+    d.r_beta = SensorOrCg(*m, "beta_vane") + air_offset;
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(kNumGlobal);
+    Eigen::VectorXd& v = m->channels["airspeed"];
+    Eigen::VectorXd& al = m->channels["alpha"];
+    Eigen::VectorXd& be = m->channels["beta"];
+    for (int i = 0; i < n; ++i) {
+      if (!std::isfinite(v[i]) || !std::isfinite(al[i]) || !std::isfinite(be[i])) continue;
+      const Eigen::Vector3d omega(m->at("p")[i], m->at("q")[i], m->at("r")[i]);
+      const Eigen::Vector3d target(v[i], al[i], be[i]);
+      KinState<double> x = KinState<double>::Zero();
+      x.head<3>() = VelocityFromAirAngles(v[i], al[i], be[i]) - omega.cross(d.r_alpha);
+      for (int it = 0; it < 8; ++it) {
+        Eigen::Matrix<double, 7, 7> c;
+        const KinOutputVec<double> y =
+            KinematicOutputs<double>(d, x, omega, Eigen::Vector3d::Zero(), zero.data(), &c);
+        const Eigen::Vector3d step = c.topLeftCorner<3, 3>().lu().solve(target - y.head<3>());
+        x.head<3>() += step;
+        if (step.norm() < 1e-10 * (1.0 + x.head<3>().norm())) break;
+      }
+      const AirAngles<double> at_cg = AirAnglesFromVelocity(Eigen::Vector3d(x.head<3>()));
+      v[i] = at_cg.airspeed, al[i] = at_cg.alpha, be[i] = at_cg.beta;
+    }
+    for (const char* s : {"airspeed_probe", "alpha_vane", "beta_vane"}) m->sensors.erase(s);
+  }
+  if (rates && m->has("ax") && m->has("ay") && m->has("az")) {
+    const Eigen::Vector3d r_acc = SensorOrCg(*m, "accelerometer") + g.segment<3>(kAccOffset);
+    const bool recorded = m->has("pdot") && m->has("qdot") && m->has("rdot");
+    std::array<Eigen::VectorXd, 3> omega_dot;
+    const std::array<const char*, 3> rate = {"p", "q", "r"};
+    for (int a = 0; a < 3; ++a)
+      omega_dot[a] = recorded ? m->at(accel[a]) : DifferentiateUniform(m->at(rate[a]), dt);
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d omega(m->at("p")[i], m->at("q")[i], m->at("r")[i]);
+      const Eigen::Vector3d wdot(omega_dot[0][i], omega_dot[1][i], omega_dot[2][i]);
+      const Eigen::Vector3d f(m->at("ax")[i], m->at("ay")[i], m->at("az")[i]);
+      const Eigen::Vector3d f_cg = SpecificForceAtCg(f, omega, wdot, r_acc);
+      m->channels["ax"][i] = f_cg[0], m->channels["ay"][i] = f_cg[1],
+      m->channels["az"][i] = f_cg[2];
+    }
+    m->sensors.erase("accelerometer");
+  }
+  m->quality.push_back({Severity::kInfo, "calibrated", "",
+                        "kinematic calibration applied: instrument errors removed, air data and "
+                        "accelerations at the CG",
+                        0});
+}
+
+}  // namespace aeroid

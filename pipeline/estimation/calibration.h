@@ -1,0 +1,73 @@
+// The calibration that the kinematic stage produces (schema
+// "aeroid.calibration" v1, layout in schemas/calibration.md) and that later
+// stages apply to each maneuver they load:
+//   Calibration cal = ReadCalibrationArtifact("out/calibration.h5");
+//   Maneuver m = ReadManeuverArtifact("out/m001.h5");
+//   ApplyCalibration(cal, &m);  // instrument errors removed, air data and
+//                               // accelerations moved to the CG
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/maneuver.h"
+#include "estimation/kinematic_model.h"
+#include "io/provenance.h"
+
+namespace aeroid {
+
+inline constexpr const char* kCalibrationSchema = "aeroid.calibration";
+inline constexpr int kCalibrationSchemaVersion = 1;
+
+// Fit of one maneuver.
+struct ManeuverFit {
+  std::string id;
+  Eigen::VectorXd local;  // kin::kNumLocal: initial state, wind (SI)
+  // Innovation rms per output channel (channel unit) before (instrument
+  // parameters at their start) and after the fit; NaN where not fitted.
+  std::array<double, kKinOutputs> rms_before{}, rms_after{};
+  double cost = 0.0;  // 1/2 sum of squared weighted residuals
+  int num_residuals = 0;
+  bool flagged = false;                                      // inconsistent with the rest
+  std::string flag_reason;                                   // why, when flagged
+  Eigen::VectorXd time;                                      // s (empty if states were not kept)
+  Eigen::Matrix<double, Eigen::Dynamic, kKinStates> states;  // filtered u v w phi theta psi h
+};
+
+struct Calibration {
+  // All kin::kNumGlobal instrument parameters in model order (names and SI
+  // units from KinematicGlobalNames / KinematicGlobalUnit).
+  Eigen::VectorXd value = Eigen::VectorXd::Zero(kin::kNumGlobal);
+  Eigen::VectorXd std_error = Eigen::VectorXd::Zero(kin::kNumGlobal);         // Cramer-Rao
+  Eigen::VectorXd std_error_scaled = Eigen::VectorXd::Zero(kin::kNumGlobal);  // x fit variance
+  std::vector<int> free = std::vector<int>(kin::kNumGlobal, 0);               // 1 = estimated
+  std::vector<int> identifiable = std::vector<int>(kin::kNumGlobal, 1);  // 0 = data cannot tell
+  Eigen::MatrixXd correlation = Eigen::MatrixXd::Zero(kin::kNumGlobal, kin::kNumGlobal);
+  int rank = 0;  // of the reduced information matrix of the free globals
+  std::array<double, kKinOutputs> output_noise{};  // measurement noise rms (channel units)
+  std::array<double, kKinInputs> input_noise{};    // input noise rms (channel units)
+  std::array<double, kKinOutputs> weights{};       // W_j of the cost
+  std::vector<ManeuverFit> maneuvers;
+  std::vector<std::string> failed_ids, failed_reasons;  // maneuvers that could not be used
+  std::string summary;                                  // the stage's BriefReport
+
+  double Value(const std::string& name) const;  // aborts on an unknown name
+};
+
+// Removes the instrument errors from a maneuver, in place: every input and
+// output channel present becomes (reading - b) / (1 + k) (outputs first
+// advanced by their delay), rates and angular accelerations likewise; then
+// airspeed, alpha and beta are moved from their sensors to the CG and the
+// accelerations from the accelerometer to the CG, and those sensors are
+// removed from maneuver->sensors (everything is now at the CG). Adds a
+// quality entry "calibrated". Applying twice is an InputError.
+void ApplyCalibration(const Calibration& calibration, Maneuver* maneuver);
+
+void WriteCalibrationArtifact(const std::string& path, const Calibration& calibration,
+                              const Provenance& provenance);
+Calibration ReadCalibrationArtifact(const std::string& path);
+
+}  // namespace aeroid

@@ -1,0 +1,53 @@
+// Noise levels of the kinematic filter: a start from the data alone, the
+// innovations likelihood over all maneuvers, its maximisation over the
+// measurement-noise and input-noise diagonals, and the channel weights W_j of
+// the Eq. 5 cost.
+//
+// Likelihood: -ln L = 1/2 sum_k sum_i (v' S^-1 v + ln det S) (EKF innovations
+// v, covariances S). Maximisation: coordinate-wise golden-section search on
+// ln(rms) of each noise level (each bracketed to a factor 10 either side of
+// its current value), a few sweeps; the instrument parameters stay at their
+// current values. Alternating this with Levenberg-Marquardt on the instrument
+// parameters is the stage's outer loop.
+#pragma once
+
+#include <array>
+
+#include "estimation/kinematic_problem.h"
+
+namespace aeroid {
+
+// Measurement noise from the difference-based estimate of each output channel
+// (median over maneuvers), input noise likewise from the input channels,
+// initial-state sigmas as given. Channels no maneuver has get 1.
+KinematicNoise InitialKinematicNoise(const std::vector<KinematicData>& data,
+                                     const std::array<double, kKinStates>& initial_sigma);
+
+// Sum over maneuvers (in maneuver order) of the filter's -ln L at the
+// problem's held parameters and `noise`; +inf if any maneuver diverges.
+double KinematicNegLogLikelihood(const KinematicProblem& problem, const KinematicNoise& noise,
+                                 int num_threads);
+
+struct NoiseSearchOptions {
+  int sweeps = 2;                  // passes over all noise levels, >= 1
+  int evaluations_per_level = 10;  // golden-section evaluations per level and sweep, >= 3
+  int num_threads = 0;             // 0 = all cores
+};
+
+struct NoiseSearchResult {
+  KinematicNoise noise;
+  double initial_nll = 0.0, final_nll = 0.0;
+  int evaluations = 0;
+};
+
+// Maximises the likelihood over output_rms (channels some maneuver has) and
+// input_rms, starting from problem.noise(). Deterministic for any thread count.
+NoiseSearchResult MaximiseNoiseLikelihood(const KinematicProblem& problem,
+                                          const NoiseSearchOptions& options);
+
+// W_j = sqrt(mean over all samples of all maneuvers of S_jj) at the problem's
+// held parameters and noise: the innovation rms the filter expects. Channels
+// no maneuver has keep weight 1.
+std::array<double, kKinOutputs> InnovationWeights(const KinematicProblem& problem, int num_threads);
+
+}  // namespace aeroid

@@ -1,0 +1,98 @@
+// The kinematic model's state and output Jacobians against central
+// differences, and the model plus filter against an analytic synthetic
+// trajectory (independent of the model's own integration).
+#include "estimation/kinematic_model.h"
+
+#include <gtest/gtest.h>
+
+#include "core/numeric_diff.h"
+#include "estimation/extended_kalman_filter.h"
+#include "estimation/kinematic_data.h"
+#include "estimation/kinematic_synthetic.h"
+
+namespace aeroid {
+namespace {
+
+KinematicData SomeData() {
+  SyntheticKinematicOptions o;
+  o.duration = 4.0;
+  return KinematicDataFromManeuver(SyntheticKinematicManeuver(o),
+                                   {"airspeed", "alpha", "beta", "phi", "theta", "psi", "altitude"},
+                                   false);
+}
+
+Eigen::VectorXd SomeGlobals() {
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(kin::kNumGlobal);
+  for (int i = 0; i < kin::kNumGlobal; ++i) g[i] = 0.01 * std::sin(1.7 * i + 0.3);
+  return g;
+}
+
+TEST(KinematicModel, StateAndInputJacobiansMatchCentralDifferences) {
+  const KinInputs<double> u{Eigen::Vector3d(1.0, -0.4, -9.5), Eigen::Vector3d(0.2, -0.1, 0.15)};
+  KinState<double> x;
+  x << 95.0, 3.0, 7.0, 0.4, 0.2, 1.1, 2500.0;
+  Eigen::Matrix<double, 7, 7> a;
+  Eigen::Matrix<double, 7, 6> g;
+  KinematicDerivative(x, u, &a, &g);
+  auto fx = [&](const Eigen::VectorXd& xv) -> Eigen::VectorXd {
+    return KinematicDerivative<double>(xv, u, nullptr, nullptr);
+  };
+  EXPECT_LT(MaxRelativeError(a, CentralDifferenceJacobian(fx, x)), 1e-7);
+  auto fu = [&](const Eigen::VectorXd& uv) -> Eigen::VectorXd {
+    const KinInputs<double> uu{uv.head<3>(), uv.tail<3>()};
+    return KinematicDerivative<double>(x, uu, nullptr, nullptr);
+  };
+  Eigen::VectorXd u0(6);
+  u0 << u.force_cg, u.omega;
+  EXPECT_LT(MaxRelativeError(g, CentralDifferenceJacobian(fu, u0)), 1e-7);
+}
+
+TEST(KinematicModel, OutputJacobianMatchesCentralDifferencesWithWindAndOffsets) {
+  const KinematicData d = SomeData();
+  const Eigen::VectorXd g = SomeGlobals();
+  const Eigen::Vector3d omega(0.3, -0.2, 0.25), wind(8.0, -5.0, 1.0);
+  KinState<double> x;
+  x << 95.0, 3.0, 7.0, 0.4, 0.2, 1.1, 2500.0;
+  Eigen::Matrix<double, 7, 7> c;
+  KinematicOutputs(d, x, omega, wind, g.data(), &c);
+  auto h = [&](const Eigen::VectorXd& xv) -> Eigen::VectorXd {
+    return KinematicOutputs<double>(d, xv, omega, wind, g.data(), nullptr);
+  };
+  EXPECT_LT(MaxRelativeError(c, CentralDifferenceJacobian(h, x)), 1e-7);
+}
+
+TEST(KinematicModel, FilterReproducesAnAnalyticTrajectoryWithTrueSensorErrors) {
+  SyntheticKinematicOptions o;
+  o.duration = 30.0;
+  o.output_noise.fill(0.0);
+  o.input_noise.fill(0.0);
+  o.errors[kin::kBiasIn + 2] = 0.1;     // b_az
+  o.errors[kin::kScaleOut + 1] = 0.05;  // k_alpha
+  o.errors[kin::kBiasOut + 1] = 0.01;   // b_alpha
+  o.errors[kin::kDelayOut + 0] = 0.03;  // tau_V
+  o.wind_ned = Eigen::Vector3d(6.0, -4.0, 0.0);
+  const Maneuver m = SyntheticKinematicManeuver(o);
+  const KinematicData d = KinematicDataFromManeuver(
+      m, {"airspeed", "alpha", "beta", "phi", "theta", "psi", "altitude"}, false);
+  const auto truth = SyntheticKinematicStates(o);
+  Eigen::VectorXd l(kin::kNumLocal);
+  l << truth.row(0).transpose(), o.wind_ned;
+  KinematicNoise noise;
+  noise.output_rms = {0.1, 0.001, 0.001, 0.001, 0.001, 0.001, 0.5};
+  noise.input_rms = {0.02, 0.02, 0.02, 0.0005, 0.0005, 0.0005};
+  noise.initial_sigma = {0.1, 0.1, 0.1, 1e-3, 1e-3, 1e-3, 0.1};
+  KinematicFilterOutput<double> out;
+  ASSERT_TRUE(RunKinematicFilter(d, o.errors.data(), l.data(), noise, true, &out));
+  // Innovations far below the noise levels the filter assumes: the model, the
+  // Heun discretisation and the sensor equations agree with the analytic truth.
+  // (angular accelerations here come from differentiated rates: 2nd order.)
+  const auto inn = out.innovation;
+  EXPECT_LT(inn.col(0).cwiseAbs().maxCoeff(), 0.02);  // m/s
+  EXPECT_LT(inn.col(1).cwiseAbs().maxCoeff(), 2e-4);  // rad
+  EXPECT_LT(inn.col(2).cwiseAbs().maxCoeff(), 2e-4);  // rad
+  EXPECT_LT(inn.col(6).cwiseAbs().maxCoeff(), 0.05);  // m
+  EXPECT_LT((out.state - truth).cwiseAbs().col(4).maxCoeff(), 1e-4);
+}
+
+}  // namespace
+}  // namespace aeroid

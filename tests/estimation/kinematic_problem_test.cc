@@ -1,0 +1,105 @@
+// The kinematic problem's Jet Jacobians (through the whole EKF recursion,
+// gain and covariance included) against central differences of its own
+// residuals, for every kind of parameter: input and output biases and scale
+// factors, a delay, sensor offsets, initial states and wind.
+#include "estimation/kinematic_problem.h"
+
+#include <gtest/gtest.h>
+
+#include "core/numeric_diff.h"
+#include "estimation/kinematic_data.h"
+#include "estimation/kinematic_synthetic.h"
+
+namespace aeroid {
+namespace {
+
+const std::vector<std::string> kAllOutputs = {"airspeed", "alpha", "beta",    "phi",
+                                              "theta",    "psi",   "altitude"};
+
+KinematicNoise TestNoise() {
+  KinematicNoise noise;
+  noise.output_rms = {0.1, 0.001, 0.001, 0.001, 0.001, 0.001, 0.5};
+  noise.input_rms = {0.02, 0.02, 0.02, 0.0005, 0.0005, 0.0005};
+  noise.initial_sigma = {0.5, 0.5, 0.5, 0.01, 0.01, 0.01, 1.0};
+  return noise;
+}
+
+TEST(KinematicProblem, JetJacobiansMatchCentralDifferencesOfTheInnovations) {
+  SyntheticKinematicOptions o;
+  o.duration = 6.0;
+  o.errors[kin::kBiasIn + 2] = 0.1;
+  o.errors[kin::kDelayOut + 1] = 0.05;
+  std::vector<KinematicData> data = {
+      KinematicDataFromManeuver(SyntheticKinematicManeuver(o), kAllOutputs, false)};
+  KinematicLayout layout;
+  layout.global = Eigen::VectorXd::Zero(kin::kNumGlobal);
+  for (const char* name : {"b_ax", "b_az", "k_az", "b_q", "k_p", "b_V", "k_alpha", "b_alpha",
+                           "b_beta", "b_theta", "tau_alpha", "dx_air", "dz_acc"})
+    layout.free_global.push_back(FindKinematicGlobal(name));
+  std::sort(layout.free_global.begin(), layout.free_global.end());
+  layout.free_local = {0, 1, 2, 3, 4, 5, 6, 7, 8};
+  Eigen::VectorXd l(kin::kNumLocal);
+  l << KinematicStateFromMeasurements(data[0], 0), 3.0, -2.0, 0.0;
+  layout.local = {l};
+  std::array<double, kKinOutputs> w = {0.1, 0.001, 0.001, 0.001, 0.001, 0.001, 0.5};
+  KinematicProblem problem(&data, layout, TestNoise(), w);
+  MultiManeuverEstimate est = problem.InitialEstimate();
+  // Move away from zero so no derivative vanishes by symmetry; the delay sits
+  // between samples (the interpolation is piecewise linear).
+  for (int m = 0; m < problem.num_global(); ++m) est.global[m] = 0.003 * (m + 1);
+  const int tau = static_cast<int>(std::find(layout.free_global.begin(), layout.free_global.end(),
+                                             FindKinematicGlobal("tau_alpha")) -
+                                   layout.free_global.begin());
+  est.global[tau] = 0.05 + 0.011;
+
+  ManeuverResiduals r;
+  ASSERT_TRUE(problem.Evaluate(0, est.global, est.local[0], true, &r));
+  ManeuverResiduals r_value;
+  ASSERT_TRUE(problem.Evaluate(0, est.global, est.local[0], false, &r_value));
+  EXPECT_LT((r.residuals - r_value.residuals).cwiseAbs().maxCoeff(), 1e-9);
+
+  auto fg = [&](const Eigen::VectorXd& g) -> Eigen::VectorXd {
+    ManeuverResiduals rr;
+    EXPECT_TRUE(problem.Evaluate(0, g, est.local[0], false, &rr));
+    return rr.residuals;
+  };
+  auto fl = [&](const Eigen::VectorXd& lv) -> Eigen::VectorXd {
+    ManeuverResiduals rr;
+    EXPECT_TRUE(problem.Evaluate(0, est.global, lv, false, &rr));
+    return rr.residuals;
+  };
+  const Eigen::MatrixXd jg = CentralDifferenceJacobian(fg, est.global, 1e-6);
+  const Eigen::MatrixXd jl = CentralDifferenceJacobian(fl, est.local[0], 1e-6);
+  // Relative to the column scale: derivatives of residuals ~1..1e5.
+  for (int c = 0; c < jg.cols(); ++c) {
+    const double scale = std::max(1.0, jg.col(c).cwiseAbs().maxCoeff());
+    EXPECT_LT((r.jac_global.col(c) - jg.col(c)).cwiseAbs().maxCoeff() / scale, 2e-5)
+        << KinematicGlobalNames()[layout.free_global[c]];
+  }
+  for (int c = 0; c < jl.cols(); ++c) {
+    const double scale = std::max(1.0, jl.col(c).cwiseAbs().maxCoeff());
+    EXPECT_LT((r.jac_local.col(c) - jl.col(c)).cwiseAbs().maxCoeff() / scale, 2e-5)
+        << KinematicLocalNames()[layout.free_local[c]];
+  }
+}
+
+TEST(KinematicProblem, ReportsDivergenceInsteadOfReturningGarbage) {
+  SyntheticKinematicOptions o;
+  o.duration = 4.0;
+  std::vector<KinematicData> data = {
+      KinematicDataFromManeuver(SyntheticKinematicManeuver(o), kAllOutputs, false)};
+  KinematicLayout layout;
+  layout.global = Eigen::VectorXd::Zero(kin::kNumGlobal);
+  layout.free_global = {FindKinematicGlobal("b_ax")};
+  Eigen::VectorXd l(kin::kNumLocal);
+  l << KinematicStateFromMeasurements(data[0], 0), 0.0, 0.0, 0.0;
+  layout.local = {l};
+  KinematicProblem problem(&data, layout, TestNoise(), {1, 1, 1, 1, 1, 1, 1});
+  ManeuverResiduals r;
+  Eigen::VectorXd g(1);
+  g << 1e6;  // a bias that drives the aircraft backwards within a sample
+  EXPECT_FALSE(problem.Evaluate(0, g, Eigen::VectorXd(), false, &r));
+}
+
+}  // namespace
+}  // namespace aeroid
