@@ -37,9 +37,10 @@ Handle OpenObject(const State& s, const std::string& object, const char* kind) {
   AEROID_CHECK_MSG(hdf5::IsValidObjectPath(object), "bad object path '" + object + "'");
   Handle o(H5Oopen(s.file.get(), object.c_str(), H5P_DEFAULT));
   if (o.valid()) return o;
+  const std::string reason = hdf5::ReasonSuffix();
   if (!hdf5::ObjectExists(s.file.get(), object))
     Problem(s, object, std::string("missing ") + kind + " " + object);
-  Problem(s, object, "cannot open " + object + " (" + hdf5::LastErrorText() + ")");
+  Problem(s, object, "cannot open " + object + reason);
 }
 
 Handle OpenDataset(const State& s, const std::string& dataset) {
@@ -142,7 +143,7 @@ std::vector<hsize_t> ReadNumeric(const State& s, const std::string& dataset,
   for (hsize_t d : dims) count *= d;
   out->resize(count);
   if (count > 0 && H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out->data()) < 0)
-    Problem(s, dataset, "cannot read " + dataset + " (" + hdf5::LastErrorText() + ")");
+    Problem(s, dataset, "cannot read " + dataset + hdf5::ReasonSuffix());
   return dims;
 }
 
@@ -163,9 +164,10 @@ ArtifactReader::ArtifactReader(std::string path, const std::string& schema, int 
   if (H5Fis_hdf5(s.path.c_str()) <= 0)
     throw InputError(s.path, "not an HDF5 file",
                      "Give an artifact written by aeroid (expected \"" + schema + "\")");
-  s.file = Handle(H5Fopen(s.path.c_str(), H5F_ACC_RDONLY, hdf5::FileAccess().get()));
+  const Handle fapl = hdf5::FileAccess();
+  s.file = Handle(H5Fopen(s.path.c_str(), H5F_ACC_RDONLY, fapl.get()));
   if (!s.file.valid())
-    throw InputError(s.path, "cannot open the HDF5 file (" + hdf5::LastErrorText() + ")",
+    throw InputError(s.path, "cannot open the HDF5 file" + hdf5::ReasonSuffix(),
                      "Check that it is complete and readable");
   if (!HasAttribute("/", "schema"))
     throw InputError(s.path, "not an aeroid artifact: the root has no 'schema' attribute",
@@ -287,7 +289,7 @@ std::vector<std::string> ReadTextDataset(const State& s, const std::string& data
   if (!hdf5::ReadFixedStrings(type.get(), n, &out, [&](hid_t mem, void* buf) {
         return H5Dread(ds.get(), mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
       }))
-    Problem(s, dataset, "cannot read the text of " + dataset + " (" + hdf5::LastErrorText() + ")");
+    Problem(s, dataset, "cannot read the text of " + dataset + hdf5::ReasonSuffix());
   return out;
 }
 }  // namespace
@@ -327,7 +329,7 @@ std::vector<T> ReadNumericAttr(const State& s, const std::string& object, const 
                 " was expected");
   std::vector<T> out(n > 0 ? n : 0);
   if (n > 0 && H5Aread(a.get(), mem_type, out.data()) < 0)
-    Problem(s, object, "cannot read " + what + " (" + hdf5::LastErrorText() + ")");
+    Problem(s, object, "cannot read " + what + hdf5::ReasonSuffix());
   return out;
 }
 }  // namespace

@@ -52,9 +52,11 @@ struct internal::WriterState {
     fs::remove(temp, ignored);
   }
 
-  [[noreturn]] void Fail(const std::string& object, const std::string& action) const {
-    throw InputError(ArtifactWhere(path, object),
-                     "HDF5 could not " + action + " (" + hdf5::LastErrorText() + ")",
+  // Throws for a failed HDF5 call; `reason` is HDF5's message, taken right
+  // after the failure (by default now).
+  [[noreturn]] void Fail(const std::string& object, const std::string& action,
+                         const std::string& reason = hdf5::ReasonSuffix()) const {
+    throw InputError(ArtifactWhere(path, object), "HDF5 could not " + action + reason,
                      "Check free disk space and that the folder is writable");
   }
 };
@@ -177,9 +179,10 @@ void WriteDataset(State& s, const std::string& dataset, hid_t file_type, hid_t m
   Handle ds(H5Dcreate2(s.file.get(), dataset.c_str(), file_type, space.get(), H5P_DEFAULT,
                        dcpl.get(), H5P_DEFAULT));
   if (!ds.valid()) {
+    const std::string reason = hdf5::ReasonSuffix();
     AEROID_CHECK_MSG(H5Lexists(s.file.get(), dataset.c_str(), H5P_DEFAULT) <= 0,
                      dataset + " of " + s.path + " written twice");
-    s.Fail(dataset, "create the dataset");
+    s.Fail(dataset, "create the dataset", reason);
   }
   if (count > 0 && H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
     s.Fail(dataset, "write the dataset");
@@ -203,10 +206,9 @@ ArtifactWriter::ArtifactWriter(std::string path, std::string schema, int schema_
     Handle fapl = hdf5::FileAccess();
     state_->file = Handle(H5Fcreate(state_->temp.c_str(), H5F_ACC_EXCL, fcpl.get(), fapl.get()));
     if (!state_->file.valid())
-      throw InputError(
-          state_->path,
-          "cannot create the temporary file " + state_->temp + " (" + hdf5::LastErrorText() + ")",
-          "Check that the folder is writable and has free space");
+      throw InputError(state_->path,
+                       "cannot create the temporary file " + state_->temp + hdf5::ReasonSuffix(),
+                       "Check that the folder is writable and has free space");
     state_->gcpl = NoTimestamps(H5P_GROUP_CREATE);
   }
   SetAttribute("/", "schema", schema);

@@ -50,6 +50,11 @@ std::string LastErrorText() {
   return text;
 }
 
+std::string ReasonSuffix() {
+  const std::string text = LastErrorText();
+  return text.empty() ? "" : " (" + text + ")";
+}
+
 bool IsValidObjectPath(const std::string& path) {
   if (path.empty() || path[0] != '/') return false;
   if (path == "/") return true;

@@ -50,7 +50,10 @@ class Handle {
 
 // The most specific message on HDF5's current error stack (e.g. "unable to
 // open file: ... No such file or directory"), or "" if there is none.
+// Call it right after the failing call: any other HDF5 call clears the stack.
 std::string LastErrorText();
+// " (<LastErrorText()>)", or "" if HDF5 gave no message.
+std::string ReasonSuffix();
 
 // Object paths are absolute: "/", "/time", "/channels/alpha".
 bool IsValidObjectPath(const std::string& path);

@@ -346,8 +346,9 @@ std::vector<std::string> CheckArtifactAgainstSchema(const std::string& h5_path,
   if (!fs::is_regular_file(h5_path, ec)) return {h5_path + ": no such file"};
   auto lock = hdf5::Lock();
   if (H5Fis_hdf5(h5_path.c_str()) <= 0) return {h5_path + ": not an HDF5 file"};
-  Handle file(H5Fopen(h5_path.c_str(), H5F_ACC_RDONLY, hdf5::FileAccess().get()));
-  if (!file.valid()) return {h5_path + ": cannot open (" + hdf5::LastErrorText() + ")"};
+  const Handle fapl = hdf5::FileAccess();
+  Handle file(H5Fopen(h5_path.c_str(), H5F_ACC_RDONLY, fapl.get()));
+  if (!file.valid()) return {h5_path + ": cannot open" + hdf5::ReasonSuffix()};
   Checker checker(h5_path, schema, file.get());
   checker.Run();
   return checker.problems;

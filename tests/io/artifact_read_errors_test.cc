@@ -53,6 +53,23 @@ TEST(ArtifactReader, SaysWhenTheFileIsNotHdf5) {
                        path + ": not an HDF5 file"));
 }
 
+TEST(ArtifactReader, RefusesATruncatedFileWithAMessage) {
+  const std::string dir = testing::ScratchDir();
+  const std::string path = WriteSmall(dir, "aeroid.test", 1);
+  const std::string bytes = testing::ReadFileOrEmpty(path);
+  for (size_t keep : {size_t{100}, bytes.size() / 2}) {
+    const std::string cut = dir + "/cut" + std::to_string(keep) + ".h5";
+    std::ofstream(cut, std::ios::binary) << bytes.substr(0, keep);
+    const std::string e = ErrorOf([&] {
+      ArtifactReader r(cut, "aeroid.test", 1);
+      r.ReadVector("/angles", "rad");
+      r.ReadMatrix("/m", "1");
+    });
+    EXPECT_TRUE(Contains(e, cut + ": cannot open the HDF5 file (truncated file"))
+        << "kept " << keep << " bytes";
+  }
+}
+
 TEST(ArtifactReader, NamesBothSchemasWhenGivenAnotherKindOfArtifact) {
   const std::string path = WriteSmall(testing::ScratchDir(), "aeroid.calibration", 1);
   EXPECT_TRUE(Contains(ErrorOf([&] { ArtifactReader r(path, "aeroid.maneuver", 1); }),
