@@ -8,6 +8,16 @@ add_library(aeroid_io
   hdf5_support.cc
   maneuver_artifact.cc
   options_toml.cc
+  # Raw flight-data readers, channel maps and the ingest checks.
+  channel_map.cc
+  delimited_reader.cc
+  maneuver_builder.cc
+  manifest.cc
+  map_channels.cc
+  mat_reader.cc
+  quality_checks.cc
+  raw_table.cc
+  resample.cc
   schema_check.cc
 )
 target_link_libraries(aeroid_io PUBLIC aeroid_core tomlplusplus::tomlplusplus
