@@ -1,8 +1,9 @@
 // Benchmark of the maneuver artifact writer and reader at ingest's size: 40
 // canonical channels x 1,200 samples per file. Prints the time per file for
 // the whole atomic write (HDF5 + fsync + rename) and for reading, with one and
-// two threads, beside the floor set by the disk: writing and fsyncing a plain
-// file of the same size.
+// two threads, where one write's time goes, and the floor set by the disk:
+// a plain file of the same size written and fsynced (and renamed with its
+// folder fsynced, as Commit does).
 //   artifact_benchmark [folder] [files]      (default: a folder under /tmp, 100)
 #include <fcntl.h>
 #include <sys/resource.h>
@@ -71,7 +72,7 @@ int main(int argc, char** argv) {
   const double csv_mb = (m.channels.size() + 1) * m.num_samples() * 12.0 / 1e6;
   std::printf("maneuver: %zu channels x %d samples (%.2f MB of doubles, ~%.2f MB as CSV)\n",
               m.channels.size(), m.num_samples(), payload_mb, csv_mb);
-  for (int threads : {1, 2, 8}) {
+  for (int threads : {1, 2}) {
     auto start = std::chrono::steady_clock::now();
     double cpu = CpuSeconds();
     aeroid::ParallelFor(files, threads, [&](int i) {
