@@ -2,3 +2,7 @@
 # built with the project but never run as tests.
 add_executable(artifact_benchmark artifact_benchmark.cc)
 target_link_libraries(artifact_benchmark PRIVATE aeroid_io)
+
+add_executable(bench_increment bench_increment.cc)
+target_link_libraries(bench_increment PRIVATE aeroid_model CLI11::CLI11)
+target_compile_definitions(bench_increment PRIVATE AEROID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
