@@ -9,6 +9,7 @@ add_library(aeroid_model
   frames.cc
   input_signals.cc
   integrator.cc
+  trim.cc
   increment_forces.cc
   increment_model.cc
   increment_variables.cc

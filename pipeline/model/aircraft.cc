@@ -28,6 +28,8 @@ int Aircraft::AddInput(const std::string& channel, double default_value) {
   if (existing >= 0) return existing;
   inputs.push_back(channel);
   default_inputs.push_back(default_value);
+  input_min.push_back(-std::numeric_limits<double>::infinity());
+  input_max.push_back(std::numeric_limits<double>::infinity());
   if (channel == "temperature") temperature_input = num_inputs() - 1;
   return num_inputs() - 1;
 }

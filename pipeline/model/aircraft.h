@@ -16,6 +16,7 @@
 //   u[f16.InputIndex("delta_e")] = -0.03;   // rad
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -87,7 +88,10 @@ struct Aircraft {
   MassProperties mass;
   std::vector<std::string> inputs;     // canonical channel names, InputVector layout
   std::vector<double> default_inputs;  // SI, one per input
-  BoundModel baseline;                 // six aero coefficients
+  // Range of each input in which the models are valid (SI; +-inf = unlimited):
+  // trim reports a control outside it.
+  std::vector<double> input_min, input_max;
+  BoundModel baseline;  // six aero coefficients
   CoefficientAxes baseline_axes = CoefficientAxes::kBody;
   EngineModel engine;
   double engine_scale = 1.0;  // K_e of paper Eq. 1-2, in (0, 1] when estimated
