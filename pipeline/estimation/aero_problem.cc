@@ -1,0 +1,266 @@
+// Arranging maneuvers for the filter and the MultiManeuverProblem around it.
+#include "estimation/aero_problem.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.h"
+#include "core/parallel.h"
+#include "estimation/noise_level.h"
+
+namespace aeroid {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+AeroOutput OutputOrThrow(const std::string& name, const std::string& where) {
+  const auto o = FindAeroOutput(name);
+  if (!o) {
+    throw InputError(where, "'" + name + "' is not an output of the aerodynamic mode",
+                     "Use airspeed, alpha, beta, p, q, r, ax, ay, az, phi, theta, psi or altitude");
+  }
+  return *o;
+}
+
+int StateOrThrow(const std::string& name, const std::string& where) {
+  const auto s = FindStateIndex(name);
+  if (!s) {
+    throw InputError(where, "'" + name + "' is not a state",
+                     "Use u, v, w, p, q, r, phi, theta, psi, north, east or down");
+  }
+  return *s;
+}
+
+}  // namespace
+
+void ValidateAeroProblemConfig(const AeroProblemConfig& config, const std::string& where) {
+  if (config.outputs.empty()) throw InputError(where, "no outputs to fit", "List outputs");
+  for (const auto& o : config.outputs) OutputOrThrow(o, where + ": outputs");
+  for (const auto& o : config.output_biases) OutputOrThrow(o, where + ": output_biases");
+  for (const auto& s : config.initial_states) StateOrThrow(s, where + ": initial_states");
+  for (const auto& s : config.clamped_states) StateOrThrow(s, where + ": clamped_states");
+  if (config.prediction != "euler" && config.prediction != "heun")
+    throw InputError(where + ": prediction", "'" + config.prediction + "' is not a prediction",
+                     "Use \"euler\" (the paper's) or \"heun\"");
+}
+
+std::map<std::string, double> ChannelWeights(const std::vector<Maneuver>& maneuvers,
+                                             const AeroProblemConfig& config,
+                                             const std::map<std::string, double>& given) {
+  std::map<std::string, double> w;
+  for (const std::string& name : config.outputs) {
+    const AeroOutput o = OutputOrThrow(name, "weights");
+    if (auto it = given.find(name); it != given.end()) {
+      if (!(it->second > 0.0) || !std::isfinite(it->second))
+        throw InputError("weights: " + name, "noise level must be positive and finite",
+                         "Give the channel's rms noise in SI units");
+      w[name] = it->second;
+      continue;
+    }
+    std::vector<double> levels;
+    for (const Maneuver& m : maneuvers)
+      if (m.has(name)) levels.push_back(EstimateNoiseRms(m.at(name)));
+    double level = 0.0;
+    if (!levels.empty()) {
+      std::nth_element(levels.begin(), levels.begin() + levels.size() / 2, levels.end());
+      level = levels[levels.size() / 2];
+    }
+    // Noise-free (synthetic, quantised) data: fall back to a typical level.
+    const double fallback = DefaultNoiseRms(o);
+    w[name] = level > 0.01 * fallback ? level : fallback;
+  }
+  return w;
+}
+
+FilterData MakeFilterData(const Maneuver& maneuver, const Aircraft& aircraft,
+                          const AeroProblemConfig& config,
+                          const std::map<std::string, double>& weights) {
+  const std::string where = "maneuver " + maneuver.info.id;
+  const int n = maneuver.num_samples();
+  if (n < 2) throw InputError(where, "fewer than two samples", "Give a longer maneuver");
+  FilterData d;
+  d.id = maneuver.info.id;
+  d.dt = (maneuver.time[n - 1] - maneuver.time[0]) / (n - 1);
+  for (int i = 1; i < n; ++i) {
+    if (std::abs(maneuver.time[i] - maneuver.time[i - 1] - d.dt) > 1e-6 * std::max(1.0, d.dt)) {
+      throw InputError(where + ", time",
+                       "the time grid is not uniform at sample " + std::to_string(i),
+                       "Resample the maneuver at ingest");
+    }
+  }
+  d.inputs.resize(aircraft.num_inputs(), n);
+  for (int j = 0; j < aircraft.num_inputs(); ++j) {
+    const std::string& name = aircraft.inputs[j];
+    if (maneuver.has(name)) {
+      const Eigen::VectorXd& v = maneuver.at(name);
+      if (!v.allFinite())
+        throw InputError(where + ", channel " + name, "input channel has NaN samples",
+                         "Repair or drop the maneuver; inputs must be complete");
+      d.inputs.row(j) = v.transpose();
+    } else {
+      d.inputs.row(j).setConstant(aircraft.default_inputs[j]);
+    }
+  }
+  d.measured.setConstant(kAeroOutputCount, n, kNaN);
+  for (int o = 0; o < kAeroOutputCount; ++o) {
+    const std::string name(AeroOutputChannel(static_cast<AeroOutput>(o)));
+    if (maneuver.has(name)) d.measured.row(o) = maneuver.at(name).transpose();
+  }
+  for (const std::string& name : config.outputs) {
+    if (!maneuver.has(name)) continue;
+    d.fitted.push_back(OutputOrThrow(name, where));
+    const auto it = weights.find(name);
+    AEROID_CHECK_MSG(it != weights.end(), "no weight for " + name);
+    d.weight.push_back(it->second);
+  }
+  if (d.fitted.empty())
+    throw InputError(where, "has none of the fitted outputs", "Check the channel map");
+  if (!maneuver.has("airspeed") || !maneuver.has("alpha"))
+    throw InputError(where, "needs airspeed and alpha to start the filter",
+                     "Map the air-data channels at ingest");
+  if (!maneuver.has("altitude")) {
+    if (!maneuver.info.altitude)
+      throw InputError(where, "has no altitude channel and no nominal altitude",
+                       "Map an altitude channel or give the maneuver's altitude at ingest");
+    d.default_state[kStateDown] = -*maneuver.info.altitude;
+  }
+  return d;
+}
+
+AeroProblem::AeroProblem(Aircraft aircraft, IncrementModel model, std::vector<FilterData> data,
+                         const AeroProblemConfig& config)
+    : aircraft_(std::move(aircraft)), model_(std::move(model)), data_(std::move(data)) {
+  ValidateAeroProblemConfig(config, "aerodynamic problem");
+  columns_.increment_parameters = model_.FreeParameters();
+  columns_.engine_scale = config.estimate_engine_scale;
+  for (const auto& s : config.initial_states) columns_.initial_states.push_back(*FindStateIndex(s));
+  for (const auto& o : config.output_biases) columns_.output_biases.push_back(*FindAeroOutput(o));
+  for (const auto& s : config.clamped_states) settings_.clamped[*FindStateIndex(s)] = true;
+  settings_.prediction =
+      config.prediction == "heun" ? FilterPrediction::kHeun : FilterPrediction::kEuler;
+}
+
+void AeroProblem::SetTau(double tau_s) {
+  AEROID_CHECK(tau_s > 0.0);
+  settings_.tau.fill(tau_s);
+}
+
+std::vector<double> AeroProblem::IncrementValues(const Eigen::VectorXd& global) const {
+  std::vector<double> theta = model_.parameter_values();
+  for (size_t c = 0; c < columns_.increment_parameters.size(); ++c)
+    theta[columns_.increment_parameters[c]] = global[c];
+  return theta;
+}
+
+double AeroProblem::EngineScale(const Eigen::VectorXd& global) const {
+  return columns_.engine_scale ? global[columns_.increment_parameters.size()]
+                               : aircraft_.engine_scale;
+}
+
+bool AeroProblem::Evaluate(int k, const Eigen::VectorXd& global, const Eigen::VectorXd& local,
+                           bool want_jacobians, ManeuverResiduals* out) const {
+  const std::vector<double> theta = IncrementValues(global);
+  FilterValues values{theta, EngineScale(global), local};
+  return RunSimpleFilter(aircraft_, model_, data_[k], settings_, columns_, values, want_jacobians,
+                         out);
+}
+
+bool AeroProblem::Simulate(int k, const MultiManeuverEstimate& estimate, ManeuverResiduals* out,
+                           FilterTrace* trace) const {
+  const std::vector<double> theta = IncrementValues(estimate.global);
+  FilterValues values{theta, EngineScale(estimate.global), estimate.local[k]};
+  return RunSimpleFilter(aircraft_, model_, data_[k], settings_, columns_, values, false, out,
+                         trace);
+}
+
+MultiManeuverEstimate AeroProblem::InitialEstimate() const {
+  MultiManeuverEstimate e;
+  const int ng = num_global();
+  e.global.resize(ng);
+  const std::vector<double>& v = model_.parameter_values();
+  for (size_t c = 0; c < columns_.increment_parameters.size(); ++c)
+    e.global[c] = v[columns_.increment_parameters[c]];
+  e.global_lower.setConstant(ng, -std::numeric_limits<double>::infinity());
+  e.global_upper.setConstant(ng, std::numeric_limits<double>::infinity());
+  if (columns_.engine_scale) {
+    const int c = ng - 1;
+    e.global[c] = std::clamp(aircraft_.engine_scale, 1e-3, 1.0);
+    e.global_lower[c] = 1e-3;
+    e.global_upper[c] = 1.0;
+  }
+  e.local.assign(data_.size(), Eigen::VectorXd::Zero(columns_.num_local()));
+  return e;
+}
+
+std::vector<std::string> AeroProblem::GlobalNames() const {
+  std::vector<std::string> names;
+  for (int j : columns_.increment_parameters) names.push_back(model_.parameter_names()[j]);
+  if (columns_.engine_scale) names.push_back("K_e");
+  return names;
+}
+
+std::vector<std::string> AeroProblem::LocalNames() const {
+  std::vector<std::string> names;
+  for (int s : columns_.initial_states) names.push_back("initial." + std::string(StateName(s)));
+  for (AeroOutput o : columns_.output_biases)
+    names.push_back("bias." + std::string(AeroOutputChannel(o)));
+  return names;
+}
+
+ArchiveFit ComputeArchiveFit(const AeroProblem& problem, const MultiManeuverEstimate& estimate,
+                             int num_threads) {
+  const int nm = problem.num_maneuvers();
+  // Per maneuver and output: sum of squared SI errors, weighted cost, count.
+  struct Sums {
+    std::array<double, kAeroOutputCount> sq{}, cost{};
+    std::array<int, kAeroOutputCount> count{};
+    bool ok = true;
+  };
+  std::vector<Sums> sums(nm);
+  ParallelFor(nm, num_threads, [&](int k) {
+    ManeuverResiduals r;
+    if (!problem.Simulate(k, estimate, &r, nullptr)) {
+      sums[k].ok = false;
+      return;
+    }
+    const FilterData& d = problem.data(k);
+    const int nout = static_cast<int>(d.fitted.size());
+    for (int i = 0; i < d.num_samples(); ++i) {
+      for (int j = 0; j < nout; ++j) {
+        const int o = static_cast<int>(d.fitted[j]);
+        if (!std::isfinite(d.measured(o, i))) continue;
+        const double e = r.residuals[static_cast<Eigen::Index>(i) * nout + j];
+        sums[k].sq[o] += e * e * d.weight[j] * d.weight[j];
+        sums[k].cost[o] += 0.5 * e * e;
+        sums[k].count[o] += 1;
+      }
+    }
+  });
+  ArchiveFit fit;
+  Sums total;
+  for (const Sums& s : sums) {
+    if (!s.ok) {
+      ++fit.diverged;
+      continue;
+    }
+    for (int o = 0; o < kAeroOutputCount; ++o) {
+      total.sq[o] += s.sq[o];
+      total.cost[o] += s.cost[o];
+      total.count[o] += s.count[o];
+    }
+  }
+  for (int o = 0; o < kAeroOutputCount; ++o) {
+    if (total.count[o] == 0) continue;
+    ChannelFit c;
+    c.channel = std::string(AeroOutputChannel(static_cast<AeroOutput>(o)));
+    c.rms = std::sqrt(total.sq[o] / total.count[o]);
+    c.cost = total.cost[o];
+    c.samples = total.count[o];
+    fit.cost += c.cost;
+    fit.channels.push_back(c);
+  }
+  return fit;
+}
+
+}  // namespace aeroid

@@ -1,0 +1,114 @@
+// The aerodynamic-mode estimation problem (METHOD.md "Aerodynamic mode",
+// "Cost"): a set of maneuvers, an aircraft, its increment model and a filter
+// time constant, as a MultiManeuverProblem for SolveMultiManeuver. Globals
+// are the increment's free knot values, then K_e when estimated; locals per
+// maneuver are initial-state corrections and output biases as configured.
+//
+//   AeroProblemConfig config;                       // outputs, locals, clamped states
+//   std::vector<FilterData> data = MakeArchiveFilterData(maneuvers, aircraft, config, noise);
+//   AeroProblem problem(aircraft, model, std::move(data), config);
+//   problem.SetTau(0.05);
+//   MultiManeuverEstimate estimate = problem.InitialEstimate();
+//   SolveMultiManeuver(problem, lm_options, &estimate);
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/maneuver.h"
+#include "estimation/multi_maneuver_lm.h"
+#include "estimation/simple_filter.h"
+
+namespace aeroid {
+
+struct AeroProblemConfig {
+  // Fitted channels (aero_outputs.h names); those a maneuver lacks are skipped.
+  std::vector<std::string> outputs = {"airspeed", "alpha", "beta", "p",     "q",   "r",       "ax",
+                                      "ay",       "az",    "phi",  "theta", "psi", "altitude"};
+  std::vector<std::string> initial_states;  // per-maneuver corrections (state names)
+  std::vector<std::string> output_biases;   // per-maneuver biases (channel names)
+  std::vector<std::string> clamped_states;  // states replaced by their measurement
+  bool estimate_engine_scale = true;        // K_e free in (0, 1]
+  std::string prediction = "euler";         // filter prediction: "euler" (paper) or "heun"
+};
+
+// Checks the names of a config; throws InputError naming `where`.
+void ValidateAeroProblemConfig(const AeroProblemConfig& config, const std::string& where);
+
+// W_j per channel: `given` where it names the channel, else the noise level
+// estimated from the data (median over maneuvers), else DefaultNoiseRms.
+std::map<std::string, double> ChannelWeights(const std::vector<Maneuver>& maneuvers,
+                                             const AeroProblemConfig& config,
+                                             const std::map<std::string, double>& given);
+
+// One maneuver arranged for the filter: the aircraft's inputs from the
+// channels of the same name (an absent one keeps the aircraft's default),
+// the measured outputs, and the weights. Throws InputError if the maneuver
+// is not on a uniform grid or has none of the fitted outputs, or has neither
+// airspeed nor alpha (the filter cannot start).
+FilterData MakeFilterData(const Maneuver& maneuver, const Aircraft& aircraft,
+                          const AeroProblemConfig& config,
+                          const std::map<std::string, double>& weights);
+
+class AeroProblem final : public MultiManeuverProblem {
+ public:
+  // Takes the model's current values and free mask as start and free set.
+  AeroProblem(Aircraft aircraft, IncrementModel model, std::vector<FilterData> data,
+              const AeroProblemConfig& config);
+  AeroProblem(const AeroProblem&) = delete;
+  AeroProblem& operator=(const AeroProblem&) = delete;
+
+  int num_global() const override { return columns_.num_global(); }
+  int num_maneuvers() const override { return static_cast<int>(data_.size()); }
+  int num_local(int) const override { return columns_.num_local(); }
+  bool Evaluate(int k, const Eigen::VectorXd& global, const Eigen::VectorXd& local,
+                bool want_jacobians, ManeuverResiduals* out) const override;
+
+  // The same tau (s, > 0, +inf = output error) for every state.
+  void SetTau(double tau_s);
+  const FilterSettings& settings() const { return settings_; }
+
+  // Start: the model's values, K_e of the aircraft, zero locals, K_e bounded
+  // to [1e-3, 1].
+  MultiManeuverEstimate InitialEstimate() const;
+  // Every increment parameter value for a global vector.
+  std::vector<double> IncrementValues(const Eigen::VectorXd& global) const;
+  double EngineScale(const Eigen::VectorXd& global) const;
+  std::vector<std::string> GlobalNames() const;
+  std::vector<std::string> LocalNames() const;
+
+  // Also the trace (outputs and states) of maneuver k.
+  bool Simulate(int k, const MultiManeuverEstimate& estimate, ManeuverResiduals* out,
+                FilterTrace* trace) const;
+
+  const Aircraft& aircraft() const { return aircraft_; }
+  const IncrementModel& model() const { return model_; }
+  const FilterData& data(int k) const { return data_[k]; }
+  const FilterColumns& columns() const { return columns_; }
+
+ private:
+  Aircraft aircraft_;
+  IncrementModel model_;
+  std::vector<FilterData> data_;
+  FilterColumns columns_;
+  FilterSettings settings_;
+};
+
+// Fit per channel over all maneuvers at an estimate: rms of yhat - y (SI) and
+// that channel's share of the cost.
+struct ChannelFit {
+  std::string channel;
+  double rms = 0.0;   // SI
+  double cost = 0.0;  // 1/2 sum of weighted squares
+  int samples = 0;
+};
+struct ArchiveFit {
+  std::vector<ChannelFit> channels;
+  double cost = 0.0;
+  int diverged = 0;  // maneuvers whose simulation diverged (not counted)
+};
+ArchiveFit ComputeArchiveFit(const AeroProblem& problem, const MultiManeuverEstimate& estimate,
+                             int num_threads);
+
+}  // namespace aeroid

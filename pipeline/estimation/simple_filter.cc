@@ -1,0 +1,225 @@
+// The simple filter's loop: state and sensitivities per sample, no heap
+// allocation inside the loop (buffers are sized once per maneuver).
+#include "estimation/simple_filter.h"
+
+#include <cmath>
+
+#include "core/error.h"
+#include "estimation/increment_binding.h"
+#include "model/equations_of_motion.h"
+#include "model/increment_forces.h"
+
+namespace aeroid {
+namespace {
+
+using Sens = Eigen::Matrix<double, kStateSize, Eigen::Dynamic>;
+
+constexpr double kMinAirspeed = 1.0;     // m/s
+constexpr double kMaxAbsTheta = 1.5533;  // rad, 89 deg
+
+bool Diverged(const StateVector& x, const Eigen::Vector3d& wind_ned) {
+  if (!x.allFinite()) return true;
+  if (std::abs(x[kStateTheta]) > kMaxAbsTheta) return true;
+  const StateOutputs h = EvaluateStateOutputs(x, wind_ned);
+  return !(h.value[0] > kMinAirspeed);
+}
+
+}  // namespace
+
+bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, const FilterData& data,
+                     const FilterSettings& settings, const FilterColumns& columns,
+                     const FilterValues& values, bool want_jacobians, ManeuverResiduals* out,
+                     FilterTrace* trace) {
+  const int n = data.num_samples();
+  const int nout = static_cast<int>(data.fitted.size());
+  const int ng = columns.num_global(), nl = columns.num_local(), nc = ng + nl;
+  const int nu = aircraft.num_inputs();
+  const int ninc = static_cast<int>(columns.increment_parameters.size());
+  AEROID_CHECK(data.inputs.rows() == nu && data.measured.cols() == n && data.dt > 0.0);
+  AEROID_CHECK(static_cast<int>(values.increment.size()) == model.parameter_count());
+  AEROID_CHECK(values.local.size() == 0 || values.local.size() == nl);
+  const Eigen::VectorXd local = values.local.size() == 0 ? Eigen::VectorXd::Zero(nl) : values.local;
+
+  // Output biases (zero for outputs without a bias column).
+  Eigen::Matrix<double, kAeroOutputCount, 1> bias =
+      Eigen::Matrix<double, kAeroOutputCount, 1>::Zero();
+  const int first_bias = static_cast<int>(columns.initial_states.size());
+  for (size_t b = 0; b < columns.output_biases.size(); ++b)
+    bias[static_cast<int>(columns.output_biases[b])] += local[first_bias + b];
+
+  Aircraft ac = WithIncrement(aircraft, model, values.increment);
+  ac.engine_scale = values.engine_scale;
+  const Eigen::Vector3d wind = ac.wind_ned;
+
+  out->residuals.setZero(static_cast<Eigen::Index>(n) * nout);
+  if (want_jacobians) {
+    out->jac_global.setZero(out->residuals.size(), ng);
+    out->jac_local.setZero(out->residuals.size(), nl);
+  } else {
+    out->jac_global.resize(0, 0);
+    out->jac_local.resize(0, 0);
+  }
+  if (trace) {
+    trace->outputs.setConstant(kAeroOutputCount, n, std::numeric_limits<double>::quiet_NaN());
+    trace->states.resize(kStateSize, n);
+  }
+
+  std::array<double, kStateSize> kappa_nominal;
+  for (int s = 0; s < kStateSize; ++s)
+    kappa_nominal[s] = settings.clamped[s]           ? 0.0
+                       : std::isinf(settings.tau[s]) ? 1.0
+                                                     : std::exp(-data.dt / settings.tau[s]);
+
+  // d x_meas / d theta is non-zero only in the bias columns of state outputs.
+  auto meas_sens = [&](const MeasuredState& m, int s, int col) -> double {
+    const AeroOutput o = columns.output_biases[col - ng - first_bias];
+    return IsStateOutput(o) ? -m.d_outputs(s, static_cast<int>(o)) : 0.0;
+  };
+  auto measured_outputs = [&](int i) {
+    Eigen::Matrix<double, kStateOutputCount, 1> z =
+        data.measured.col(i).head<kStateOutputCount>() - bias.head<kStateOutputCount>();
+    return z;
+  };
+
+  // Initial condition: h^-1 of the first sample plus the corrections.
+  StateVector x = data.default_state;
+  Sens sens = Sens::Zero(kStateSize, want_jacobians ? nc : 0);
+  {
+    const MeasuredState m = MeasuredStateFromOutputs(measured_outputs(0), wind);
+    for (int s = 0; s < kStateSize; ++s) {
+      if (!m.measured[s]) continue;
+      x[s] = m.x[s];
+      if (want_jacobians)
+        for (int c = ng + first_bias; c < nc; ++c) sens(s, c) = meas_sens(m, s, c);
+    }
+    for (size_t c = 0; c < columns.initial_states.size(); ++c) {
+      x[columns.initial_states[c]] += local[c];
+      if (want_jacobians) sens(columns.initial_states[c], ng + c) += 1.0;
+    }
+  }
+
+  IncrementEvaluation eval = model.MakeEvaluation();
+  DynamicsJacobian jac;
+  DynamicsOutputs dyn;
+  InputVector u(nu);
+  Eigen::Matrix<double, kStateOutputCount, Eigen::Dynamic> dy_state(kStateOutputCount,
+                                                                    want_jacobians ? nc : 0);
+  Eigen::Matrix<double, 3, Eigen::Dynamic> dy_accel(3, want_jacobians ? nc : 0);
+  Sens a_sens(kStateSize, want_jacobians ? nc : 0);
+  Eigen::Matrix<double, kAeroOutputCount, 1> yhat;
+  const int col_ke = ninc;
+
+  Sens b_sens(kStateSize, want_jacobians ? nc : 0), s_mid(kStateSize, want_jacobians ? nc : 0);
+  StateVector x_mid;
+  // xdot at (xs, u) and the sensitivities' rate A S + B; with `accel` also
+  // the specific-force outputs and their Jacobian.
+  auto dynamics = [&](const StateVector& xs, const Sens& s, StateVector* xdot_out, Sens* sdot,
+                      bool accel) {
+    *xdot_out = StateDerivativeWithJacobian(ac, xs, u, &jac, &dyn);
+    if (accel) yhat.tail<3>() = dyn.specific_force_body + bias.tail<3>();
+    if (!xdot_out->allFinite() || !yhat.allFinite()) return false;
+    if (!want_jacobians) return true;
+    const double alpha = dyn.flight_condition[FlightVariable::kAlpha];
+    const IncrementVariables vars = IncrementVariablesAt(ac, model, dyn.flight_condition, u);
+    model.Evaluate(vars, values.increment, &eval);
+    const Eigen::Matrix<double, 6, 6> t = BodyFromStabilityCoefficients(alpha);
+    const int inc0 = kStateSize + nu + 1;
+    // d [xdot; sf] / d C_stab, 15 x 6.
+    const Eigen::Matrix<double, DynamicsJacobian::kRows, 6> d_stab =
+        jac.matrix.block<DynamicsJacobian::kRows, 6>(0, inc0) * t;
+    if (accel) dy_accel.noalias() = jac.matrix.block<3, kStateSize>(kStateSize, 0) * s;
+    sdot->noalias() = jac.matrix.block<kStateSize, kStateSize>(0, 0) * s;
+    for (int c = 0; c < ninc; ++c) {
+      const int j = columns.increment_parameters[c];
+      const double g = eval.d_coefficient_d_parameter[j];
+      if (g == 0.0) continue;
+      const int coef = static_cast<int>(model.parameter_coefficient(j));
+      sdot->col(c) += g * d_stab.block<kStateSize, 1>(0, coef);
+      if (accel) dy_accel.col(c) += g * d_stab.block<3, 1>(kStateSize, coef);
+    }
+    if (columns.engine_scale) {
+      sdot->col(col_ke) += jac.matrix.block<kStateSize, 1>(0, kStateSize + nu);
+      if (accel) dy_accel.col(col_ke) += jac.matrix.block<3, 1>(kStateSize, kStateSize + nu);
+    }
+    if (accel) {
+      for (size_t b = 0; b < columns.output_biases.size(); ++b) {
+        const int o = static_cast<int>(columns.output_biases[b]);
+        if (o >= kStateOutputCount) dy_accel(o - kStateOutputCount, ng + first_bias + b) += 1.0;
+      }
+    }
+    return true;
+  };
+
+  for (int i = 0; i < n; ++i) {
+    if (Diverged(x, wind)) return false;
+    // Outputs of the predicted state.
+    const StateOutputs h = EvaluateStateOutputs(x, wind);
+    yhat.head<kStateOutputCount>() = h.value + bias.head<kStateOutputCount>();
+    if (want_jacobians) {
+      dy_state.noalias() = h.d_state * sens;
+      for (size_t b = 0; b < columns.output_biases.size(); ++b) {
+        const int o = static_cast<int>(columns.output_biases[b]);
+        if (o < kStateOutputCount) dy_state(o, ng + first_bias + b) += 1.0;
+      }
+    }
+    // Update towards the measured state.
+    const Eigen::Matrix<double, kStateOutputCount, 1> z = measured_outputs(i);
+    const MeasuredState m = MeasuredStateFromOutputs(z, wind);
+    for (int s = 0; s < kStateSize; ++s) {
+      if (!m.measured[s] || kappa_nominal[s] == 1.0) continue;
+      const double k = kappa_nominal[s];
+      const double xm = s == kStatePsi ? x[s] + WrapAngle(m.x[s] - x[s]) : m.x[s];
+      x[s] = k * x[s] + (1.0 - k) * xm;
+      if (want_jacobians) {
+        sens.row(s) *= k;
+        for (int c = ng + first_bias; c < nc; ++c) sens(s, c) += (1.0 - k) * meas_sens(m, s, c);
+      }
+    }
+    // Dynamics at the updated state: accelerations now, prediction next.
+    u = data.inputs.col(i);
+    StateVector xdot;
+    if (!dynamics(x, sens, &xdot, &a_sens, true)) return false;
+    // Residuals of this sample.
+    for (int k = 0; k < nout; ++k) {
+      const int o = static_cast<int>(data.fitted[k]);
+      const double y = data.measured(o, i);
+      if (!std::isfinite(y)) continue;
+      double e = yhat[o] - y;
+      if (o == static_cast<int>(AeroOutput::kPsi)) e = WrapAngle(e);
+      const Eigen::Index row = static_cast<Eigen::Index>(i) * nout + k;
+      const double w = 1.0 / data.weight[k];
+      out->residuals[row] = e * w;
+      if (!want_jacobians) continue;
+      if (o < kStateOutputCount) {
+        out->jac_global.row(row) = w * dy_state.row(o).head(ng);
+        out->jac_local.row(row) = w * dy_state.row(o).tail(nl);
+      } else {
+        out->jac_global.row(row) = w * dy_accel.row(o - kStateOutputCount).head(ng);
+        out->jac_local.row(row) = w * dy_accel.row(o - kStateOutputCount).tail(nl);
+      }
+    }
+    if (trace) {
+      trace->outputs.col(i) = yhat;
+      trace->states.col(i) = x;
+    }
+    // Euler prediction of the next sample.
+    if (i + 1 < n) {
+      if (settings.prediction == FilterPrediction::kEuler) {
+        x += data.dt * xdot;
+        if (want_jacobians) sens += data.dt * a_sens;
+      } else {  // Heun: Euler predictor, trapezoidal corrector, inputs of the next sample
+        x_mid = x + data.dt * xdot;
+        if (want_jacobians) s_mid = sens + data.dt * a_sens;
+        u = data.inputs.col(i + 1);
+        StateVector xdot_mid;
+        if (Diverged(x_mid, wind) || !dynamics(x_mid, s_mid, &xdot_mid, &b_sens, false))
+          return false;
+        x += 0.5 * data.dt * (xdot + xdot_mid);
+        if (want_jacobians) sens += 0.5 * data.dt * (a_sens + b_sens);
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace aeroid

@@ -1,0 +1,112 @@
+// The simple filter of the aerodynamic mode (paper Eq. 7-9, METHOD.md "The
+// simple filter"), with exact sensitivities. Per sample i:
+//   predict   x_pred(i) = x_upd(i-1) + dt f(x_upd(i-1), u(i-1))     (Euler step, or Heun)
+//   outputs   yhat(i) = h(x_pred(i)) + bias    (air data, rates, attitude, altitude)
+//   update    x_upd(i) = kappa x_pred(i) + (1 - kappa) x_meas(i),   kappa = exp(-dt / tau)
+//   accel     yhat_a(i) = specific force at (x_upd(i), u(i)) + bias
+// per state element; x_meas = h^-1(y - bias) (aero_outputs.h) and the first
+// sample starts from x_meas(0) plus the maneuver's initial-state corrections.
+// tau = +inf gives kappa = 1 (pure output error); states not measured at a
+// sample keep kappa = 1; clamped states take their measurement (kappa = 0).
+// The accelerations come from the same derivative evaluation that makes the
+// next prediction, so the filter costs one Jacobian of the equations of
+// motion per sample.
+//
+// The sensitivities dx/dtheta travel along exactly: the Euler step's
+// Jacobian (I + dt df/dx), the increment's parameter gradient, the K_e
+// column, and the same convex update; so the Jacobian is exact for the
+// filter as implemented (tested against central differences).
+//
+//   FilterColumns cols;  cols.increment_parameters = model.FreeParameters();
+//   ManeuverResiduals r;
+//   bool ok = RunSimpleFilter(aircraft, model, data, settings, cols, values, true, &r);
+#pragma once
+
+#include <array>
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "estimation/aero_outputs.h"
+#include "estimation/multi_maneuver_lm.h"
+#include "model/aircraft.h"
+#include "model/increment_model.h"
+
+namespace aeroid {
+
+// One maneuver arranged for the filter.
+struct FilterData {
+  std::string id;
+  double dt = 0.0;                                                   // s, > 0
+  Eigen::MatrixXd inputs;                                            // num_inputs x N, SI
+  Eigen::Matrix<double, kAeroOutputCount, Eigen::Dynamic> measured;  // NaN where absent
+  std::vector<AeroOutput> fitted;  // fitted outputs, residual order within a sample
+  std::vector<double> weight;      // W_j per fitted output, SI, > 0
+  // Values of the states no channel measures (north, east; down when there is
+  // no altitude channel; psi when there is no heading).
+  StateVector default_state = StateVector::Zero();
+  int num_samples() const { return static_cast<int>(inputs.cols()); }
+};
+
+// How a sample's state is predicted from the previous one: the paper's Euler
+// step (one Jacobian of the equations of motion per sample) or Heun's
+// second-order step (two), which removes most of the artificial growth
+// Euler adds to oscillatory modes (at 20 Hz it biases damping derivatives
+// such as Cm_q noticeably in output error).
+enum class FilterPrediction { kEuler, kHeun };
+
+struct FilterSettings {
+  FilterPrediction prediction = FilterPrediction::kEuler;
+  // Time constant per state element, s, > 0; +inf = no update (output error).
+  std::array<double, kStateSize> tau;
+  // States replaced by their measurement at every sample (kappa = 0), e.g.
+  // lateral states of a longitudinal-only model.
+  std::array<bool, kStateSize> clamped{};
+  FilterSettings() { tau.fill(std::numeric_limits<double>::infinity()); }
+  static FilterSettings Uniform(double tau_s) {
+    FilterSettings s;
+    s.tau.fill(tau_s);
+    return s;
+  }
+};
+
+// The parameters with Jacobian columns: global block first
+// (increment parameters, then K_e), local block after (initial-state
+// corrections, then output biases).
+struct FilterColumns {
+  std::vector<int> increment_parameters;  // indices into the model's parameters
+  bool engine_scale = false;
+  std::vector<int> initial_states;        // StateIndex per column
+  std::vector<AeroOutput> output_biases;  // per column
+  int num_global() const {
+    return static_cast<int>(increment_parameters.size()) + (engine_scale ? 1 : 0);
+  }
+  int num_local() const { return static_cast<int>(initial_states.size() + output_biases.size()); }
+};
+
+struct FilterValues {
+  std::span<const double> increment;  // every model parameter (parameter_count values)
+  double engine_scale = 1.0;          // K_e
+  Eigen::VectorXd local;              // FilterColumns local layout (empty = all 0)
+};
+
+// Optional time histories: predicted outputs (before the update; the
+// accelerations after it) and updated states.
+struct FilterTrace {
+  Eigen::MatrixXd outputs;  // kAeroOutputCount x N, SI
+  Eigen::MatrixXd states;   // kStateSize x N, updated
+};
+
+// Weighted residuals (yhat - y) / W, sample-major (sample i, then `fitted`
+// order); a missing measurement gives a zero residual and Jacobian row.
+// Returns false if the simulation diverges (non-finite state, airspeed below
+// 1 m/s, |theta| near 90 deg); `out` is then unspecified.
+bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, const FilterData& data,
+                     const FilterSettings& settings, const FilterColumns& columns,
+                     const FilterValues& values, bool want_jacobians, ManeuverResiduals* out,
+                     FilterTrace* trace = nullptr);
+
+}  // namespace aeroid

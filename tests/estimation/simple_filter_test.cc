@@ -1,0 +1,141 @@
+// The simple filter: kappa, initial conditions, and its Jacobian against
+// central differences on the whole residual vector.
+#include "estimation/simple_filter.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "core/numeric_diff.h"
+#include "estimation/aero_problem.h"
+#include "estimation/aero_test_case.h"
+
+namespace aeroid {
+namespace {
+
+using testing_aero::StructureWithZeros;
+
+struct Case {
+  Aircraft aircraft = MakeLinearBaselineJet();
+  IncrementModel model = StructureWithZeros();
+  FilterData data;
+  FilterColumns columns;
+  Case() {
+    const std::vector<Maneuver> ms =
+        testing_aero::SyntheticArchive(testing_aero::TruthModel(), 1, 4.0);
+    AeroProblemConfig config;
+    data = MakeFilterData(ms[0], aircraft, config, ChannelWeights(ms, config, {}));
+    columns.increment_parameters = model.FreeParameters();
+    columns.engine_scale = true;
+    columns.initial_states = {kStateU, kStateW, kStateQ, kStateTheta, kStatePsi};
+    columns.output_biases = {AeroOutput::kAlpha, AeroOutput::kAirspeed, AeroOutput::kAz,
+                             AeroOutput::kTheta};
+  }
+  // Residuals at a stacked vector [global; local].
+  Eigen::VectorXd Residuals(const FilterSettings& settings, const Eigen::VectorXd& z) const {
+    const int ng = columns.num_global();
+    std::vector<double> theta(z.data(), z.data() + model.parameter_count());
+    FilterValues v{theta, z[ng - 1], z.tail(columns.num_local())};
+    ManeuverResiduals r;
+    EXPECT_TRUE(RunSimpleFilter(aircraft, model, data, settings, columns, v, false, &r));
+    return r.residuals;
+  }
+};
+
+Eigen::VectorXd TestPoint(const Case& c) {
+  Eigen::VectorXd z(c.columns.num_global() + c.columns.num_local());
+  z << 0.02, 0.04, 0.01, 0.004, 0.005, -0.1, -2.0, -0.05, 0.02, 0.9,  // globals
+      0.3, -0.2, 0.001, 0.002, 0.01,                                  // initial states
+      0.001, 0.2, 0.05, -0.002;                                       // biases
+  return z;
+}
+
+void ExpectJacobianMatchesCentralDifferences(const FilterSettings& settings) {
+  Case c;
+  const Eigen::VectorXd z = TestPoint(c);
+  const int ng = c.columns.num_global(), nl = c.columns.num_local();
+  std::vector<double> theta(z.data(), z.data() + c.model.parameter_count());
+  FilterValues v{theta, z[ng - 1], z.tail(nl)};
+  ManeuverResiduals r;
+  ASSERT_TRUE(RunSimpleFilter(c.aircraft, c.model, c.data, settings, c.columns, v, true, &r));
+  Eigen::MatrixXd analytic(r.residuals.size(), ng + nl);
+  analytic << r.jac_global, r.jac_local;
+  const Eigen::MatrixXd numeric = CentralDifferenceJacobian(
+      [&](const Eigen::VectorXd& p) { return c.Residuals(settings, p); }, z);
+  EXPECT_LT(MaxRelativeError(analytic, numeric), 2e-5);
+  EXPECT_GT(analytic.cwiseAbs().maxCoeff(), 1.0);  // the test has teeth
+}
+
+TEST(SimpleFilter, JacobianMatchesCentralDifferencesInOutputError) {
+  ExpectJacobianMatchesCentralDifferences(FilterSettings());
+}
+
+TEST(SimpleFilter, JacobianMatchesCentralDifferencesWithTheFilterUpdate) {
+  ExpectJacobianMatchesCentralDifferences(FilterSettings::Uniform(0.5));
+}
+
+TEST(SimpleFilter, JacobianMatchesCentralDifferencesWithHeunPrediction) {
+  FilterSettings s = FilterSettings::Uniform(1.0);
+  s.prediction = FilterPrediction::kHeun;
+  ExpectJacobianMatchesCentralDifferences(s);
+}
+
+TEST(SimpleFilter, JacobianMatchesCentralDifferencesWithClampedStates) {
+  FilterSettings s = FilterSettings::Uniform(0.05);
+  s.clamped[kStateP] = s.clamped[kStateR] = true;
+  ExpectJacobianMatchesCentralDifferences(s);
+}
+
+TEST(SimpleFilter, SmallTauTracksTheMeasurementsAndInfiniteTauDoesNot) {
+  // A grossly wrong model (a large nose-up Cm0): the output-error simulation
+  // pitches away from the data, the high-gain filter stays near it.
+  Case c;
+  c.columns = FilterColumns();
+  std::vector<double> theta(c.model.parameter_count(), 0.0);
+  theta[4] = 0.03;  // Cm0
+  FilterValues v{theta, 1.0, {}};
+  ManeuverResiduals tight, free;
+  ASSERT_TRUE(RunSimpleFilter(c.aircraft, c.model, c.data, FilterSettings::Uniform(0.05), c.columns,
+                              v, false, &tight));
+  ASSERT_TRUE(
+      RunSimpleFilter(c.aircraft, c.model, c.data, FilterSettings(), c.columns, v, false, &free));
+  EXPECT_LT(tight.residuals.squaredNorm(), 0.2 * free.residuals.squaredNorm());
+}
+
+TEST(SimpleFilter, StartsFromTheMeasuredStateAndUsesKappaExpMinusDtOverTau) {
+  // One sample of an update by hand: with tau = dt the predicted state moves
+  // (1 - 1/e) of the way to the measurement.
+  Case c;
+  c.columns = FilterColumns();
+  std::vector<double> theta(c.model.parameter_count(), 0.0);
+  FilterValues v{theta, 1.0, {}};
+  ManeuverResiduals r0, r1;
+  FilterTrace out_err, filt;
+  ASSERT_TRUE(RunSimpleFilter(c.aircraft, c.model, c.data, FilterSettings(), c.columns, v, false,
+                              &r0, &out_err));
+  ASSERT_TRUE(RunSimpleFilter(c.aircraft, c.model, c.data, FilterSettings::Uniform(c.data.dt),
+                              c.columns, v, false, &r1, &filt));
+  // Sample 0: the state is h^-1(y0).
+  EXPECT_NEAR(out_err.outputs(static_cast<int>(AeroOutput::kQ), 0),
+              c.data.measured(static_cast<int>(AeroOutput::kQ), 0), 1e-12);
+  // Sample 1 of the filter: updated q = kappa q_pred + (1 - kappa) q_meas,
+  // where q_pred is the output-error prediction (same start, same step).
+  const double kappa = std::exp(-1.0);
+  const double q_pred = out_err.outputs(static_cast<int>(AeroOutput::kQ), 1);
+  const double q_meas = c.data.measured(static_cast<int>(AeroOutput::kQ), 1);
+  EXPECT_NEAR(filt.states(kStateQ, 1), kappa * q_pred + (1 - kappa) * q_meas, 1e-12);
+}
+
+TEST(SimpleFilter, ReportsDivergenceInsteadOfCrashing) {
+  Case c;
+  c.columns = FilterColumns();
+  std::vector<double> theta(c.model.parameter_count(), 0.0);
+  theta[6] = 400.0;  // Cmq of the wrong sign and huge: the pitch motion explodes
+  FilterValues v{theta, 1.0, {}};
+  ManeuverResiduals r;
+  EXPECT_FALSE(
+      RunSimpleFilter(c.aircraft, c.model, c.data, FilterSettings(), c.columns, v, false, &r));
+}
+
+}  // namespace
+}  // namespace aeroid

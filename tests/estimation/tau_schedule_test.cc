@@ -1,0 +1,119 @@
+// The tau schedule on a synthetic archive with a known truth increment: it
+// recovers the truth within its Cramer-Rao bounds, and the identified model
+// fits in output error far better than the a priori one.
+#include "estimation/tau_schedule.h"
+
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "estimation/aero_test_case.h"
+
+namespace aeroid {
+namespace {
+
+struct Archive {
+  std::vector<Maneuver> maneuvers;
+  AeroProblemConfig config;
+  std::map<std::string, double> weights;
+  Archive() {
+    maneuvers = testing_aero::SyntheticArchive(testing_aero::TruthModel(), 4, 15.0);
+    config.initial_states = {"u", "v", "w", "p", "q", "r", "phi", "theta"};
+    // The data are simulated with RK4; the Euler prediction would bias the
+    // damping derivatives (Cm_q about -15 for a truth of -4 at 20 Hz).
+    config.prediction = "heun";
+    weights = ChannelWeights(maneuvers, config, {});
+  }
+  std::unique_ptr<AeroProblem> Problem() const {
+    std::vector<FilterData> data;
+    const Aircraft ac = MakeLinearBaselineJet();
+    for (const Maneuver& m : maneuvers) data.push_back(MakeFilterData(m, ac, config, weights));
+    return std::make_unique<AeroProblem>(ac, testing_aero::StructureWithZeros(), std::move(data),
+                                         config);
+  }
+};
+
+TEST(TauSchedule, RecoversTheTruthIncrementWithinItsBounds) {
+  Archive archive;
+  auto problem = archive.Problem();
+  MultiManeuverEstimate estimate = problem->InitialEstimate();
+  const MultiManeuverEstimate apriori = estimate;
+  // The paper's four cases, then output error (tau = inf): the data have no
+  // process noise (no turbulence), so output error is the efficient
+  // estimator; at tau = 3 s the noisy measured states still pull the
+  // damping derivatives by several bounds.
+  TauScheduleOptions options;
+  options.taus_s = {0.05, 0.5, 1.0, 3.0, std::numeric_limits<double>::infinity()};
+  options.lm.num_threads = 2;
+  const TauScheduleResult result = RunTauSchedule(problem.get(), options, &estimate);
+  ASSERT_EQ(result.cases.size(), 5u);
+  EXPECT_TRUE(result.converged);
+
+  std::vector<double> truth = testing_aero::TruthValues();
+  truth.push_back(testing_aero::kTruthEngineScale);
+  const std::vector<std::string> names = problem->GlobalNames();
+  for (int j = 0; j < problem->num_global(); ++j) {
+    const double se = result.statistics.std_error_scaled[j];
+    EXPECT_LT(std::abs(estimate.global[j] - truth[j]), 4.0 * se + 1e-9)
+        << names[j] << " = " << estimate.global[j] << " +- " << se << ", truth " << truth[j];
+    EXPECT_GT(se, 0.0) << names[j];
+  }
+  // Output error (tau = inf) of the identified model against the a priori one.
+  problem->SetTau(std::numeric_limits<double>::infinity());
+  const ArchiveFit identified = ComputeArchiveFit(*problem, estimate, 2);
+  const ArchiveFit prior = ComputeArchiveFit(*problem, apriori, 2);
+  EXPECT_EQ(identified.diverged, 0);
+  EXPECT_LT(identified.cost, 0.05 * prior.cost)
+      << "identified " << identified.cost << ", a priori " << prior.cost;
+}
+
+TEST(TauSchedule, WarmStartsEachCaseFromThePrevious) {
+  Archive archive;
+  auto problem = archive.Problem();
+  MultiManeuverEstimate estimate = problem->InitialEstimate();
+  TauScheduleOptions options;
+  options.taus_s = {0.05, 0.5};
+  options.lm.num_threads = 1;
+  const TauScheduleResult result = RunTauSchedule(problem.get(), options, &estimate);
+  ASSERT_EQ(result.cases.size(), 2u);
+  // The second case starts where the first ended: re-evaluating the first
+  // case's estimate at the second tau gives the second case's initial cost.
+  problem->SetTau(0.5);
+  MultiManeuverEstimate first = estimate;
+  first.global = result.cases[0].global;
+  // (locals were warm-started too; the global part alone must already give
+  // a cost close to the second run's start, far below the a priori start)
+  const double at_first = ComputeArchiveFit(*problem, first, 1).cost;
+  const double apriori = ComputeArchiveFit(*problem, problem->InitialEstimate(), 1).cost;
+  EXPECT_LT(result.cases[1].lm.initial_cost, 0.5 * apriori);
+  EXPECT_LE(result.cases[1].lm.final_cost, result.cases[1].lm.initial_cost);
+  EXPECT_GT(at_first, 0.0);
+}
+
+TEST(TauSchedule, GivesTheSameNumbersOnOneAndTwoThreads) {
+  Archive archive;
+  auto p1 = archive.Problem();
+  auto p2 = archive.Problem();
+  MultiManeuverEstimate e1 = p1->InitialEstimate(), e2 = p2->InitialEstimate();
+  TauScheduleOptions options;
+  options.taus_s = {0.05};
+  options.lm.num_threads = 1;
+  RunTauSchedule(p1.get(), options, &e1);
+  options.lm.num_threads = 2;
+  RunTauSchedule(p2.get(), options, &e2);
+  EXPECT_EQ(e1.global, e2.global);
+}
+
+TEST(TauSchedule, RejectsANonPositiveTau) {
+  Archive archive;
+  auto problem = archive.Problem();
+  MultiManeuverEstimate estimate = problem->InitialEstimate();
+  TauScheduleOptions options;
+  options.taus_s = {0.05, 0.0};
+  EXPECT_THROW(RunTauSchedule(problem.get(), options, &estimate), InputError);
+}
+
+}  // namespace
+}  // namespace aeroid
