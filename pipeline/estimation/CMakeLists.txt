@@ -6,5 +6,13 @@ add_library(aeroid_estimation
   multi_maneuver_lm.cc
   noise_level.cc
   parameter_statistics.cc
+  aero_outputs.cc
+  increment_binding.cc
+  simple_filter.cc
+  aero_problem.cc
+  aero_synthetic.cc
+  tau_schedule.cc
+  model_artifact.cc
 )
 target_link_libraries(aeroid_estimation PUBLIC aeroid_model aeroid_io aeroid_core)
+target_link_libraries(aeroid_estimation PRIVATE Ceres::ceres)  # Jet autodiff in the aerodynamic-mode outputs

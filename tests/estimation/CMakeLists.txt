@@ -1,3 +1,6 @@
 aeroid_add_test(aeroid_estimation_test
   SOURCES multi_maneuver_lm_test.cc noise_level_test.cc
   LIBS aeroid_estimation Ceres::ceres)
+aeroid_add_test(aeroid_aero_test
+  SOURCES simple_filter_test.cc tau_schedule_test.cc
+  LIBS aeroid_estimation)
