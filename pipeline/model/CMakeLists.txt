@@ -4,6 +4,16 @@
 add_library(aeroid_model
   air_data.cc
   aircraft.cc
+  daveml_checkcases.cc
+  daveml_compiler.cc
+  daveml_eval.cc
+  daveml_mathml.cc
+  daveml_model.cc
+  daveml_parser.cc
+  daveml_plan_builder.cc
+  daveml_tables.cc
+  daveml_units.cc
+  daveml_xml.cc
   dryden_turbulence.cc
   equations_of_motion.cc
   frames.cc

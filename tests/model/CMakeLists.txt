@@ -12,3 +12,8 @@ aeroid_add_test(aeroid_increment_test
   SOURCES increment_forces_test.cc increment_model_test.cc model_structure_test.cc
           multiplier_test.cc natural_cubic_spline_test.cc structure_presets_test.cc
   LIBS aeroid_model)
+# DAVE-ML reader, compiled evaluator, exact derivatives and staticShot checks.
+aeroid_add_test(aeroid_daveml_test
+  SOURCES daveml_checkcases_test.cc daveml_errors_test.cc daveml_jacobian_test.cc
+          daveml_mathml_test.cc daveml_tables_test.cc
+  LIBS aeroid_model)

@@ -1,0 +1,148 @@
+// DaveMlModel: the SI boundary around the compiled plan (see daveml_model.h).
+#include "model/daveml_model.h"
+
+#include <algorithm>
+#include <array>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+#include "model/daveml_compiler.h"
+#include "model/daveml_parser.h"
+
+namespace aeroid {
+namespace {
+
+// Scratch that fits on the stack for models up to this size (the F-16 aero
+// model needs about 200 registers and 2000 tangent entries).
+constexpr size_t kStackRegisters = 1024, kStackTangents = 8192, kStackSearches = 128;
+
+}  // namespace
+
+int DaveMlModel::InputIndex(std::string_view key) const {
+  for (int i = 0; i < num_inputs(); ++i)
+    if (inputs_[i].name == key || inputs_[i].var_id == key) return i;
+  return -1;
+}
+
+int DaveMlModel::OutputIndex(std::string_view key) const {
+  for (int i = 0; i < num_outputs(); ++i)
+    if (outputs_[i].name == key || outputs_[i].var_id == key) return i;
+  return -1;
+}
+
+std::vector<std::string> DaveMlModel::input_names() const {
+  std::vector<std::string> names;
+  for (const DaveMlSignal& s : inputs_) names.push_back(s.name);
+  return names;
+}
+
+std::vector<std::string> DaveMlModel::output_names() const {
+  std::vector<std::string> names;
+  for (const DaveMlSignal& s : outputs_) names.push_back(s.name);
+  return names;
+}
+
+void DaveMlModel::RunWith(const double* inputs_si, double* regs, SearchResult* searches) const {
+  std::copy(plan_.register_template.begin(), plan_.register_template.end(), regs);
+  for (size_t i = 0; i < inputs_.size(); ++i)
+    regs[plan_.input_registers[i]] = inputs_[i].to_si.FromSi(inputs_si[i]);
+  RunPlan(plan_, regs, searches, nullptr, 0);
+}
+
+void DaveMlModel::Evaluate(const double* inputs_si, double* outputs_si) const {
+  if (plan_.register_template.size() > kStackRegisters || plan_.searches.size() > kStackSearches) {
+    DaveMlWorkspace workspace;
+    Evaluate(inputs_si, outputs_si, &workspace);
+    return;
+  }
+  std::array<double, kStackRegisters> regs;
+  std::array<SearchResult, kStackSearches> searches;
+  RunWith(inputs_si, regs.data(), searches.data());
+  for (size_t o = 0; o < outputs_.size(); ++o)
+    outputs_si[o] = outputs_[o].to_si.ToSi(regs[plan_.output_registers[o]]);
+}
+
+void DaveMlModel::Evaluate(const double* inputs_si, double* outputs_si, DaveMlWorkspace* ws) const {
+  ws->registers_.resize(plan_.register_template.size());
+  ws->searches_.resize(plan_.searches.size());
+  RunWith(inputs_si, ws->registers_.data(), ws->searches_.data());
+  for (size_t o = 0; o < outputs_.size(); ++o)
+    outputs_si[o] = outputs_[o].to_si.ToSi(ws->registers_[plan_.output_registers[o]]);
+}
+
+namespace {
+
+void RunJacobian(const DaveMlPlan& plan, const std::vector<DaveMlSignal>& inputs,
+                 const std::vector<DaveMlSignal>& outputs, const double* inputs_si,
+                 double* outputs_si, double* jac, double* regs, SearchResult* searches,
+                 double* tangents) {
+  const int n = static_cast<int>(inputs.size());
+  std::copy(plan.register_template.begin(), plan.register_template.end(), regs);
+  for (int r : plan.constant_registers) std::fill_n(tangents + static_cast<size_t>(r) * n, n, 0.0);
+  for (int i = 0; i < n; ++i) {
+    const int r = plan.input_registers[i];
+    regs[r] = inputs[i].to_si.FromSi(inputs_si[i]);
+    double* row = tangents + static_cast<size_t>(r) * n;
+    std::fill_n(row, n, 0.0);
+    row[i] = 1.0 / inputs[i].to_si.scale;  // d native / d SI
+  }
+  RunPlan(plan, regs, searches, tangents, n);
+  for (size_t o = 0; o < outputs.size(); ++o) {
+    const int r = plan.output_registers[o];
+    outputs_si[o] = outputs[o].to_si.ToSi(regs[r]);
+    const double* row = tangents + static_cast<size_t>(r) * n;
+    for (int k = 0; k < n; ++k) jac[o * n + k] = outputs[o].to_si.scale * row[k];
+  }
+}
+
+}  // namespace
+
+void DaveMlModel::EvaluateWithJacobian(const double* inputs_si, double* outputs_si,
+                                       double* jacobian_row_major) const {
+  const size_t regs = plan_.register_template.size();
+  if (regs > kStackRegisters || regs * inputs_.size() > kStackTangents ||
+      plan_.searches.size() > kStackSearches) {
+    DaveMlWorkspace workspace;
+    EvaluateWithJacobian(inputs_si, outputs_si, jacobian_row_major, &workspace);
+    return;
+  }
+  std::array<double, kStackRegisters> registers;
+  std::array<double, kStackTangents> tangents;
+  std::array<SearchResult, kStackSearches> searches;
+  RunJacobian(plan_, inputs_, outputs_, inputs_si, outputs_si, jacobian_row_major, registers.data(),
+              searches.data(), tangents.data());
+}
+
+void DaveMlModel::EvaluateWithJacobian(const double* inputs_si, double* outputs_si,
+                                       double* jacobian_row_major, DaveMlWorkspace* ws) const {
+  ws->registers_.resize(plan_.register_template.size());
+  ws->tangents_.resize(plan_.register_template.size() * inputs_.size());
+  ws->searches_.resize(plan_.searches.size());
+  RunJacobian(plan_, inputs_, outputs_, inputs_si, outputs_si, jacobian_row_major,
+              ws->registers_.data(), ws->searches_.data(), ws->tangents_.data());
+}
+
+std::vector<double> DaveMlModel::EvaluateVariables(const double* inputs_si) const {
+  DaveMlWorkspace ws;
+  ws.registers_.resize(plan_.register_template.size());
+  ws.searches_.resize(plan_.searches.size());
+  RunWith(inputs_si, ws.registers_.data(), ws.searches_.data());
+  std::vector<double> values;
+  for (int r : plan_.variable_registers) values.push_back(ws.registers_[r]);
+  return values;
+}
+
+DaveMlModel ParseDaveMl(std::string_view xml_text, const std::string& source_name) {
+  return CompileDaveMl(ParseDaveMlDocument(xml_text, source_name));
+}
+
+DaveMlModel LoadDaveMl(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open the DAVE-ML file", "Check the path and permissions");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseDaveMl(text.str(), path);
+}
+
+}  // namespace aeroid
