@@ -8,7 +8,9 @@
 // Factors are separated by '*' or '/'; each is a variable name
 // (increment_variables.h) with an optional "^n" (n a non-zero integer), a
 // number, or a reference constant S, b, cbar, V0 (folded into the scale at
-// load). An empty text is the constant 1.
+// load). An empty text is the constant 1. A negative power of a variable
+// that is zero gives inf (as the arithmetic says); use such powers only for
+// variables that stay away from zero (airspeed, mach).
 //   Multiplier m = Multiplier::Parse("qbar*delta_a", geometry, "f14.toml:41");
 //   double value = m.Evaluate(vars, d_dfactor);
 #pragma once
