@@ -6,3 +6,7 @@ target_link_libraries(artifact_benchmark PRIVATE aeroid_io)
 add_executable(bench_increment bench_increment.cc)
 target_link_libraries(bench_increment PRIVATE aeroid_model CLI11::CLI11)
 target_compile_definitions(bench_increment PRIVATE AEROID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_dynamics bench_dynamics.cc)
+target_link_libraries(bench_dynamics PRIVATE aeroid_model)
+target_compile_definitions(bench_dynamics PRIVATE AEROID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,6 +4,7 @@
 add_library(aeroid_model
   air_data.cc
   aircraft.cc
+  aircraft_config.cc
   daveml_checkcases.cc
   daveml_compiler.cc
   daveml_eval.cc

@@ -4,7 +4,7 @@ aeroid_add_test(aeroid_model_test
 # Flight dynamics: sensor model, atmosphere, 6-DOF, integrators, trim.
 aeroid_add_test(aeroid_dynamics_test
   SOURCES sensor_model_test.cc atmosphere_test.cc equations_of_motion_test.cc
-          integrator_test.cc trim_test.cc
+          integrator_test.cc trim_test.cc f16_dynamics_test.cc
   LIBS aeroid_model Ceres::ceres)
 # Incremental spline model: splines, multipliers, the model, body-axis
 # forces, the structure TOML and its presets.
