@@ -135,6 +135,8 @@ Aircraft MakeLinearBaselineJet() {
 
 Maneuver SimulateManeuver(const Aircraft& ac, const SyntheticManeuverSpec& spec) {
   const std::string where = "synthetic maneuver " + spec.id;
+  if (spec.integrator != "rk4" && spec.integrator != "heun")
+    throw InputError(where, "integrator '" + spec.integrator + "' is unknown", "Use rk4 or heun");
   const Trim trim = TrimLevel(ac, spec.airspeed_mps, spec.altitude_m, where);
   const double dt = 1.0 / spec.sample_rate_hz;
   const int n = static_cast<int>(std::lround(spec.duration_s * spec.sample_rate_hz)) + 1;
@@ -181,7 +183,11 @@ Maneuver SimulateManeuver(const Aircraft& ac, const SyntheticManeuverSpec& spec)
       out[o][i] = v + spec.noise_scale * DefaultNoiseRms(static_cast<AeroOutput>(o)) * normal(rng);
     }
     for (int j = 0; j < ac.num_inputs(); ++j) in[j][i] = u[j];
-    if (i + 1 < n) {
+    if (i + 1 < n && spec.integrator == "heun") {
+      const StateVector f0 = StateDerivative(ac, x, u);
+      const StateVector f1 = StateDerivative(ac, StateVector(x + dt * f0), inputs_at(t + dt));
+      x += 0.5 * dt * (f0 + f1);
+    } else if (i + 1 < n) {
       const double sub = dt / 2.0;
       for (int s = 0; s < 2; ++s)
         x = Rk4Step(ac, x, inputs_at(t + s * sub), inputs_at(t + (s + 1) * sub), sub);

@@ -38,6 +38,12 @@ struct SyntheticManeuverSpec {
   double thrust_step = 0.0;    // pulse, fraction of trim thrust
   double noise_scale = 1.0;    // times DefaultNoiseRms of each channel
   std::uint64_t seed = 1;
+  // "rk4": two RK4 sub-steps per sample (close to the continuous dynamics);
+  // "heun": one Heun step per sample with the inputs of both ends, exactly
+  // the discrete model of the filter's Heun prediction (so an estimator test
+  // is free of discretisation bias, which at 20 Hz is several Cramer-Rao
+  // bounds for this jet).
+  std::string integrator = "rk4";
 };
 
 // Trimmed (wings level, zero flight-path angle) and flown with RK4 (two

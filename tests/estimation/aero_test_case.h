@@ -74,7 +74,8 @@ inline IncrementModel TruthModel() {
 
 // `count` maneuvers at different speeds, longitudinal and lateral inputs.
 inline std::vector<Maneuver> SyntheticArchive(const IncrementModel& truth, int count,
-                                              double duration_s = 20.0, double noise = 1.0) {
+                                              double duration_s = 20.0, double noise = 1.0,
+                                              const std::string& integrator = "rk4") {
   Aircraft flown = WithIncrement(MakeLinearBaselineJet(), truth, truth.parameter_values());
   flown.engine_scale = kTruthEngineScale;
   std::vector<Maneuver> out;
@@ -90,6 +91,7 @@ inline std::vector<Maneuver> SyntheticArchive(const IncrementModel& truth, int c
     s.thrust_step = (k % 2 == 0) ? 0.3 : -0.3;
     s.noise_scale = noise;
     s.seed = 100 + k;
+    s.integrator = integrator;
     out.push_back(SimulateManeuver(flown, s));
   }
   return out;
