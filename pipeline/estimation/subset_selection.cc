@@ -1,0 +1,123 @@
+// Per-equation subset selection and its report (see subset_selection.h).
+#include "estimation/subset_selection.h"
+
+#include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace aeroid {
+namespace {
+
+std::string Num(double v) { return std::isnan(v) ? "n/a" : fmt::format("{:.6g}", v); }
+
+}  // namespace
+
+bool SubsetSelectionOptions::IsValid(std::string* error) const {
+  return search.IsValid(error) && size.IsValid(error);
+}
+
+std::vector<std::string> EquationSelection::RecommendedTerms() const {
+  std::vector<std::string> out;
+  const int k = choice.recommended_size;
+  if (k < 0 || k >= static_cast<int>(search.sizes.size()) || search.sizes[k].best.empty())
+    return out;
+  for (int c : search.sizes[k].best.front().columns)
+    out.push_back(c < static_cast<int>(column_names.size()) ? column_names[c]
+                                                            : fmt::format("column {}", c));
+  return out;
+}
+
+std::string EquationSelection::Table() const {
+  std::string t = fmt::format("{}: {} candidates, {} forced in, N = {}\n", name,
+                              search.candidates.size(), search.forced.size(), search.num_rows);
+  t += fmt::format("{:>4} {:>5} {:>13} {:>13} {:>13} {:>13} {:>11} {:>12}  {}\n", "size", "param",
+                   "RSS", "PSE", "BIC", "CV", "status", "subsets", "chosen by");
+  for (const auto& r : choice.rows) {
+    std::string marks;
+    auto mark = [&](int k, const char* what) {
+      if (k == r.size) marks += marks.empty() ? what : std::string(",") + what;
+    };
+    mark(choice.pse_size, "PSE");
+    mark(choice.bic_size, "BIC");
+    mark(choice.cv_size, "CV");
+    mark(choice.knee_size, "knee");
+    if (r.size == choice.recommended_size) marks += "  <== recommended";
+    t += fmt::format("{:>4} {:>5} {:>13} {:>13} {:>13} {:>13} {:>11} {:>12}  {}\n", r.size,
+                     r.num_parameters, Num(r.rss), Num(r.pse), Num(r.bic), Num(r.cv),
+                     r.proven_optimal ? "proven" : "best-found", r.subsets_evaluated, marks);
+  }
+  t += fmt::format("recommended size {} ({}): {}\n", choice.recommended_size, choice.criterion,
+                   choice.reason);
+  const auto terms = RecommendedTerms();
+  if (!terms.empty()) {
+    t += "terms:";
+    for (const auto& s : terms) t += " " + s;
+    t += "\n";
+  }
+  return t;
+}
+
+std::string SubsetSelectionSummary::BriefReport() const {
+  std::string s;
+  for (const auto& e : equations)
+    s += fmt::format("{}: size {} of {} recommended ({}); {}\n", e.name, e.choice.recommended_size,
+                     e.search.candidates.size(), e.choice.reason, e.search.BriefReport());
+  s += fmt::format(
+      "structure determination: {} equation(s), {:.3f} s, {}\n", equations.size(), seconds,
+      all_proven ? "all sizes proven optimal" : "some sizes only best found (time budget)");
+  return s;
+}
+
+std::string SubsetSelectionSummary::FullReport() const {
+  std::string s = BriefReport();
+  for (const auto& e : equations) s += "\n" + e.Table();
+  return s;
+}
+
+SubsetSelectionSummary SelectSubsets(const std::vector<QrAccumulator>& maneuvers,
+                                     const std::vector<std::string>& column_names,
+                                     const std::vector<CandidateGroup>& equations,
+                                     const std::vector<int>& forced,
+                                     const SubsetSelectionOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError("structure determination options", error);
+  if (maneuvers.empty())
+    throw InputError("structure determination", "no maneuver was accumulated",
+                     "give at least one maneuver's Jacobian rows");
+  const int p = maneuvers.front().num_columns();
+  for (size_t g = 0; g < maneuvers.size(); ++g)
+    if (maneuvers[g].num_columns() != p)
+      throw InputError(fmt::format("structure determination maneuver {}", g),
+                       "its accumulator has a different column count",
+                       "accumulate every maneuver over the same parameter vector");
+  if (!column_names.empty() && static_cast<int>(column_names.size()) != p)
+    throw InputError("structure determination column names",
+                     fmt::format("{} names for {} columns", column_names.size(), p),
+                     "give one name per column or none");
+  const auto start = std::chrono::steady_clock::now();
+  const QrAccumulator total = MergeAll(maneuvers);
+  SubsetSelectionSummary summary;
+  summary.all_proven = true;
+  for (size_t e = 0; e < equations.size(); ++e) {
+    std::vector<int> held = forced;
+    if (options.hold_other_equations_in_model)
+      for (size_t o = 0; o < equations.size(); ++o)
+        if (o != e)
+          held.insert(held.end(), equations[o].columns.begin(), equations[o].columns.end());
+    EquationSelection sel;
+    sel.name = equations[e].name;
+    sel.column_names = column_names;
+    sel.search = FindBestSubsets(total, equations[e].columns, held, options.search);
+    sel.choice = ChooseSubsetSize(
+        sel.search, maneuvers.size() >= 2 ? maneuvers : std::vector<QrAccumulator>{}, options.size);
+    summary.all_proven = summary.all_proven && sel.search.completed;
+    summary.equations.push_back(std::move(sel));
+  }
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace aeroid

@@ -1,0 +1,79 @@
+// Model structure determination on a linearised least-squares problem: the
+// best subsets of every size per coefficient equation (or for the whole
+// problem) by leaps and bounds, the residual-versus-size curve, and the size
+// chosen by PSE, BIC, cross-validation across maneuvers and the knee, side by
+// side. This is the numerical core of the aeroid-structure stage.
+//
+//   std::vector<QrAccumulator> maneuvers(...);        // one per maneuver, all p columns
+//   for (k...) maneuvers[k].AddRows(J_k_block, r_k_block);
+//   SubsetSelectionOptions options;                   // time budget, criteria
+//   SubsetSelectionSummary s = SelectSubsets(maneuvers, names, equations, forced, options);
+//   std::cout << s.FullReport();                      // one table per equation
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "estimation/qr_accumulator.h"
+#include "estimation/subset_regression.h"
+#include "estimation/subset_selection_criteria.h"
+
+namespace aeroid {
+
+// The candidate columns of one coefficient equation (e.g. "CL": the 85 knot
+// values of its terms).
+struct CandidateGroup {
+  std::string name;
+  std::vector<int> columns;
+};
+
+struct SubsetSelectionOptions {
+  SubsetSearchOptions search;
+  SizeSelectionOptions size;
+  // While one equation is searched, the candidates of the other equations stay
+  // in the model (true) or are left out of it (false).
+  bool hold_other_equations_in_model = true;
+
+  template <typename V>
+  void VisitFields(V& v) {
+    search.VisitFields(v);
+    size.VisitFields(v);
+    v("hold_other_equations_in_model", hold_other_equations_in_model,
+      "other equations' candidates stay in the model while one equation is searched", "");
+  }
+  bool IsValid(std::string* error) const;
+};
+
+struct EquationSelection {
+  std::string name;
+  SubsetSearchResult search;
+  SizeChoice choice;
+  std::vector<std::string> column_names;  // names of all problem columns
+
+  // Names of the recommended subset's candidates.
+  std::vector<std::string> RecommendedTerms() const;
+  // Plain-text table: size, RSS, PSE, BIC, CV, proven/best-found, subsets
+  // evaluated, and marks for each criterion's choice.
+  std::string Table() const;
+};
+
+struct SubsetSelectionSummary {
+  std::vector<EquationSelection> equations;
+  double seconds = 0.0;
+  bool all_proven = false;  // every size of every equation proven optimal
+
+  std::string BriefReport() const;  // one line per equation
+  std::string FullReport() const;   // brief lines plus every table
+};
+
+// `maneuvers`: one accumulator per maneuver over all p columns (one is fine:
+// no cross-validation). `column_names`: p names (or empty). `equations`: the
+// candidate groups searched one after another. `forced`: columns always in the
+// model (intercepts, nuisance parameters). Bad indices are InputErrors.
+SubsetSelectionSummary SelectSubsets(const std::vector<QrAccumulator>& maneuvers,
+                                     const std::vector<std::string>& column_names,
+                                     const std::vector<CandidateGroup>& equations,
+                                     const std::vector<int>& forced,
+                                     const SubsetSelectionOptions& options);
+
+}  // namespace aeroid

@@ -1,0 +1,197 @@
+// Size-selection criteria and cross-validation across maneuvers (see
+// subset_selection_criteria.h).
+#include "estimation/subset_selection_criteria.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+#include <Eigen/QR>
+
+#include "core/error.h"
+#include "core/parallel.h"
+
+namespace aeroid {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Coefficients of forced + set on a reduced accumulator whose first f columns
+// are the forced ones and whose next ones are the union of the candidates.
+Eigen::VectorXd FitForcedPlus(const QrAccumulator& red, int f, const std::vector<int>& pos) {
+  const Eigen::MatrixXd& r = red.r_factor();
+  const Eigen::VectorXd& z = red.qt_residual();
+  const int q = red.num_columns(), k = static_cast<int>(pos.size());
+  Eigen::VectorXd b(f + k);
+  Eigen::VectorXd bs = Eigen::VectorXd::Zero(k);
+  if (k > 0) {
+    Eigen::MatrixXd a(q - f, k);
+    for (int j = 0; j < k; ++j) a.col(j) = r.col(pos[j]).tail(q - f);
+    bs = a.colPivHouseholderQr().solve(z.tail(q - f));
+  }
+  const auto rff = r.topLeftCorner(f, f);
+  const double scale = f > 0 ? rff.diagonal().cwiseAbs().maxCoeff() : 0.0;
+  const bool regular = f == 0 || rff.diagonal().cwiseAbs().minCoeff() > 1e-12 * scale;
+  if (regular) {
+    Eigen::VectorXd rhs = z.head(f);
+    for (int j = 0; j < k; ++j) rhs -= r.col(pos[j]).head(f) * bs[j];
+    b.head(f) = rff.triangularView<Eigen::Upper>().solve(rhs);
+    b.tail(k) = bs;
+    return b;
+  }
+  // A forced column not excited by the remaining maneuvers: pivoted fit.
+  Eigen::MatrixXd a(q, f + k);
+  a.leftCols(f) = r.leftCols(f);
+  for (int j = 0; j < k; ++j) a.col(f + j) = r.col(pos[j]);
+  return a.colPivHouseholderQr().solve(z);
+}
+
+template <typename T>
+int ArgMin(const std::vector<SizeCriteriaRow>& rows, T SizeCriteriaRow::*field) {
+  int best = -1;
+  for (size_t k = 0; k < rows.size(); ++k) {
+    const double v = rows[k].*field;
+    if (std::isnan(v)) continue;
+    if (best < 0 || v < rows[best].*field) best = static_cast<int>(k);
+  }
+  return best;
+}
+
+}  // namespace
+
+bool SizeSelectionOptions::IsValid(std::string* error) const {
+  if (recommend != "cv" && recommend != "bic" && recommend != "pse" && recommend != "knee") {
+    if (error) *error = "recommend must be one of cv, bic, pse, knee (got '" + recommend + "')";
+    return false;
+  }
+  return true;
+}
+
+std::vector<std::vector<double>> CrossValidationErrors(
+    const std::vector<QrAccumulator>& maneuvers, const std::vector<int>& forced,
+    const std::vector<std::vector<int>>& column_sets, int num_threads) {
+  const int num_groups = static_cast<int>(maneuvers.size());
+  AEROID_CHECK(num_groups >= 2);
+  std::vector<int> order = forced, where(maneuvers.front().num_columns(), -1);
+  for (const auto& set : column_sets)
+    for (int c : set)
+      if (where[c] < 0) order.push_back(c), where[c] = 0;
+  for (size_t j = 0; j < order.size(); ++j) where[order[j]] = static_cast<int>(j);
+  const int f = static_cast<int>(forced.size());
+  const std::vector<QrAccumulator> others = LeaveOneOutMerges(maneuvers);
+  std::vector<std::vector<double>> err(column_sets.size(), std::vector<double>(num_groups));
+  ParallelFor(num_groups, num_threads, [&](int g) {
+    const QrAccumulator red = others[g].ReducedTo(order);
+    for (size_t s = 0; s < column_sets.size(); ++s) {
+      std::vector<int> pos, cols = forced;
+      for (int c : column_sets[s]) pos.push_back(where[c]), cols.push_back(c);
+      err[s][g] = maneuvers[g].SumOfSquaresAt(cols, FitForcedPlus(red, f, pos));
+    }
+  });
+  return err;
+}
+
+int KneeOfCurve(const std::vector<double>& rss) {
+  const int n = static_cast<int>(rss.size());
+  if (n < 3) return n - 1;
+  const double floor = 1e-12 * std::max(rss.front(), 1e-300);
+  auto lg = [&](double v) { return std::log(std::max(v, 0.0) + floor); };
+  const double top = lg(rss.front()), bottom = lg(rss.back());
+  if (!(top - bottom > 0.0)) return 0;
+  int best = 0;
+  double best_gap = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double x = double(k) / (n - 1);
+    const double y = (lg(rss[k]) - bottom) / (top - bottom);
+    const double gap = (1.0 - x) - y;  // below the chord from (0,1) to (1,0)
+    if (gap > best_gap) best_gap = gap, best = k;
+  }
+  return best;
+}
+
+SizeChoice ChooseSubsetSize(const SubsetSearchResult& search,
+                            const std::vector<QrAccumulator>& maneuvers,
+                            const SizeSelectionOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError("size selection options", error);
+  SizeChoice out;
+  const double n = static_cast<double>(search.num_rows);
+  const int f = static_cast<int>(search.forced.size());
+  const int n_full = f + static_cast<int>(search.candidates.size());
+  const double sigma2 = n > n_full ? search.rss_full / (n - n_full) : kNaN;
+  std::vector<std::vector<int>> sets;
+  for (const auto& s : search.sizes) {
+    if (s.best.empty()) break;
+    SizeCriteriaRow row;
+    row.size = s.size;
+    row.num_parameters = s.size + f;
+    row.rss = s.best.front().rss;
+    row.pse = row.rss / n + 2.0 * sigma2 * row.num_parameters / n;
+    row.bic = n * std::log(std::max(row.rss, 1e-300) / n) + row.num_parameters * std::log(n);
+    row.cv = row.cv_standard_error = kNaN;
+    row.proven_optimal = s.proven_optimal;
+    row.subsets_evaluated = s.subsets_evaluated;
+    out.rows.push_back(row);
+    sets.push_back(s.best.front().columns);
+  }
+  const int groups = static_cast<int>(maneuvers.size());
+  if (groups >= 2 && !out.rows.empty()) {
+    const auto err = CrossValidationErrors(maneuvers, search.forced, sets, options.num_threads);
+    for (size_t k = 0; k < out.rows.size(); ++k) {
+      double sum = 0.0, sum2 = 0.0;
+      for (double e : err[k]) sum += e;
+      const double mean = sum / n;
+      for (double e : err[k]) sum2 += std::pow(e * groups / n - mean, 2);
+      out.rows[k].cv = mean;
+      out.rows[k].cv_standard_error = std::sqrt(sum2 / (groups - 1) / groups);
+    }
+  }
+  out.pse_size = ArgMin(out.rows, &SizeCriteriaRow::pse);
+  out.bic_size = ArgMin(out.rows, &SizeCriteriaRow::bic);
+  out.cv_size = ArgMin(out.rows, &SizeCriteriaRow::cv);
+  int cv_min = out.cv_size;
+  if (out.cv_size >= 0 && options.cv_one_standard_error) {
+    const double limit = out.rows[cv_min].cv + out.rows[cv_min].cv_standard_error;
+    for (int k = 0; k < cv_min; ++k)
+      if (out.rows[k].cv <= limit) {
+        out.cv_size = k;
+        break;
+      }
+  }
+  std::vector<double> curve;
+  for (const auto& r : out.rows) curve.push_back(r.rss);
+  out.knee_size = KneeOfCurve(curve);
+
+  std::string pick = options.recommend;
+  if (pick == "cv" && out.cv_size < 0) pick = "bic";
+  out.criterion = pick;
+  if (pick == "cv") {
+    out.recommended_size = out.cv_size;
+    out.reason = options.cv_one_standard_error && cv_min != out.cv_size
+                     ? fmt::format(
+                           "cross-validation across {} maneuvers: smallest size within "
+                           "one standard error of the minimum (size {})",
+                           groups, cv_min)
+                     : fmt::format("cross-validation across {} maneuvers is least", groups);
+  } else if (pick == "bic") {
+    out.recommended_size = out.bic_size;
+    out.reason = groups >= 2 || options.recommend == "bic"
+                     ? "BIC is least"
+                     : "BIC is least (fewer than two maneuvers: no cross-validation)";
+  } else if (pick == "pse") {
+    out.recommended_size = out.pse_size;
+    out.reason = "predicted squared error is least";
+  } else {
+    out.recommended_size = out.knee_size;
+    out.reason = "knee of the residual curve";
+  }
+  auto show = [](int k) { return k < 0 ? std::string("n/a") : std::to_string(k); };
+  out.reason += fmt::format("; PSE {}, BIC {}, CV {}, knee {}", show(out.pse_size),
+                            show(out.bic_size), show(out.cv_size), show(out.knee_size));
+  if (out.recommended_size >= 0 && !out.rows[out.recommended_size].proven_optimal)
+    out.reason += " (that size is best found, not proven optimal)";
+  return out;
+}
+
+}  // namespace aeroid

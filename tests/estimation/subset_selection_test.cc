@@ -1,0 +1,136 @@
+// Size selection: leave-one-maneuver-out cross-validation against a direct
+// refit, the knee of a closed-form curve, and recovery of the true structure
+// of a synthetic spline increment (terms present vs absent) per equation.
+#include "estimation/subset_selection.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+#include <Eigen/QR>
+
+#include "model/natural_cubic_spline.h"
+#include "subset_test_problems.h"
+
+namespace aeroid {
+namespace {
+
+TEST(CrossValidationErrors, EqualsTheErrorOfADirectRefitOnTheOtherManeuvers) {
+  const auto problem = testing::RandomProblem(240, 7, 21);
+  std::vector<QrAccumulator> parts;
+  for (int g = 0; g < 3; ++g) {
+    parts.emplace_back(7);
+    parts.back().AddRows(problem.x.middleRows(80 * g, 80), problem.y.segment(80 * g, 80));
+  }
+  const std::vector<int> forced = {6}, set = {0, 3};
+  const auto err = CrossValidationErrors(parts, forced, {set}, 2);
+  for (int g = 0; g < 3; ++g) {
+    Eigen::MatrixXd x(160, 3), xt(80, 3);
+    Eigen::VectorXd y(160);
+    for (int h = 0, row = 0; h < 3; ++h) {
+      if (h == g) continue;
+      for (int c = 0; c < 3; ++c)
+        x.col(c).segment(row, 80) = problem.x.col(std::vector<int>{6, 0, 3}[c]).segment(80 * h, 80);
+      y.segment(row, 80) = problem.y.segment(80 * h, 80);
+      row += 80;
+    }
+    for (int c = 0; c < 3; ++c)
+      xt.col(c) = problem.x.col(std::vector<int>{6, 0, 3}[c]).segment(80 * g, 80);
+    const Eigen::VectorXd b = x.colPivHouseholderQr().solve(y);
+    const double want = (xt * b - problem.y.segment(80 * g, 80)).squaredNorm();
+    EXPECT_NEAR(err[0][g], want, 1e-9 * want) << g;
+  }
+}
+
+TEST(KneeOfCurve, IsTheCornerOfABrokenLineInLogRss) {
+  std::vector<double> rss;
+  for (int k = 0; k <= 20; ++k)
+    rss.push_back(k <= 6 ? std::pow(10.0, 4 - 0.5 * k) : 10.0 - 0.01 * k);
+  EXPECT_EQ(KneeOfCurve(rss), 6);
+}
+
+// Two "equations" of spline-knot candidates on maneuver-like signals:
+// A = CA(alpha) 6 knots + CA_d(M)*d 4 knots, B = CB(M)*e 5 knots + 5 random
+// regressors; the truth uses 4 knots of A and 2 of B.
+struct Synthetic {
+  std::vector<QrAccumulator> maneuvers;
+  std::vector<int> truth_a, truth_b;
+};
+
+Synthetic MakeSynthetic() {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const NaturalCubicSpline sa({-0.1, 0.05, 0.2, 0.35, 0.5, 0.65}), sm({0.3, 0.45, 0.6, 0.75, 0.9});
+  Eigen::VectorXd truth = Eigen::VectorXd::Zero(21);                 // column 20: forced bias
+  truth[1] = 0.3, truth[3] = -0.2, truth[4] = 0.25, truth[7] = 0.8;  // A
+  truth[12] = 0.15, truth[16] = 0.1;                                 // B
+  truth[20] = 0.05;
+  Synthetic s;
+  s.truth_a = {1, 3, 4, 7};
+  s.truth_b = {12, 16};
+  for (int m = 0; m < 10; ++m) {
+    const int n = 400;
+    const double a0 = -0.05 + 0.5 * u(rng), mach0 = 0.35 + 0.5 * u(rng);
+    Eigen::MatrixXd x(n, 21);
+    for (int i = 0; i < n; ++i) {
+      const double t = i * 0.05;
+      const double alpha = std::clamp(a0 + 0.15 * std::sin(0.7 * t + m), -0.1, 0.65);
+      const double mach = std::clamp(mach0 + 0.05 * std::sin(0.2 * t), 0.3, 0.9);
+      const double d = 0.05 * std::sin(1.3 * t + 2 * m);
+      double wa[6], wm[5], dd[6];
+      sa.Weights(alpha, Extrapolation::kClamp, wa, dd);
+      sm.Weights(mach, Extrapolation::kClamp, wm, dd);
+      for (int j = 0; j < 6; ++j) x(i, j) = wa[j];
+      for (int j = 0; j < 4; ++j) x(i, 6 + j) = wm[j + 1] * d;
+      for (int j = 0; j < 5; ++j) x(i, 10 + j) = wm[j] * (0.02 + 0.04 * std::sin(0.9 * t + m));
+      for (int j = 0; j < 5; ++j) x(i, 15 + j) = g(rng);
+      x(i, 20) = t / 20.0;  // a drifting sensor bias: the forced nuisance column
+    }
+    Eigen::VectorXd y = x * truth;
+    for (int i = 0; i < n; ++i) y[i] += 0.002 * g(rng);
+    s.maneuvers.emplace_back(21);
+    s.maneuvers.back().AddRows(x, y);
+  }
+  return s;
+}
+
+TEST(SelectSubsets, RecoversTheTrueStructureOfASyntheticIncrementPerEquation) {
+  const Synthetic s = MakeSynthetic();
+  std::vector<CandidateGroup> equations = {{"A", {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}},
+                                           {"B", {10, 11, 12, 13, 14, 15, 16, 17, 18, 19}}};
+  SubsetSelectionOptions options;
+  options.size.num_threads = 2;
+  const SubsetSelectionSummary summary = SelectSubsets(s.maneuvers, {}, equations, {20}, options);
+  ASSERT_EQ(summary.equations.size(), 2u);
+  EXPECT_TRUE(summary.all_proven);
+  for (int e = 0; e < 2; ++e) {
+    const EquationSelection& eq = summary.equations[e];
+    const std::vector<int>& truth = e == 0 ? s.truth_a : s.truth_b;
+    SCOPED_TRACE(eq.Table());
+    EXPECT_EQ(eq.choice.criterion, "cv");
+    ASSERT_EQ(eq.choice.recommended_size, static_cast<int>(truth.size()));
+    EXPECT_EQ(eq.search.sizes[truth.size()].best[0].columns, truth);
+    EXPECT_EQ(eq.choice.bic_size, static_cast<int>(truth.size()));
+    EXPECT_NEAR(eq.choice.knee_size, static_cast<int>(truth.size()), 1);
+    EXPECT_GE(eq.choice.pse_size, static_cast<int>(truth.size()));
+    // The CV error is least near the truth and larger with terms missing.
+    EXPECT_GT(eq.choice.rows[truth.size() - 1].cv, 2 * eq.choice.rows[truth.size()].cv);
+  }
+  EXPECT_NE(summary.FullReport().find("<== recommended"), std::string::npos);
+}
+
+TEST(SelectSubsets, FallsBackToBicWithASingleManeuver) {
+  const Synthetic s = MakeSynthetic();
+  const std::vector<QrAccumulator> one = {MergeAll(s.maneuvers)};
+  const auto summary = SelectSubsets(one, {}, {{"A", {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}}}, {20}, {});
+  const auto& eq = summary.equations[0];
+  EXPECT_EQ(eq.choice.criterion, "bic");
+  EXPECT_EQ(eq.choice.cv_size, -1);
+  EXPECT_TRUE(std::isnan(eq.choice.rows[3].cv));
+  EXPECT_EQ(eq.choice.recommended_size, 4);
+  EXPECT_NE(eq.choice.reason.find("no cross-validation"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace aeroid
