@@ -3,6 +3,10 @@
 add_executable(artifact_benchmark artifact_benchmark.cc)
 target_link_libraries(artifact_benchmark PRIVATE aeroid_io)
 
+add_executable(bench_subset bench_subset.cc)
+target_link_libraries(bench_subset PRIVATE aeroid_estimation CLI11::CLI11 fmt::fmt)
+target_compile_definitions(bench_subset PRIVATE AEROID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 add_executable(bench_increment bench_increment.cc)
 target_link_libraries(bench_increment PRIVATE aeroid_model CLI11::CLI11)
 target_compile_definitions(bench_increment PRIVATE AEROID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -5,6 +5,11 @@ add_library(aeroid_estimation
   maneuver_normal_equations.cc
   multi_maneuver_lm.cc
   noise_level.cc
+  leaps_tree.cc
+  qr_accumulator.cc
+  subset_regression.cc
+  subset_selection.cc
+  subset_selection_criteria.cc
   parameter_statistics.cc
   aero_outputs.cc
   increment_binding.cc
