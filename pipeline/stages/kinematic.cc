@@ -1,0 +1,305 @@
+// The kinematic stage (see kinematic.h): data -> layout -> alternate LM fits
+// of the instrument parameters with noise-likelihood updates -> statistics,
+// flags, calibration artifact.
+#include "stages/kinematic.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "core/parallel.h"
+#include "core/progress.h"
+#include "core/sha256.h"
+#include "estimation/kinematic_data.h"
+#include "estimation/kinematic_noise.h"
+#include "estimation/kinematic_problem.h"
+#include "io/maneuver_artifact.h"
+
+namespace aeroid {
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? kNaN : v[v.size() / 2];
+}
+
+// Innovation rms per channel of maneuver k (NaN where not fitted), its cost and residual count.
+struct Fit {
+  std::array<double, kKinOutputs> rms{}, sum2{};
+  std::array<int, kKinOutputs> count{};
+  double cost = 0.0;
+  int residuals = 0;
+  bool ok = false;
+};
+Fit FitOf(const KinematicProblem& p, int k, KinematicFilterOutput<double>* out) {
+  Fit f;
+  f.rms.fill(kNaN);
+  f.ok = p.RunFilter(k, true, out);
+  if (!f.ok) return f;
+  for (int j : p.channels(k)) {
+    for (int i = 0; i < out->variance.rows(); ++i) {
+      if (out->variance(i, j) <= 0.0) continue;
+      const double v = out->innovation(i, j);
+      f.sum2[j] += v * v, ++f.count[j];
+    }
+    f.rms[j] = f.count[j] ? std::sqrt(f.sum2[j] / f.count[j]) : kNaN;
+    f.cost += 0.5 * f.sum2[j] / (p.weights()[j] * p.weights()[j]);
+    f.residuals += f.count[j];
+  }
+  return f;
+}
+
+std::vector<int> Indices(const std::vector<std::string>& names, int (*find)(const std::string&)) {
+  std::vector<int> idx;
+  for (const auto& n : names) idx.push_back(find(n));
+  std::sort(idx.begin(), idx.end());
+  idx.erase(std::unique(idx.begin(), idx.end()), idx.end());
+  return idx;
+}
+}  // namespace
+
+KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
+                                         const std::vector<Maneuver>& maneuvers,
+                                         std::vector<ItemFailure> failures) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError("kinematic options", error, "Fix the option");
+  const auto start = std::chrono::steady_clock::now();
+  KinematicSummary s;
+  s.outcome.items = static_cast<int>(maneuvers.size() + failures.size());
+
+  // Data of every maneuver that loads; one bad maneuver fails alone.
+  std::vector<KinematicData> all;
+  for (const Maneuver& m : maneuvers) {
+    try {
+      all.push_back(
+          KinematicDataFromManeuver(m, options.outputs, options.use_angular_accelerations));
+    } catch (const InputError& e) {
+      failures.push_back({m.info.id, e.what()});
+    }
+  }
+
+  // Layout: start values, free sets, initial states from the measurements.
+  KinematicLayout layout;
+  layout.global = Eigen::VectorXd::Zero(kin::kNumGlobal);
+  for (const auto& v : options.values) {
+    const size_t eq = v.find('=');
+    layout.global[FindKinematicGlobal(v.substr(0, eq))] = std::stod(v.substr(eq + 1));
+  }
+  layout.free_global = Indices(options.free, FindKinematicGlobal);
+  layout.free_local = Indices(options.free_local, FindKinematicLocal);
+  const double sv = options.initial_velocity_sigma, sa = options.initial_angle_sigma;
+  const KinematicNoise noise0 =
+      InitialKinematicNoise(all, {sv, sv, sv, sa, sa, sa, options.initial_altitude_sigma});
+
+  // Maneuvers whose filter diverges at the start point fail alone.
+  std::vector<KinematicData> data;
+  for (KinematicData& d : all) {
+    Eigen::VectorXd l = Eigen::VectorXd::Zero(kin::kNumLocal);
+    l.head<kKinStates>() = KinematicStateFromMeasurements(d, 0);
+    KinematicFilterOutput<double> out;
+    if (!RunKinematicFilter<double>(d, layout.global.data(), l.data(), noise0, false, &out)) {
+      failures.push_back({d.id, "the kinematic filter diverges at sample " +
+                                    std::to_string(out.diverged_at) +
+                                    " with the start values; check the channel units and signs"});
+      continue;
+    }
+    layout.local.push_back(l);
+    data.push_back(std::move(d));
+  }
+  s.outcome.failures = failures;
+  s.maneuvers_used = static_cast<int>(data.size());
+  s.outcome.succeeded = s.maneuvers_used;
+  s.num_free_global = static_cast<int>(layout.free_global.size());
+  s.num_free_local = static_cast<int>(layout.free_local.size());
+  if (data.empty()) {
+    s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return s;
+  }
+
+  KinematicProblem problem(&data, layout, noise0, {1, 1, 1, 1, 1, 1, 1});
+  const KinematicLayout start_layout = layout;
+  LmOptions lm;
+  lm.max_iterations = options.max_iterations;
+  lm.num_threads = options.num_threads;
+  std::vector<bool> held(problem.num_global(), false);  // unidentifiable -> held at start
+  ParameterStatistics stats;
+  Progress progress("kinematic", options.noise_cycles + 1, "fits");
+  for (int cycle = 0; cycle <= options.noise_cycles; ++cycle) {
+    problem.set_weights(InnovationWeights(problem, options.num_threads));
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      MultiManeuverEstimate est = problem.InitialEstimate();
+      est.global_fixed = held;
+      s.lm = SolveMultiManeuver(problem, lm, &est);
+      problem.Adopt(est);
+      stats = ComputeParameterStatistics(problem, est, lm);
+      bool newly = false;
+      for (int m : stats.unidentifiable) newly |= !held[m], held[m] = true;
+      if (!newly) break;
+      // Not silently estimated: put the unidentifiable ones back and refit.
+      MultiManeuverEstimate reset = problem.InitialEstimate();
+      for (int m = 0; m < problem.num_global(); ++m)
+        if (held[m]) reset.global[m] = start_layout.global[start_layout.free_global[m]];
+      problem.Adopt(reset);
+    }
+    if (cycle < options.noise_cycles) {
+      NoiseSearchOptions no;
+      no.sweeps = options.noise_sweeps;
+      no.num_threads = options.num_threads;
+      problem.set_noise(MaximiseNoiseLikelihood(problem, no).noise);
+    }
+    progress.Advance();
+  }
+  progress.Finish();
+
+  // Fit statistics before (start values, final noise and weights) and after.
+  KinematicProblem before(&data, start_layout, problem.noise(), problem.weights());
+  const int n = problem.num_maneuvers();
+  std::vector<Fit> fit_before(n), fit_after(n);
+  std::vector<KinematicFilterOutput<double>> out_after(n);
+  ParallelFor(n, options.num_threads, [&](int k) {
+    KinematicFilterOutput<double> b;
+    fit_before[k] = FitOf(before, k, &b);
+    fit_after[k] = FitOf(problem, k, &out_after[k]);
+  });
+  Calibration& cal = s.calibration;
+  std::array<double, kKinOutputs> sb{}, sa2{};
+  std::array<int, kKinOutputs> cb{}, ca{};
+  std::vector<double> rms_weighted(n, kNaN);
+  for (int k = 0; k < n; ++k) {
+    ManeuverFit f;
+    f.id = data[k].id;
+    f.local = problem.layout().local[k];
+    f.rms_before = fit_before[k].rms;
+    f.rms_after = fit_after[k].rms;
+    f.cost = fit_after[k].cost;
+    f.num_residuals = fit_after[k].residuals;
+    s.initial_cost += fit_before[k].cost;
+    s.final_cost += fit_after[k].cost;
+    for (int j = 0; j < kKinOutputs; ++j) {
+      sb[j] += fit_before[k].sum2[j], cb[j] += fit_before[k].count[j];
+      sa2[j] += fit_after[k].sum2[j], ca[j] += fit_after[k].count[j];
+    }
+    if (!fit_after[k].ok) {
+      f.flagged = true;
+      f.flag_reason = "the filter diverges at the final estimates";
+    } else if (f.num_residuals > 0) {
+      rms_weighted[k] = std::sqrt(2.0 * f.cost / f.num_residuals);
+    }
+    if (options.keep_states && fit_after[k].ok) {
+      f.time = Eigen::VectorXd::LinSpaced(data[k].n, data[k].start_time,
+                                          data[k].start_time + (data[k].n - 1) * data[k].dt);
+      f.states = out_after[k].state;
+    }
+    cal.maneuvers.push_back(std::move(f));
+  }
+  for (int j = 0; j < kKinOutputs; ++j) {
+    s.rms_before[j] = cb[j] ? std::sqrt(sb[j] / cb[j]) : kNaN;
+    s.rms_after[j] = ca[j] ? std::sqrt(sa2[j] / ca[j]) : kNaN;
+  }
+
+  // Flags: a maneuver fitting much worse than the median of all (needs >= 3),
+  // overall (weighted innovation rms) or on any one channel.
+  if (n >= 3) {
+    std::vector<double> finite;
+    for (double r : rms_weighted)
+      if (std::isfinite(r)) finite.push_back(r);
+    const double med = Median(finite);
+    std::array<double, kKinOutputs> channel_median;
+    for (int j = 0; j < kKinOutputs; ++j) {
+      std::vector<double> v;
+      for (int k = 0; k < n; ++k)
+        if (std::isfinite(cal.maneuvers[k].rms_after[j]))
+          v.push_back(cal.maneuvers[k].rms_after[j]);
+      channel_median[j] = v.size() >= 3 ? Median(v) : kNaN;
+    }
+    for (int k = 0; k < n; ++k) {
+      ManeuverFit& f = cal.maneuvers[k];
+      if (!std::isfinite(rms_weighted[k])) continue;
+      std::string why;
+      if (rms_weighted[k] > options.flag_ratio * med)
+        why = fmt::format("weighted innovation rms {:.3g} is {:.1f} x the median of all",
+                          rms_weighted[k], rms_weighted[k] / med);
+      int worst = -1;
+      double worst_ratio = 0.0;
+      for (int j : problem.channels(k)) {
+        const double ratio = f.rms_after[j] / channel_median[j];
+        if (!std::isfinite(ratio)) continue;
+        if (ratio > worst_ratio) worst = j, worst_ratio = ratio;
+        if (ratio > options.flag_ratio)
+          why += fmt::format("{}{} innovation rms {:.3g} {} is {:.1f} x the median of all",
+                             why.empty() ? "" : "; ", kKinOutputChannels[j], f.rms_after[j],
+                             KinematicGlobalUnit(kin::kBiasOut + j), ratio);
+      }
+      if (!why.empty() && worst >= 0 && worst_ratio <= options.flag_ratio)
+        why += fmt::format("; worst channel {} ({:.1f} x its median)", kKinOutputChannels[worst],
+                           worst_ratio);
+      if (why.empty()) continue;
+      f.flagged = true;
+      f.flag_reason = why;
+    }
+  }
+  for (const ManeuverFit& f : cal.maneuvers)
+    if (f.flagged) s.flagged.push_back({f.id, f.flag_reason});
+
+  // Calibration and summary lines.
+  cal.value = problem.layout().global;
+  s.rank = cal.rank = stats.rank;
+  for (int m = 0; m < problem.num_global(); ++m) {
+    const int g = layout.free_global[m];
+    cal.free[g] = held[m] ? 0 : 1;
+    cal.identifiable[g] = held[m] ? 0 : 1;
+    cal.std_error[g] = stats.std_error.size() > m ? stats.std_error[m] : 0.0;
+    cal.std_error_scaled[g] = stats.std_error_scaled.size() > m ? stats.std_error_scaled[m] : 0.0;
+    for (int m2 = 0; m2 < problem.num_global(); ++m2)
+      if (stats.correlation.rows() > m && stats.correlation.cols() > m2)
+        cal.correlation(g, layout.free_global[m2]) = stats.correlation(m, m2);
+    s.estimates.push_back({KinematicGlobalNames()[g], KinematicGlobalUnit(g), cal.value[g],
+                           cal.std_error[g], !held[m]});
+    if (held[m]) s.unidentifiable.push_back(KinematicGlobalNames()[g]);
+  }
+  cal.output_noise = problem.noise().output_rms;
+  cal.input_noise = problem.noise().input_rms;
+  cal.weights = problem.weights();
+  for (const auto& f : failures)
+    cal.failed_ids.push_back(f.item), cal.failed_reasons.push_back(f.reason);
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  cal.summary = s.BriefReport();
+  if (!options.output.empty()) {
+    Provenance prov{"kinematic", {}, OptionFields(options)};
+    for (const auto& in : options.inputs) {
+      std::string sha;
+      try {
+        sha = Sha256OfFile(in);
+      } catch (const InputError&) {  // unreadable input: already listed as failed
+      }
+      prov.inputs.push_back({in, sha, "maneuver"});
+    }
+    WriteCalibrationArtifact(options.output, cal, prov);
+  }
+  return s;
+}
+
+KinematicSummary RunKinematic(const KinematicOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError("kinematic options", error, "Fix the option");
+  if (options.inputs.empty())
+    throw InputError("kinematic options", "no input maneuver artifacts",
+                     "Give the maneuver artifacts written by aeroid_ingest");
+  std::vector<Maneuver> maneuvers;
+  std::vector<ItemFailure> failures;
+  for (const std::string& path : options.inputs) {
+    try {
+      maneuvers.push_back(ReadManeuverArtifact(path));
+    } catch (const InputError& e) {
+      failures.push_back({path, e.what()});
+    }
+  }
+  return RunKinematicOnManeuvers(options, maneuvers, std::move(failures));
+}
+
+}  // namespace aeroid

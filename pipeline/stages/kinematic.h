@@ -1,0 +1,98 @@
+// The kinematic (data-compatibility) stage: estimates the instrument errors
+// that make the inertial and air-data channels of many maneuvers agree (EKF
+// innovations, Levenberg-Marquardt over all maneuvers at once, noise levels by
+// the innovations likelihood), reports what the data cannot identify, flags
+// inconsistent maneuvers, and writes the calibration artifact.
+//   KinematicOptions o;  o.inputs = {"m/elv1.h5", "m/ail1.h5"};  o.output = "cal.h5";
+//   KinematicSummary s = RunKinematic(o);  std::cout << s.BriefReport();
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/maneuver.h"
+#include "estimation/calibration.h"
+#include "estimation/multi_maneuver_lm.h"
+#include "stages/batch.h"
+
+namespace aeroid {
+
+struct KinematicOptions {
+  // Maneuver artifacts (schema aeroid.maneuver) to process together.
+  std::vector<std::string> inputs;
+  // Calibration artifact to write; "" = write nothing.
+  std::string output;
+  // Output channels fitted (subset of airspeed alpha beta phi theta psi altitude).
+  std::vector<std::string> outputs = {"airspeed", "alpha", "beta",    "phi",
+                                      "theta",    "psi",   "altitude"};
+  // Free instrument parameters by name (b_<ch> bias, k_<ch> scale factor,
+  // tau_<out> delay, d{x,y,z}_air / d{x,y,z}_acc sensor offsets).
+  std::vector<std::string> free = {"b_ax", "b_ay", "b_az",    "b_p",     "b_q",
+                                   "b_r",  "b_V",  "b_alpha", "k_alpha", "b_beta"};
+  // Free per-maneuver parameters (u0 v0 w0 phi0 theta0 psi0 h0 wind_n wind_e wind_d).
+  std::vector<std::string> free_local = {"u0", "v0", "w0", "phi0", "theta0", "psi0", "h0"};
+  // Start (free) or held (fixed) values other than 0: "name=value" in SI, e.g. "tau_alpha=0.05".
+  std::vector<std::string> values;
+  bool use_angular_accelerations = true;  // use pdot qdot rdot when recorded, else differentiate
+  int noise_cycles = 2;                   // noise-likelihood updates between LM fits, >= 0
+  int noise_sweeps = 1;                   // golden-section sweeps per noise update, >= 1
+  double initial_velocity_sigma = 1.0;    // m/s, initial-state std of u v w, > 0
+  double initial_angle_sigma = 0.01;      // rad, of phi theta psi, > 0
+  double initial_altitude_sigma = 5.0;    // m, of h, > 0
+  double flag_ratio = 3.0;                // flag a maneuver whose rms exceeds this x median, > 1
+  int max_iterations = 30;                // LM iterations per fit, >= 1
+  bool keep_states = true;                // store the reconstructed states
+  int num_threads = 0;                    // 0 = all cores
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v("inputs", inputs, "maneuver artifacts to process together", "");
+    v("output", output, "calibration artifact to write (\"\" = none)", "");
+    v("outputs", outputs, "output channels fitted", "");
+    v("free", free, "free instrument parameters by name", "");
+    v("free_local", free_local, "free per-maneuver parameters", "");
+    v("values", values, "start or held values \"name=value\" (SI)", "");
+    v("use_angular_accelerations", use_angular_accelerations,
+      "use recorded pdot qdot rdot (else differentiate the rates)", "");
+    v("noise_cycles", noise_cycles, "noise-likelihood updates between fits, >= 0", "");
+    v("noise_sweeps", noise_sweeps, "golden-section sweeps per noise update, >= 1", "");
+    v("initial_velocity_sigma", initial_velocity_sigma, "initial std of u v w, > 0", "m/s");
+    v("initial_angle_sigma", initial_angle_sigma, "initial std of phi theta psi, > 0", "rad");
+    v("initial_altitude_sigma", initial_altitude_sigma, "initial std of h, > 0", "m");
+    v("flag_ratio", flag_ratio, "flag a maneuver whose rms exceeds this times the median, > 1", "");
+    v("max_iterations", max_iterations, "Levenberg-Marquardt iterations per fit, >= 1", "");
+    v("keep_states", keep_states, "store the reconstructed states in the artifact", "");
+    v("num_threads", num_threads, "worker threads, 0 = all cores", "");
+  }
+  bool IsValid(std::string* error) const;
+};
+
+struct KinematicEstimateLine {
+  std::string name, unit;
+  double value = 0.0, std_error = 0.0;  // SI; std_error = Cramer-Rao bound
+  bool identifiable = true;
+};
+
+struct KinematicSummary {
+  BatchOutcome outcome;  // maneuvers loaded / failed (with reasons)
+  int maneuvers_used = 0, num_free_global = 0, num_free_local = 0, rank = 0;
+  std::vector<KinematicEstimateLine> estimates;  // the free instrument parameters
+  std::vector<std::string> unidentifiable;       // free parameters the data could not tell
+  // Innovation rms per output channel over all maneuvers, before / after.
+  std::array<double, kKinOutputs> rms_before{}, rms_after{};
+  std::vector<ItemFailure> flagged;  // inconsistent maneuvers and why
+  LmSummary lm;                      // the last fit
+  double initial_cost = 0.0, final_cost = 0.0, seconds = 0.0;
+  Calibration calibration;
+  std::string BriefReport() const;
+};
+
+// Reads options.inputs, runs, writes options.output (if set).
+KinematicSummary RunKinematic(const KinematicOptions& options);
+// The same on maneuvers already in memory (no artifact read; the output is
+// still written if options.output is set). `failures`: maneuvers that failed to load.
+KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
+                                         const std::vector<Maneuver>& maneuvers,
+                                         std::vector<ItemFailure> failures = {});
+
+}  // namespace aeroid

@@ -1,0 +1,77 @@
+// Options validation and the brief report of the kinematic stage (see kinematic.h).
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "estimation/kinematic_model.h"
+#include "stages/kinematic.h"
+
+namespace aeroid {
+
+bool KinematicOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  for (const auto& o : outputs) {
+    bool known = false;
+    for (const char* c : kKinOutputChannels) known |= o == c;
+    if (!known)
+      return fail("outputs: '" + o + "' is not one of airspeed alpha beta phi theta psi altitude");
+  }
+  for (const auto& f : free)
+    if (FindKinematicGlobal(f) < 0)
+      return fail("free: unknown instrument parameter '" + f +
+                  "' (e.g. b_ax, k_alpha, tau_beta, dx_air)");
+  for (const auto& f : free_local)
+    if (FindKinematicLocal(f) < 0)
+      return fail("free_local: unknown per-maneuver parameter '" + f +
+                  "' (u0 .. h0, wind_n, wind_e, wind_d)");
+  for (const auto& v : values) {
+    const size_t eq = v.find('=');
+    if (eq == std::string::npos) return fail("values: '" + v + "' is not name=value");
+    const std::string name = v.substr(0, eq);
+    if (FindKinematicGlobal(name) < 0) return fail("values: unknown parameter '" + name + "'");
+    try {
+      size_t used = 0;
+      const double x = std::stod(v.substr(eq + 1), &used);
+      if (!std::isfinite(x) || used != v.size() - eq - 1) throw std::invalid_argument("");
+    } catch (const std::exception&) {
+      return fail("values: '" + v + "' has no finite number after '='");
+    }
+  }
+  if (noise_cycles < 0) return fail("noise_cycles must be >= 0");
+  if (noise_sweeps < 1) return fail("noise_sweeps must be >= 1");
+  if (!(initial_velocity_sigma > 0) || !(initial_angle_sigma > 0) || !(initial_altitude_sigma > 0))
+    return fail("initial_*_sigma must be > 0");
+  if (!(flag_ratio > 1.0)) return fail("flag_ratio must be > 1");
+  if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  return true;
+}
+
+std::string KinematicSummary::BriefReport() const {
+  std::string s = fmt::format(
+      "kinematic consistency: {} maneuvers used ({} loaded, {} failed), {} free instrument "
+      "parameters, {} per maneuver, rank {}\n",
+      maneuvers_used, outcome.items, outcome.failures.size(), num_free_global, num_free_local,
+      rank);
+  s += fmt::format("cost {:.6g} -> {:.6g} ({}), {:.2f} s\n", initial_cost, final_cost,
+                   lm.message.empty() ? "no fit" : lm.message, seconds);
+  s += "estimates (SI, +- Cramer-Rao bound):\n";
+  for (const auto& e : estimates) {
+    s += fmt::format("  {:<10} {:>13.6g} +- {:<11.4g} {:<6}{}\n", e.name, e.value, e.std_error,
+                     e.unit, e.identifiable ? "" : "  NOT IDENTIFIABLE (held at start value)");
+  }
+  s += "innovation rms per channel, before -> after:\n";
+  for (int j = 0; j < kKinOutputs; ++j) {
+    if (!std::isfinite(rms_before[j])) continue;
+    s += fmt::format("  {:<9} {:>11.4g} -> {:<11.4g} {}\n", kKinOutputChannels[j], rms_before[j],
+                     rms_after[j], KinematicGlobalUnit(kin::kBiasOut + j));
+  }
+  if (flagged.empty()) s += "flagged maneuvers: none\n";
+  for (const auto& f : flagged) s += "flagged: " + f.item + ": " + f.reason + "\n";
+  for (const auto& f : outcome.failures) s += "failed: " + f.item + ": " + f.reason + "\n";
+  return s;
+}
+
+}  // namespace aeroid

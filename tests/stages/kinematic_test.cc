@@ -1,0 +1,125 @@
+// The kinematic stage on synthetic archives with known sensor errors:
+// recovery within the Cramer-Rao bounds, flags, failures, unidentifiable
+// parameters, and the calibration artifact applied to a maneuver.
+#include "stages/kinematic.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "core/progress.h"
+#include "estimation/kinematic_synthetic.h"
+#include "support/test_support.h"
+
+namespace aeroid {
+namespace {
+
+// The sensor errors of the archive, as name -> value (SI).
+const std::vector<std::pair<std::string, double>> kErrors = {
+    {"b_ax", 0.08}, {"b_ay", -0.05}, {"b_az", 0.12},     {"b_p", 0.002},    {"b_q", -0.0015},
+    {"b_r", 0.001}, {"b_V", 1.5},    {"b_alpha", 0.012}, {"k_alpha", 0.06}, {"b_beta", -0.008}};
+
+std::vector<Maneuver> Archive(int seed0, int count, double duration) {
+  std::vector<Maneuver> ms;
+  for (int k = 0; k < count; ++k) {
+    SyntheticKinematicOptions o;
+    o.seed = seed0 + k;
+    o.duration = duration;
+    o.airspeed = 80.0 + 15.0 * k;
+    for (const auto& [name, v] : kErrors) o.errors[FindKinematicGlobal(name)] = v;
+    ms.push_back(SyntheticKinematicManeuver(o));
+  }
+  return ms;
+}
+
+KinematicOptions FastOptions() {
+  KinematicOptions o;
+  o.noise_cycles = 1;
+  o.num_threads = 2;
+  o.keep_states = false;
+  return o;
+}
+
+class QuietProgress : public ::testing::Test {
+ protected:
+  void SetUp() override { old_ = SetProgressSink({}); }
+  void TearDown() override { SetProgressSink(old_); }
+  ProgressSink old_;
+};
+
+using KinematicStage = QuietProgress;
+
+TEST_F(KinematicStage, RecoversKnownSensorErrorsWithinThreeCramerRaoBounds) {
+  for (int seed : {1, 11}) {
+    const KinematicSummary s = RunKinematicOnManeuvers(FastOptions(), Archive(seed, 4, 40.0));
+    ASSERT_EQ(s.maneuvers_used, 4);
+    ASSERT_EQ(s.estimates.size(), kErrors.size());
+    for (const auto& e : s.estimates) {
+      double truth = 0.0;
+      for (const auto& [name, v] : kErrors)
+        if (name == e.name) truth = v;
+      EXPECT_TRUE(e.identifiable) << e.name;
+      EXPECT_GT(e.std_error, 0.0) << e.name;
+      EXPECT_LT(std::abs(e.value - truth), 3.0 * e.std_error)
+          << e.name << " seed " << seed << ": " << e.value << " vs " << truth << " +- "
+          << e.std_error;
+      // The bound is informative: far below the error it resolves.
+      EXPECT_LT(e.std_error, 0.3 * std::abs(truth)) << e.name;
+    }
+    for (int j = 0; j < kKinOutputs; ++j) EXPECT_LT(s.rms_after[j], s.rms_before[j]) << j;
+    EXPECT_TRUE(s.flagged.empty()) << s.BriefReport();
+  }
+}
+
+TEST_F(KinematicStage, GivesIdenticalNumbersOnOneAndTwoThreads) {
+  KinematicOptions o = FastOptions();
+  o.noise_cycles = 0;
+  const auto ms = Archive(3, 3, 20.0);
+  o.num_threads = 1;
+  const KinematicSummary a = RunKinematicOnManeuvers(o, ms);
+  o.num_threads = 2;
+  const KinematicSummary b = RunKinematicOnManeuvers(o, ms);
+  ASSERT_EQ(a.estimates.size(), b.estimates.size());
+  for (size_t i = 0; i < a.estimates.size(); ++i) {
+    EXPECT_EQ(a.estimates[i].value, b.estimates[i].value);
+    EXPECT_EQ(a.estimates[i].std_error, b.estimates[i].std_error);
+  }
+  EXPECT_EQ(a.final_cost, b.final_cost);
+}
+
+TEST_F(KinematicStage, FlagsTheManeuverWithADifferentAlphaVaneAndFailsTheOneWithoutRates) {
+  std::vector<Maneuver> ms = Archive(21, 7, 20.0);
+  // One maneuver's alpha vane is bent: 3 deg more bias than the rest.
+  ms[2].channels["alpha"].array() += 3.0 * M_PI / 180.0;
+  ms[6].channels.erase("q");
+  KinematicOptions o = FastOptions();
+  o.noise_cycles = 0;
+  const KinematicSummary s = RunKinematicOnManeuvers(o, ms);
+  EXPECT_EQ(s.maneuvers_used, 6);
+  ASSERT_EQ(s.outcome.failures.size(), 1u);
+  EXPECT_EQ(s.outcome.failures[0].item, ms[6].info.id);
+  EXPECT_NE(s.outcome.failures[0].reason.find("'q'"), std::string::npos);
+  ASSERT_EQ(s.flagged.size(), 1u) << s.BriefReport();
+  EXPECT_EQ(s.flagged[0].item, ms[2].info.id);
+  // The filter spreads a bent vane over every channel (its states absorb part
+  // of it), so the reason gives the figures per channel rather than one culprit.
+  EXPECT_NE(s.flagged[0].reason.find("x the median of all"), std::string::npos)
+      << s.flagged[0].reason;
+}
+
+TEST_F(KinematicStage, ReportsAndHoldsParametersTheDataCannotIdentify) {
+  KinematicOptions o = FastOptions();
+  o.noise_cycles = 0;
+  // Without wind, heading enters nothing but the psi channel, so a psi bias
+  // and the initial heading psi0 (free per maneuver) are exactly confounded.
+  o.free = {"b_ax", "b_az", "b_q", "b_alpha", "b_psi"};
+  const KinematicSummary s = RunKinematicOnManeuvers(o, Archive(31, 2, 20.0));
+  ASSERT_EQ(s.unidentifiable.size(), 1u) << s.BriefReport();
+  EXPECT_EQ(s.unidentifiable[0], "b_psi");
+  EXPECT_NE(s.BriefReport().find("NOT IDENTIFIABLE"), std::string::npos);
+  EXPECT_EQ(s.calibration.Value("b_psi"), 0.0);
+  EXPECT_EQ(s.calibration.identifiable[FindKinematicGlobal("b_psi")], 0);
+}
+
+}  // namespace
+}  // namespace aeroid

@@ -1,0 +1,119 @@
+// Benchmark of the kinematic stage: synthetic maneuvers (default 1,000 of
+// 60 s at 25 Hz, with known sensor errors), maneuvers per second on 1 and 2
+// threads for (a) one evaluation of every maneuver's weighted innovations and
+// exact Jet Jacobians (the unit of work of each Levenberg-Marquardt
+// iteration) and (b) the whole stage (LM fits, statistics; noise updates as
+// --noise-cycles says), and whether both thread counts give identical numbers.
+//   bench_kinematic --maneuvers 1000 --duration 60 --rate 25 --iterations 3
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+
+#include "core/parallel.h"
+#include "core/progress.h"
+#include "estimation/kinematic_data.h"
+#include "estimation/kinematic_noise.h"
+#include "estimation/kinematic_problem.h"
+#include "estimation/kinematic_synthetic.h"
+#include "stages/kinematic.h"
+
+namespace {
+double Seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace aeroid;
+  int count = 1000, iterations = 3, noise_cycles = 0;
+  double duration = 60.0, rate = 25.0;
+  CLI::App app{"kinematic stage benchmark"};
+  app.add_option("--maneuvers", count, "synthetic maneuvers");
+  app.add_option("--duration", duration, "s per maneuver");
+  app.add_option("--rate", rate, "Hz");
+  app.add_option("--iterations", iterations, "LM iterations of the whole-stage run");
+  app.add_option("--noise-cycles", noise_cycles, "noise updates of the whole-stage run");
+  CLI11_PARSE(app, argc, argv);
+  SetProgressSink({});
+
+  const std::vector<std::pair<const char*, double>> errors = {
+      {"b_ax", 0.08}, {"b_az", 0.12}, {"b_q", -0.0015}, {"b_alpha", 0.012}, {"k_alpha", 0.06}};
+  auto t0 = std::chrono::steady_clock::now();
+  std::vector<Maneuver> maneuvers(count);
+  ParallelFor(count, 2, [&](int k) {
+    SyntheticKinematicOptions o;
+    o.seed = k + 1;
+    o.duration = duration;
+    o.sample_rate = rate;
+    o.airspeed = 70.0 + (k % 10) * 10.0;
+    for (const auto& [n, v] : errors) o.errors[FindKinematicGlobal(n)] = v;
+    maneuvers[k] = SyntheticKinematicManeuver(o);
+  });
+  std::printf("generated %d maneuvers of %.0f s at %.0f Hz (%d samples each) in %.1f s\n", count,
+              duration, rate, maneuvers[0].num_samples(), Seconds(t0));
+
+  KinematicOptions options;
+  options.noise_cycles = noise_cycles;
+  options.max_iterations = iterations;
+  options.keep_states = false;
+
+  // (a) residuals + Jacobians of every maneuver.
+  std::vector<KinematicData> data;
+  KinematicLayout layout;
+  layout.global = Eigen::VectorXd::Zero(kin::kNumGlobal);
+  for (const auto& n : options.free) layout.free_global.push_back(FindKinematicGlobal(n));
+  std::sort(layout.free_global.begin(), layout.free_global.end());
+  for (const auto& n : options.free_local) layout.free_local.push_back(FindKinematicLocal(n));
+  for (const Maneuver& m : maneuvers) {
+    data.push_back(KinematicDataFromManeuver(m, options.outputs, true));
+    Eigen::VectorXd l = Eigen::VectorXd::Zero(kin::kNumLocal);
+    l.head<kKinStates>() = KinematicStateFromMeasurements(data.back(), 0);
+    layout.local.push_back(l);
+  }
+  const KinematicNoise noise = InitialKinematicNoise(data, {1, 1, 1, 0.01, 0.01, 0.01, 5});
+  KinematicProblem problem(&data, layout, noise, {0.1, 0.001, 0.001, 0.001, 0.001, 0.001, 0.5});
+  const MultiManeuverEstimate est = problem.InitialEstimate();
+  std::printf("free: %d global + %d local per maneuver (%d Jet passes of width %d)\n",
+              problem.num_global(), problem.num_local(0),
+              (problem.num_global() + problem.num_local(0) + kKinJetWidth - 1) / kKinJetWidth,
+              kKinJetWidth);
+  std::vector<double> checksum(3, 0.0);
+  for (int threads : {1, 2}) {
+    std::vector<double> sums(count);
+    t0 = std::chrono::steady_clock::now();
+    ParallelFor(count, threads, [&](int k) {
+      ManeuverResiduals r;
+      problem.Evaluate(k, est.global, est.local[k], true, &r);
+      sums[k] = r.residuals.squaredNorm() + r.jac_global.squaredNorm() + r.jac_local.squaredNorm();
+    });
+    const double s = Seconds(t0);
+    double total = 0.0;
+    for (double x : sums) total += x;
+    checksum[threads] = total;
+    std::printf("(a) residuals + exact Jacobians, %d thread%s: %.2f s, %.1f maneuvers/s\n", threads,
+                threads > 1 ? "s" : "", s, count / s);
+  }
+  std::printf("(a) identical on 1 and 2 threads: %s\n", checksum[1] == checksum[2] ? "yes" : "NO");
+
+  // (b) the whole stage.
+  std::vector<KinematicSummary> runs;
+  for (int threads : {1, 2}) {
+    options.num_threads = threads;
+    t0 = std::chrono::steady_clock::now();
+    runs.push_back(RunKinematicOnManeuvers(options, maneuvers));
+    const double s = Seconds(t0);
+    std::printf(
+        "(b) whole stage (%d LM iterations at most, %d noise cycles), %d thread%s: %.1f s, "
+        "%.2f maneuvers/s, %d iterations done\n",
+        iterations, noise_cycles, threads, threads > 1 ? "s" : "", s, count / s,
+        runs.back().lm.iterations);
+  }
+  bool same = runs[0].final_cost == runs[1].final_cost;
+  for (size_t i = 0; i < runs[0].estimates.size(); ++i)
+    same &= runs[0].estimates[i].value == runs[1].estimates[i].value &&
+            runs[0].estimates[i].std_error == runs[1].estimates[i].std_error;
+  std::printf("(b) identical estimates and bounds on 1 and 2 threads: %s\n", same ? "yes" : "NO");
+  std::printf("%s", runs[1].BriefReport().c_str());
+  return same && checksum[1] == checksum[2] ? 0 : 1;
+}
