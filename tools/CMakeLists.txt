@@ -14,3 +14,6 @@ target_compile_definitions(bench_increment PRIVATE AEROID_SOURCE_DIR="${PROJECT_
 add_executable(bench_dynamics bench_dynamics.cc)
 target_link_libraries(bench_dynamics PRIVATE aeroid_model)
 target_compile_definitions(bench_dynamics PRIVATE AEROID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_kinematic bench_kinematic.cc)
+target_link_libraries(bench_kinematic PRIVATE aeroid_stages CLI11::CLI11)

@@ -11,6 +11,13 @@ add_library(aeroid_estimation
   subset_selection.cc
   subset_selection_criteria.cc
   parameter_statistics.cc
+  kinematic_data.cc
+  kinematic_model.cc
+  kinematic_problem.cc
+  kinematic_synthetic.cc
+  kinematic_noise.cc
+  calibration.cc
+  calibration_artifact.cc
   aero_outputs.cc
   increment_binding.cc
   simple_filter.cc

@@ -2,5 +2,7 @@
 # the executables in /stages. Depends on every layer below.
 add_library(aeroid_stages
   batch.cc
+  kinematic.cc
+  kinematic_report.cc
 )
 target_link_libraries(aeroid_stages PUBLIC aeroid_estimation aeroid_model aeroid_io aeroid_core)

@@ -5,6 +5,9 @@ aeroid_add_test(aeroid_subset_test
   SOURCES qr_accumulator_test.cc subset_regression_test.cc subset_selection_test.cc
           subset_test_problems.cc
   LIBS aeroid_estimation)
+aeroid_add_test(aeroid_kinematic_test
+  SOURCES kinematic_model_test.cc kinematic_problem_test.cc kinematic_calibration_test.cc
+  LIBS aeroid_estimation)
 aeroid_add_test(aeroid_aero_test
   SOURCES simple_filter_test.cc tau_schedule_test.cc
   LIBS aeroid_estimation)
