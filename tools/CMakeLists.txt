@@ -17,3 +17,6 @@ target_compile_definitions(bench_dynamics PRIVATE AEROID_SOURCE_DIR="${PROJECT_S
 
 add_executable(bench_kinematic bench_kinematic.cc)
 target_link_libraries(bench_kinematic PRIVATE aeroid_stages CLI11::CLI11)
+
+add_executable(bench_estimate bench_estimate.cc)
+target_link_libraries(bench_estimate PRIVATE aeroid_estimation CLI11::CLI11)

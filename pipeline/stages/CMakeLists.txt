@@ -1,6 +1,8 @@
 # Layer 5, stages: the typed Run<Stage>(options) -> Summary functions behind
 # the executables in /stages. Depends on every layer below.
 add_library(aeroid_stages
+  estimate.cc
+  estimate_report.cc
   batch.cc
   kinematic.cc
   kinematic_report.cc

@@ -1,0 +1,231 @@
+// The estimate stage: load, arrange, schedule, bounds, artifact.
+#include "stages/estimate.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "core/error.h"
+#include "core/sha256.h"
+#include "estimation/calibration.h"
+#include "estimation/model_artifact.h"
+#include "io/maneuver_artifact.h"
+#include "model/model_structure.h"
+
+namespace aeroid {
+namespace {
+
+const char* TerminationName(LmTermination t) {
+  switch (t) {
+    case LmTermination::kConverged:
+      return "converged";
+    case LmTermination::kMaxIterations:
+      return "max_iterations";
+    case LmTermination::kNoProgress:
+      return "no_progress";
+    case LmTermination::kFailed:
+      return "failed";
+  }
+  return "?";
+}
+
+AeroProblemConfig ProblemConfig(const EstimateOptions& o) {
+  AeroProblemConfig c;
+  c.outputs = o.outputs;
+  c.initial_states = o.initial_states;
+  c.output_biases = o.output_biases;
+  c.clamped_states = o.clamped_states;
+  c.estimate_engine_scale = o.estimate_engine_scale;
+  c.prediction = o.prediction;
+  return c;
+}
+
+}  // namespace
+
+bool EstimateOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (structure.empty()) return fail("structure: give the model structure TOML file");
+  if (taus_s.empty()) return fail("taus_s: give at least one time constant");
+  for (double t : taus_s)
+    if (!(t > 0.0)) return fail("taus_s: every tau must be > 0 (inf for output error)");
+  if (outputs.empty()) return fail("outputs: list the fitted channels");
+  if (noise_channels.size() != noise_rms.size())
+    return fail("noise_channels and noise_rms must have the same length");
+  for (double w : noise_rms)
+    if (!(w > 0.0) || !std::isfinite(w)) return fail("noise_rms: each must be > 0 and finite");
+  if (!(engine_scale_start > 0.0 && engine_scale_start <= 1.0))
+    return fail("engine_scale_start must be in (0, 1]");
+  if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  if (!(function_tolerance > 0.0 && function_tolerance < 1.0))
+    return fail("function_tolerance must be in (0, 1)");
+  try {
+    ValidateAeroProblemConfig(ProblemConfig(*this), "estimate options");
+  } catch (const InputError& e) {
+    return fail(e.what());
+  }
+  return true;
+}
+
+EstimateSummary RunEstimate(const EstimateOptions& options, const Aircraft& aircraft) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError("estimate options", error, "Fix the option");
+  if (options.maneuvers.empty())
+    throw InputError("estimate options: maneuvers", "no maneuver artifacts given",
+                     "List the maneuver artifacts written by ingest");
+  std::vector<Maneuver> maneuvers;
+  std::vector<InputRecord> inputs;
+  BatchOutcome read;
+  Calibration calibration;
+  const bool calibrate = !options.calibration.empty();
+  if (calibrate) {
+    calibration = ReadCalibrationArtifact(options.calibration);
+    inputs.push_back({options.calibration, Sha256OfFile(options.calibration), "calibration"});
+  }
+  for (const std::string& path : options.maneuvers) {
+    ++read.items;
+    try {
+      Maneuver m = ReadManeuverArtifact(path);
+      if (calibrate) ApplyCalibration(calibration, &m);
+      inputs.push_back({path, Sha256OfFile(path), "maneuver"});
+      maneuvers.push_back(std::move(m));
+      ++read.succeeded;
+    } catch (const InputError& e) {
+      read.failures.push_back({path, e.what()});
+    }
+  }
+  EstimateSummary s = RunEstimateOnManeuvers(options, aircraft, std::move(maneuvers), inputs);
+  s.outcome.items += read.failures.size();
+  s.outcome.failures.insert(s.outcome.failures.begin(), read.failures.begin(), read.failures.end());
+  return s;
+}
+
+EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options, const Aircraft& aircraft,
+                                       std::vector<Maneuver> maneuvers,
+                                       std::vector<InputRecord> inputs) {
+  const auto start = std::chrono::steady_clock::now();
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError("estimate options", error, "Fix the option");
+  IncrementModel model = LoadModelStructure(options.structure);
+  if (!options.free_parameters.empty()) {
+    std::vector<int> free;
+    for (const std::string& name : options.free_parameters) {
+      const auto j = model.FindParameter(name);
+      if (!j)
+        throw InputError(options.structure, "has no parameter '" + name + "'",
+                         "Name parameters as the structure does, e.g. CL.alpha_mach[2,3]");
+      free.push_back(*j);
+    }
+    model.SetFreeSet(free);
+  }
+  inputs.insert(inputs.begin(), {options.structure, Sha256OfFile(options.structure), "structure"});
+
+  const AeroProblemConfig config = ProblemConfig(options);
+  std::map<std::string, double> given;
+  for (size_t i = 0; i < options.noise_channels.size(); ++i)
+    given[options.noise_channels[i]] = options.noise_rms[i];
+  const std::map<std::string, double> weights = ChannelWeights(maneuvers, config, given);
+
+  EstimateSummary s;
+  std::vector<FilterData> data;
+  std::set<std::string> ids;
+  for (const Maneuver& m : maneuvers) {
+    ++s.outcome.items;
+    try {
+      if (!ids.insert(m.info.id).second)
+        throw InputError("maneuver " + m.info.id, "id appears twice", "Give unique ids");
+      data.push_back(MakeFilterData(m, aircraft, config, weights));
+      s.samples += m.num_samples();
+      ++s.outcome.succeeded;
+    } catch (const InputError& e) {
+      s.outcome.failures.push_back({m.info.id, e.what()});
+    }
+  }
+  if (data.empty())
+    throw InputError("estimate", "no usable maneuver", "See the failures: " + s.outcome.Report());
+  s.maneuvers = static_cast<int>(data.size());
+
+  Aircraft start_aircraft = aircraft;
+  start_aircraft.engine_scale = options.engine_scale_start;
+  AeroProblem problem(start_aircraft, std::move(model), std::move(data), config);
+  MultiManeuverEstimate estimate = problem.InitialEstimate();
+  const MultiManeuverEstimate apriori = estimate;
+
+  TauScheduleOptions schedule;
+  schedule.taus_s = options.taus_s;
+  schedule.lm.max_iterations = options.max_iterations;
+  schedule.lm.function_tolerance = options.function_tolerance;
+  schedule.lm.num_threads = options.num_threads;
+  const TauScheduleResult result = RunTauSchedule(&problem, schedule, &estimate);
+  s.converged = result.converged;
+
+  const std::vector<std::string> names = problem.GlobalNames();
+  ModelArtifact a;
+  a.aircraft_name = aircraft.name;
+  a.aircraft_source = aircraft.source;
+  for (const TauCase& c : result.cases) {
+    s.cases.push_back({c.tau_s, c.lm.iterations, c.lm.final_cost, c.fit.channels});
+    ModelScheduleCase mc;
+    mc.tau_s = c.tau_s;
+    mc.iterations = c.lm.iterations;
+    mc.initial_cost = c.lm.initial_cost;
+    mc.final_cost = c.lm.final_cost;
+    mc.termination = TerminationName(c.lm.termination);
+    mc.values = c.global;
+    for (const ChannelFit& f : c.fit.channels) {
+      mc.channels.push_back(f.channel);
+      mc.rms.push_back(f.rms);
+    }
+    a.schedule.push_back(std::move(mc));
+  }
+  const ParameterStatistics& st = result.statistics;
+  for (int j = 0; j < problem.num_global(); ++j) {
+    const bool flagged =
+        std::find(result.flagged.begin(), result.flagged.end(), j) != result.flagged.end();
+    s.parameters.push_back({names[j], estimate.global[j], st.std_error_scaled[j], flagged});
+  }
+  problem.SetTau(std::numeric_limits<double>::infinity());
+  s.output_error_cost_apriori = ComputeArchiveFit(problem, apriori, options.num_threads).cost;
+  s.output_error_cost_identified = ComputeArchiveFit(problem, estimate, options.num_threads).cost;
+
+  // The artifact.
+  IncrementModel final_model = problem.model();
+  final_model.SetParameterValues(problem.IncrementValues(estimate.global));
+  a.structure_toml = WriteModelStructureToml(final_model);
+  a.parameter_names = final_model.parameter_names();
+  a.parameter_values = Eigen::Map<const Eigen::VectorXd>(final_model.parameter_values().data(),
+                                                         final_model.parameter_count());
+  for (bool f : final_model.free_mask()) a.parameter_free.push_back(f ? 1 : 0);
+  a.engine_scale = problem.EngineScale(estimate.global);
+  a.engine_scale_estimated = options.estimate_engine_scale;
+  a.estimate_names = names;
+  a.estimate_values = estimate.global;
+  a.std_error = st.std_error;
+  a.std_error_scaled = st.std_error_scaled;
+  a.covariance = st.covariance;
+  a.correlation = st.correlation;
+  a.flagged = result.flagged;
+  a.unidentifiable = st.unidentifiable;
+  a.rank = st.rank;
+  a.residual_variance = st.residual_variance;
+  a.local_names = problem.LocalNames();
+  a.local_values.resize(problem.num_maneuvers(), problem.columns().num_local());
+  for (int k = 0; k < problem.num_maneuvers(); ++k) {
+    a.maneuvers.push_back(problem.data(k).id);
+    if (a.local_values.cols() > 0) a.local_values.row(k) = estimate.local[k].transpose();
+  }
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  a.summary = s.BriefReport();
+  if (!options.output.empty()) {
+    WriteModelArtifact(options.output, a,
+                       Provenance{"estimate", std::move(inputs), OptionFields(options)});
+    s.artifact = options.output;
+  }
+  return s;
+}
+
+}  // namespace aeroid

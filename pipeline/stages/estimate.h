@@ -1,0 +1,108 @@
+// The estimate stage (aeroid-estimate): identifies the increment's knot
+// values and K_e from an archive of maneuver artifacts with the paper's
+// simple filter and tau schedule, and writes the model artifact
+// (estimation/model_artifact.h, schemas/model.md).
+//
+//   EstimateOptions options;
+//   options.structure = "workflows/structures/hfb320_linear.toml";
+//   options.maneuvers = {"out/hfb320_1_10.h5"};
+//   options.output = "out/model.h5";
+//   EstimateSummary summary = RunEstimate(options, aircraft);
+//   std::cout << summary.BriefReport();
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/maneuver.h"
+#include "estimation/tau_schedule.h"
+#include "io/provenance.h"
+#include "model/aircraft.h"
+#include "stages/batch.h"
+
+namespace aeroid {
+
+struct EstimateOptions {
+  std::string structure;               // model structure TOML (workflows/structures/)
+  std::vector<std::string> maneuvers;  // maneuver artifacts (.h5)
+  std::string calibration;             // calibration artifact of the kinematic stage, "" = none
+  std::string output;                  // model artifact to write (.h5)
+  std::vector<double> taus_s = {0.05, 0.5, 1.0, 3.0};              // schedule, s, each > 0
+  std::vector<std::string> outputs = AeroProblemConfig().outputs;  // fitted channels
+  std::vector<std::string> noise_channels;                         // channels with a given W_j ...
+  std::vector<double> noise_rms;             // ... and their rms noise, SI, > 0
+  std::vector<std::string> initial_states;   // per-maneuver initial-state corrections
+  std::vector<std::string> output_biases;    // per-maneuver output biases
+  std::vector<std::string> clamped_states;   // states taken from the measurements
+  std::vector<std::string> free_parameters;  // increment parameters to estimate, [] = structure's
+  bool estimate_engine_scale = true;         // K_e free in (0, 1]
+  double engine_scale_start = 1.0;           // K_e start, (0, 1]
+  std::string prediction = "euler";          // filter prediction: "euler" (paper) or "heun"
+  int max_iterations = 30;                   // LM iterations per case, >= 1
+  double function_tolerance = 1e-6;          // relative cost decrease that ends a case, (0, 1)
+  int num_threads = 0;                       // worker threads, 0 = all cores
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v("structure", structure, "model structure TOML file", "");
+    v("maneuvers", maneuvers, "maneuver artifacts", "");
+    v("calibration", calibration, "calibration artifact, \"\" = none", "");
+    v("output", output, "model artifact to write", "");
+    v("taus_s", taus_s, "tau schedule, each > 0 (inf = output error)", "s");
+    v("outputs", outputs, "fitted channels", "");
+    v("noise_channels", noise_channels, "channels whose noise level is given", "");
+    v("noise_rms", noise_rms, "rms noise of noise_channels (W_j), > 0", "SI");
+    v("initial_states", initial_states, "per-maneuver initial-state corrections", "");
+    v("output_biases", output_biases, "per-maneuver output biases", "");
+    v("clamped_states", clamped_states, "states replaced by their measurement", "");
+    v("free_parameters", free_parameters, "increment parameters to estimate, [] = structure's", "");
+    v("estimate_engine_scale", estimate_engine_scale, "estimate K_e in (0, 1]", "");
+    v("engine_scale_start", engine_scale_start, "start value of K_e, (0, 1]", "");
+    v("prediction", prediction, "filter prediction: euler (the paper's) or heun", "");
+    v("max_iterations", max_iterations, "LM iterations per case, >= 1", "");
+    v("function_tolerance", function_tolerance, "relative cost decrease ending a case", "");
+    v("num_threads", num_threads, "worker threads, 0 = all cores", "");
+  }
+  bool IsValid(std::string* error) const;
+};
+
+struct EstimateParameter {
+  std::string name;
+  double value = 0.0, std_error = 0.0;  // Cramer-Rao bound (scaled by the fit)
+  bool flagged = false;                 // bound larger than the value
+};
+
+struct EstimateCase {
+  double tau_s = 0.0;
+  int iterations = 0;
+  double cost = 0.0;
+  std::vector<ChannelFit> fit;
+};
+
+struct EstimateSummary {
+  int maneuvers = 0;  // used
+  long samples = 0;
+  std::vector<EstimateCase> cases;
+  std::vector<EstimateParameter> parameters;  // final estimates, K_e last if estimated
+  double output_error_cost_apriori = 0.0;     // tau = inf, start values
+  double output_error_cost_identified = 0.0;  // tau = inf, final values
+  bool converged = false;
+  BatchOutcome outcome;  // per maneuver
+  double seconds = 0.0;
+  std::string artifact;
+  // Per case: tau, iterations, cost, per-channel rms; then the estimates with
+  // bounds (flagged ones marked) and the output-error fits.
+  std::string BriefReport() const;
+};
+
+// Reads the maneuvers (a bad one fails alone), applies the calibration,
+// runs the schedule, writes the artifact. InputError for bad options, a bad
+// structure or calibration, or when no maneuver is usable.
+EstimateSummary RunEstimate(const EstimateOptions& options, const Aircraft& aircraft);
+
+// The same on maneuvers already in memory (ids must be unique).
+EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options, const Aircraft& aircraft,
+                                       std::vector<Maneuver> maneuvers,
+                                       std::vector<InputRecord> inputs = {});
+
+}  // namespace aeroid

@@ -1,0 +1,180 @@
+// Benchmark of the aerodynamic-mode estimation at the paper's scale: 90
+// increment parameters over 90,000 samples (50 maneuvers of 90 s at 20 Hz;
+// the paper's run took about 40 h for its whole schedule). Prints the time of
+// one residual + Jacobian evaluation of the archive (with each maneuver's
+// normal-equation block, as the LM forms it) and of the whole four-case tau
+// schedule, on 1 and 2 threads, and the peak memory (getrusage).
+//   bench_estimate [--maneuvers 50] [--duration 90] [--iterations 6]
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdio>
+#include <random>
+
+#include <CLI/CLI.hpp>
+
+#include "core/parallel.h"
+#include "estimation/aero_synthetic.h"
+#include "estimation/increment_binding.h"
+#include "estimation/tau_schedule.h"
+#include "model/model_structure.h"
+
+using namespace aeroid;
+
+namespace {
+
+// 25 + 25 + 25 + 5 + 5 + 5 = 90 parameters.
+const char* kStructure = R"(
+format = "aeroid-model-structure-1"
+name = "bench 90"
+[reference]
+wing_area = 30.0972
+span = 14.49
+chord = 1.215
+[knots]
+alpha = {values = [-2, 1, 4, 7, 10], unit = "deg"}
+mach = {values = [0.25, 0.3, 0.35, 0.4, 0.45]}
+[[term]]
+coefficient = "CL"
+name = "alpha_mach"
+inputs = ["alpha", "mach"]
+knots = ["alpha", "mach"]
+[[term]]
+coefficient = "CD"
+name = "alpha_mach"
+inputs = ["alpha", "mach"]
+knots = ["alpha", "mach"]
+[[term]]
+coefficient = "Cm"
+name = "alpha_mach"
+inputs = ["alpha", "mach"]
+knots = ["alpha", "mach"]
+[[term]]
+coefficient = "CY"
+name = "beta"
+inputs = ["mach"]
+knots = ["mach"]
+multiplier = "beta"
+[[term]]
+coefficient = "Cl_stab"
+name = "p"
+inputs = ["mach"]
+knots = ["mach"]
+multiplier = "p_hat"
+[[term]]
+coefficient = "Cn_stab"
+name = "r"
+inputs = ["mach"]
+knots = ["mach"]
+multiplier = "r_hat"
+)";
+
+double Seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double PeakRssMb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;  // kB on Linux
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int maneuvers = 50, iterations = 6;
+  double duration = 90.0;
+  CLI::App app("aerodynamic-mode estimation benchmark");
+  app.add_option("--maneuvers", maneuvers, "maneuvers in the archive");
+  app.add_option("--duration", duration, "seconds per maneuver (20 Hz)");
+  app.add_option("--iterations", iterations, "LM iterations per tau case at most");
+  CLI11_PARSE(app, argc, argv);
+
+  IncrementModel truth = LoadModelStructureString(kStructure, "bench structure");
+  std::vector<double> theta(truth.parameter_count());
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (int j = 0; j < truth.parameter_count(); ++j) {
+    const Coefficient c = truth.parameter_coefficient(j);
+    const double scale = c == Coefficient::kCL ? 0.02 : c == Coefficient::kCD ? 0.002 : 0.004;
+    theta[j] = scale * normal(rng);
+  }
+  truth.SetParameterValues(theta);
+  const Aircraft apriori = MakeLinearBaselineJet();
+  Aircraft flown = WithIncrement(apriori, truth, truth.parameter_values());
+  flown.engine_scale = 0.9;
+
+  auto t0 = std::chrono::steady_clock::now();
+  std::vector<Maneuver> archive(maneuvers);
+  ParallelFor(maneuvers, 2, [&](int k) {
+    SyntheticManeuverSpec s;
+    s.id = "m" + std::to_string(k);
+    s.airspeed_mps = 95.0 + 10.0 * (k % 5);
+    s.altitude_m = 1500.0 + 500.0 * (k % 4);
+    s.duration_s = duration;
+    s.aileron_rad = 0.03;
+    s.rudder_rad = 0.03;
+    s.thrust_step = (k % 2 == 0) ? 0.2 : -0.2;
+    s.seed = 1000 + k;
+    archive[k] = SimulateManeuver(flown, s);
+  });
+  long samples = 0;
+  for (const Maneuver& m : archive) samples += m.num_samples();
+  std::printf("archive: %d maneuvers, %ld samples, %d parameters (simulated in %.1f s)\n",
+              maneuvers, samples, truth.parameter_count(), Seconds(t0));
+
+  AeroProblemConfig config;
+  config.estimate_engine_scale = false;  // exactly the 90 increment parameters
+  const std::map<std::string, double> weights = ChannelWeights(archive, config, {});
+  auto make_problem = [&] {
+    std::vector<FilterData> data;
+    for (const Maneuver& m : archive) data.push_back(MakeFilterData(m, apriori, config, weights));
+    IncrementModel start = LoadModelStructureString(kStructure, "bench structure");
+    Aircraft a = apriori;
+    a.engine_scale = 0.9;
+    return std::make_unique<AeroProblem>(a, std::move(start), std::move(data), config);
+  };
+
+  double eval_time[3] = {0, 0, 0}, schedule_time[3] = {0, 0, 0};
+  for (int threads : {1, 2}) {
+    auto problem = make_problem();
+    problem->SetTau(0.5);
+    const MultiManeuverEstimate start = problem->InitialEstimate();
+    // One evaluation: residuals, Jacobians and each maneuver's J^T J, J^T r.
+    const int ng = problem->num_global();
+    std::vector<double> costs(maneuvers);
+    double best = 1e30;
+    for (int rep = 0; rep < 2; ++rep) {
+      t0 = std::chrono::steady_clock::now();
+      ParallelFor(maneuvers, threads, [&](int k) {
+        ManeuverResiduals r;
+        problem->Evaluate(k, start.global, start.local[k], true, &r);
+        Eigen::MatrixXd h = Eigen::MatrixXd::Zero(ng, ng);
+        h.selfadjointView<Eigen::Lower>().rankUpdate(r.jac_global.transpose());
+        costs[k] = 0.5 * r.residuals.squaredNorm() + 1e-300 * h(0, 0);
+      });
+      best = std::min(best, Seconds(t0));
+    }
+    eval_time[threads] = best;
+    std::printf("threads %d: one residual+Jacobian evaluation %.3f s\n", threads, best);
+
+    MultiManeuverEstimate estimate = start;
+    TauScheduleOptions options;
+    options.lm.num_threads = threads;
+    options.lm.max_iterations = iterations;
+    options.lm.function_tolerance = 1e-6;
+    t0 = std::chrono::steady_clock::now();
+    const TauScheduleResult result = RunTauSchedule(problem.get(), options, &estimate);
+    schedule_time[threads] = Seconds(t0);
+    std::printf("threads %d: schedule %.1f s;", threads, schedule_time[threads]);
+    for (const TauCase& c : result.cases)
+      std::printf(" tau %.2g: %d it cost %.4g;", c.tau_s, c.lm.iterations, c.lm.final_cost);
+    double err = 0.0;
+    for (int j = 0; j < ng; ++j) err = std::max(err, std::abs(estimate.global[j] - theta[j]));
+    std::printf(" max |theta - truth| %.3g\n", err);
+  }
+  std::printf("speed-up on 2 threads: evaluation %.2f, schedule %.2f\n",
+              eval_time[1] / eval_time[2], schedule_time[1] / schedule_time[2]);
+  std::printf("peak memory (max RSS): %.0f MB\n", PeakRssMb());
+  return 0;
+}
