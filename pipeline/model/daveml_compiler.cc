@@ -242,6 +242,9 @@ int DaveMlCompiler::CompileFunction(const DaveMlFunction& fn) {
   for (size_t d = dims; d-- > 0;)
     table.strides[d] =
         d + 1 == dims ? 1 : table.strides[d + 1] * static_cast<int>(breakpoints[d + 1].size());
+  // A single-breakpoint dimension reads the same value at both corners.
+  for (size_t d = 0; d < dims; ++d)
+    if (breakpoints[d].size() == 1) table.strides[d] = 0;
   for (size_t d = 0; d < dims; ++d) {
     const DaveMlIndependentRef& ref = fn.independents[d];
     const bool continuous = ref.interpolation == Interpolation::kLinear ||

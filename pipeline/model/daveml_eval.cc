@@ -31,6 +31,9 @@ inline double Step(const DaveMlPlan& plan, const PlanInstruction& ins, const dou
     case PlanOp::kSub:
       p->a = 1.0, p->b = -1.0;
       return a - b;
+    case PlanOp::kMulAdd:
+      p->a = b, p->b = a, p->c = 1.0;
+      return a * b + r[ins.c];
     case PlanOp::kMul:
       p->a = b, p->b = a;
       return a * b;
@@ -160,6 +163,49 @@ void RunInstruction(const DaveMlPlan& plan, const PlanInstruction& ins, double* 
   if (ins.op != PlanOp::kSearch) regs[ins.dst] = v;
 }
 
+namespace {
+
+// The tangent pass with the row length known at compile time when kN > 0
+// (the loops over inputs then unroll and vectorise); kN == 0 is the general case.
+template <int kN>
+void RunWithTangents(const DaveMlPlan& plan, double* regs, SearchResult* searches, double* tangents,
+                     int n_dynamic) {
+  const int n = kN > 0 ? kN : n_dynamic;
+  double grad[kMaxTableDimensions];
+  for (const PlanInstruction& ins : plan.instructions) {
+    Partials p;
+    const double v = Step<true>(plan, ins, regs, searches, &p, grad);
+    if (ins.op == PlanOp::kSearch) continue;
+    regs[ins.dst] = v;
+    double* out = tangents + static_cast<size_t>(ins.dst) * n;
+    for (int k = 0; k < n; ++k) out[k] = 0.0;
+    // Terms with a zero partial are skipped, not multiplied: an unselected
+    // piecewise branch or a held table input may carry an infinite tangent
+    // (0 * inf would be NaN).
+    if (ins.op == PlanOp::kTable) {
+      const PlanTable& table = plan.tables[ins.aux];
+      for (size_t d = 0; d < table.searches.size(); ++d) {
+        if (grad[d] == 0.0) continue;
+        const double* in =
+            tangents + static_cast<size_t>(plan.searches[table.searches[d]].input) * n;
+        for (int k = 0; k < n; ++k) out[k] += grad[d] * in[k];
+      }
+      continue;
+    }
+    const double* ta = tangents + static_cast<size_t>(ins.a) * n;
+    const double* tb = tangents + static_cast<size_t>(ins.b) * n;
+    const double* tc = tangents + static_cast<size_t>(ins.c) * n;
+    if (p.a != 0.0)
+      for (int k = 0; k < n; ++k) out[k] += p.a * ta[k];
+    if (p.b != 0.0)
+      for (int k = 0; k < n; ++k) out[k] += p.b * tb[k];
+    if (p.c != 0.0)
+      for (int k = 0; k < n; ++k) out[k] += p.c * tc[k];
+  }
+}
+
+}  // namespace
+
 void RunPlan(const DaveMlPlan& plan, double* regs, SearchResult* searches, double* tangents,
              int n) {
   if (tangents == nullptr) {
@@ -170,37 +216,25 @@ void RunPlan(const DaveMlPlan& plan, double* regs, SearchResult* searches, doubl
     }
     return;
   }
-  double grad[kMaxTableDimensions];
-  for (const PlanInstruction& ins : plan.instructions) {
-    Partials p;
-    const double v = Step<true>(plan, ins, regs, searches, &p, grad);
-    if (ins.op == PlanOp::kSearch) continue;
-    regs[ins.dst] = v;
-    double* out = tangents + static_cast<size_t>(ins.dst) * n;
-    if (ins.op == PlanOp::kTable) {
-      const PlanTable& table = plan.tables[ins.aux];
-      for (int k = 0; k < n; ++k) out[k] = 0.0;
-      for (size_t d = 0; d < table.searches.size(); ++d) {
-        const double* in =
-            tangents + static_cast<size_t>(plan.searches[table.searches[d]].input) * n;
-        for (int k = 0; k < n; ++k) out[k] += grad[d] * in[k];
-      }
-      continue;
-    }
-    // Terms with a zero partial are skipped, not multiplied: an unselected
-    // piecewise branch may hold an infinite tangent (0 * inf would be NaN).
-    const double* ta = tangents + static_cast<size_t>(ins.a) * n;
-    const double* tb = tangents + static_cast<size_t>(ins.b) * n;
-    const double* tc = tangents + static_cast<size_t>(ins.c) * n;
-    if (p.a != 0.0) {
-      for (int k = 0; k < n; ++k) out[k] = p.a * ta[k];
-    } else {
-      for (int k = 0; k < n; ++k) out[k] = 0.0;
-    }
-    if (p.b != 0.0)
-      for (int k = 0; k < n; ++k) out[k] += p.b * tb[k];
-    if (p.c != 0.0)
-      for (int k = 0; k < n; ++k) out[k] += p.c * tc[k];
+  switch (n) {
+    case 1:
+      return RunWithTangents<1>(plan, regs, searches, tangents, n);
+    case 2:
+      return RunWithTangents<2>(plan, regs, searches, tangents, n);
+    case 3:
+      return RunWithTangents<3>(plan, regs, searches, tangents, n);
+    case 4:
+      return RunWithTangents<4>(plan, regs, searches, tangents, n);
+    case 6:
+      return RunWithTangents<6>(plan, regs, searches, tangents, n);
+    case 8:
+      return RunWithTangents<8>(plan, regs, searches, tangents, n);
+    case 9:
+      return RunWithTangents<9>(plan, regs, searches, tangents, n);
+    case 12:
+      return RunWithTangents<12>(plan, regs, searches, tangents, n);
+    default:
+      return RunWithTangents<0>(plan, regs, searches, tangents, n);
   }
 }
 

@@ -26,6 +26,7 @@ enum class PlanOp : std::uint8_t {
   kAdd,
   kSub,
   kMul,
+  kMulAdd,  // dst = a * b + c (plus over products, fused)
   kDiv,
   kPow,
   kAbs,

@@ -56,6 +56,7 @@ int PlanBuilder::EmitExpression(const DaveMlExpr& e, const Resolver& resolve) {
   using Kind = DaveMlExpr::Kind;
   if (e.kind == Kind::kNumber) return Constant(e.number);
   if (e.kind == Kind::kVariable) return resolve(e.name, e.line);
+  if (e.kind == Kind::kApply && e.name == "plus") return EmitSum(e, resolve);
   std::vector<int> r;
   for (const DaveMlExpr& arg : e.args) r.push_back(EmitExpression(arg, resolve));
   if (e.kind == Kind::kPiecewise) {
@@ -67,7 +68,6 @@ int PlanBuilder::EmitExpression(const DaveMlExpr& e, const Resolver& resolve) {
   }
   const std::string& op = e.name;
   auto unary = [&](PlanOp o) { return Emit(o, r[0]); };
-  if (op == "plus") return Chain(PlanOp::kAdd, r);
   if (op == "times") return Chain(PlanOp::kMul, r);
   if (op == "minus") return r.size() == 1 ? unary(PlanOp::kNeg) : Emit(PlanOp::kSub, r[0], r[1]);
   if (op == "divide") return Emit(PlanOp::kDiv, r[0], r[1]);
@@ -108,6 +108,27 @@ int PlanBuilder::EmitExpression(const DaveMlExpr& e, const Resolver& resolve) {
   }
   AEROID_CHECK_MSG(false, "MathML operator '" + op + "' passed the parser but has no lowering");
   return 0;
+}
+
+int PlanBuilder::EmitSum(const DaveMlExpr& e, const Resolver& resolve) {
+  // Terms that are products of two factors fold into fused multiply-adds:
+  // plus(c, times(a, b), times(d, f)) -> muladd(d, f, muladd(a, b, c)).
+  std::vector<int> plain;
+  std::vector<std::pair<int, int>> products;
+  for (const DaveMlExpr& arg : e.args) {
+    if (arg.kind == DaveMlExpr::Kind::kApply && arg.name == "times" && arg.args.size() == 2)
+      products.emplace_back(EmitExpression(arg.args[0], resolve),
+                            EmitExpression(arg.args[1], resolve));
+    else
+      plain.push_back(EmitExpression(arg, resolve));
+  }
+  size_t first_product = 0;
+  if (plain.empty())
+    plain.push_back(Emit(PlanOp::kMul, products[0].first, products[0].second)), first_product = 1;
+  int acc = Chain(PlanOp::kAdd, plain);
+  for (size_t i = first_product; i < products.size(); ++i)
+    acc = Emit(PlanOp::kMulAdd, products[i].first, products[i].second, acc);
+  return acc;
 }
 
 int PlanBuilder::SearchFor(const PlanSearch& s) {

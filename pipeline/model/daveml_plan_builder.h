@@ -43,6 +43,7 @@ class PlanBuilder {
  private:
   int NewRegister(double initial, bool constant);
   int Chain(PlanOp op, const std::vector<int>& regs);
+  int EmitSum(const DaveMlExpr& plus, const Resolver& resolve);
   int SearchFor(const PlanSearch& search);
 
   DaveMlPlan plan_;

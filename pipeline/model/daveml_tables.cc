@@ -34,7 +34,14 @@ SearchResult SearchBreakpoints(const PlanSearch& s, double x) {
     r.dt_dx = (!held && (inside || s.extrapolate_above)) ? inv_h : 0.0;
     return r;
   }
-  int i = static_cast<int>(std::upper_bound(bp.begin(), bp.end(), x) - bp.begin()) - 1;
+  int i;
+  if (n <= 32) {  // branch-free count of breakpoints <= x: no mispredicted jumps
+    int count = 0;
+    for (int k = 1; k < n - 1; ++k) count += bp[k] <= x;
+    i = count;
+  } else {
+    i = static_cast<int>(std::upper_bound(bp.begin(), bp.end(), x) - bp.begin()) - 1;
+  }
   const double inv_h = 1.0 / (bp[i + 1] - bp[i]);
   r.index = i;
   r.t = (x - bp[i]) * inv_h;
@@ -102,18 +109,44 @@ double Spline1d(const PlanSearch& s, const PlanTable& table, const SearchResult&
 
 double InterpolateTable(const DaveMlPlan& plan, const PlanTable& table,
                         const SearchResult* searches, double* grad) {
+  // Strides of single-breakpoint dimensions are 0 (set by the compiler), so
+  // both corners of such a dimension read the same value.
   const int dims = static_cast<int>(table.searches.size());
-  if (dims == 1 && table.interpolation[0] == Interpolation::kCubicSpline)
-    return Spline1d(plan.searches[table.searches[0]], table, searches[table.searches[0]], grad);
+  const double* data = table.data.data();
+  if (dims == 1) {
+    const SearchResult& r = searches[table.searches[0]];
+    if (table.interpolation[0] == Interpolation::kCubicSpline)
+      return Spline1d(plan.searches[table.searches[0]], table, r, grad);
+    double w[2], dw[2];
+    CornerWeights(table.interpolation[0], r.t, w, dw);
+    const double* y = data + r.index * table.strides[0];
+    const double y1 = y[table.strides[0]];
+    if (grad) grad[0] = (dw[0] * y[0] + dw[1] * y1) * r.dt_dx;
+    return w[0] * y[0] + w[1] * y1;
+  }
+  if (dims == 2) {
+    const SearchResult& r0 = searches[table.searches[0]];
+    const SearchResult& r1 = searches[table.searches[1]];
+    double u[2], du[2], v[2], dv[2];
+    CornerWeights(table.interpolation[0], r0.t, u, du);
+    CornerWeights(table.interpolation[1], r1.t, v, dv);
+    const int s0 = table.strides[0], s1 = table.strides[1];
+    const double* y = data + r0.index * s0 + r1.index * s1;
+    const double y00 = y[0], y01 = y[s1], y10 = y[s0], y11 = y[s0 + s1];
+    const double lo = v[0] * y00 + v[1] * y01, hi = v[0] * y10 + v[1] * y11;
+    if (grad) {
+      grad[0] = (du[0] * lo + du[1] * hi) * r0.dt_dx;
+      grad[1] =
+          (u[0] * (dv[0] * y00 + dv[1] * y01) + u[1] * (dv[0] * y10 + dv[1] * y11)) * r1.dt_dx;
+    }
+    return u[0] * lo + u[1] * hi;
+  }
   double w[kMaxTableDimensions][2], dw[kMaxTableDimensions][2];
-  int base = 0, step[kMaxTableDimensions];
+  int base = 0;
   for (int d = 0; d < dims; ++d) {
     const SearchResult& r = searches[table.searches[d]];
     CornerWeights(table.interpolation[d], r.t, w[d], dw[d]);
     base += r.index * table.strides[d];
-    const bool single = plan.searches[table.searches[d]].breakpoints.size() == 1;
-    step[d] = single ? 0 : table.strides[d];
-    if (single) w[d][0] = 1.0, w[d][1] = 0.0, dw[d][0] = dw[d][1] = 0.0;
   }
   double value = 0.0;
   double g[kMaxTableDimensions] = {};
@@ -122,10 +155,10 @@ double InterpolateTable(const DaveMlPlan& plan, const PlanTable& table,
     double weight = 1.0;
     for (int d = 0; d < dims; ++d) {
       const int bit = (corner >> (dims - 1 - d)) & 1;
-      offset += bit * step[d];
+      offset += bit * table.strides[d];
       weight *= w[d][bit];
     }
-    const double y = table.data[offset];
+    const double y = data[offset];
     value += weight * y;
     if (grad) {
       for (int d = 0; d < dims; ++d) {

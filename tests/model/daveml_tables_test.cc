@@ -218,6 +218,28 @@ TEST(DaveMlTables, ReadsUngriddedAndInlinePointFunctions) {
   EXPECT_DOUBLE_EQ(out[1], 4.0);
 }
 
+TEST(DaveMlTables, TreatASingleBreakpointDimensionAsConstant) {
+  const std::string text =
+      "<DAVEfunc>\n<variableDef varID=\"x\" units=\"nd\"><isInput/></variableDef>\n"
+      "<variableDef varID=\"y\" units=\"nd\"><isInput/></variableDef>\n"
+      "<variableDef varID=\"f\" units=\"nd\"><isOutput/></variableDef>\n"
+      "<breakpointDef bpID=\"ONE\"><bpVals>5</bpVals></breakpointDef>\n"
+      "<breakpointDef bpID=\"B\"><bpVals>0 2</bpVals></breakpointDef>\n"
+      "<function name=\"F\"><independentVarRef varID=\"x\"/><independentVarRef varID=\"y\"/>"
+      "<dependentVarRef varID=\"f\"/><functionDefn><griddedTableDef gtID=\"T\"><breakpointRefs>"
+      "<bpRef bpID=\"ONE\"/><bpRef bpID=\"B\"/></breakpointRefs><dataTable>1 3</dataTable>"
+      "</griddedTableDef></functionDefn></function>\n</DAVEfunc>\n";
+  DaveMlModel model = ParseDaveMl(text, "single.dml");
+  for (double x : {-4.0, 5.0, 12.0}) {
+    const double in[2] = {x, 0.5};
+    double f = 0.0, jac[2] = {};
+    model.EvaluateWithJacobian(in, &f, jac);
+    EXPECT_DOUBLE_EQ(f, 1.5);
+    EXPECT_EQ(jac[0], 0.0);
+    EXPECT_DOUBLE_EQ(jac[1], 1.0);
+  }
+}
+
 TEST(DaveMlTables, RefuseCubicSplinesOnMoreThanOneDimension) {
   std::string text =
       "<DAVEfunc>\n<variableDef varID=\"x\" units=\"nd\"><isInput/></variableDef>\n"
