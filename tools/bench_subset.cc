@@ -45,7 +45,7 @@ std::vector<Sample> Maneuver(int index, double seconds, std::mt19937& rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const double mach0 = 0.32 + 0.58 * u(rng), alt_m = (5000.0 + 25000.0 * u(rng)) * 0.3048;
   const double alpha_trim = (2.0 + 8.0 * (0.9 - mach0) / 0.6 + 2.0 * u(rng)) * kDeg;
-  const double sweep_offset = index % 3 == 1 ? (32.0 * u(rng) - 16.0) * kDeg : 0.0;
+  const double sweep_offset = index % 3 == 1 ? (36.0 * u(rng) - 18.0) * kDeg : 0.0;
   const auto air = aeroid::StandardAtmosphere(alt_m);
   const int type = index % 3;
   const double peak = (15.0 + 25.0 * u(rng)) * kDeg, amp = (3.0 + 7.0 * u(rng)) * kDeg;
@@ -186,9 +186,10 @@ int main(int argc, char** argv) {
   app.add_flag("--skip-r", skip_r, "do not run R's leaps");
   CLI11_PARSE(app, argc, argv);
 
-  const NaturalCubicSpline sa({-4 * kDeg, 7 * kDeg, 18 * kDeg, 29 * kDeg, 40 * kDeg});
-  const NaturalCubicSpline sm({0.3, 0.45, 0.6, 0.75, 0.9});
-  const NaturalCubicSpline sw({-16 * kDeg, -8 * kDeg, 0.0, 8 * kDeg, 16 * kDeg});
+  // The knots of workflows/structures/f14_table5.toml.
+  const NaturalCubicSpline sa({-4 * kDeg, 5 * kDeg, 14 * kDeg, 25 * kDeg, 40 * kDeg});
+  const NaturalCubicSpline sm({0.3, 0.5, 0.7, 0.85, 0.95});
+  const NaturalCubicSpline sw({-20 * kDeg, -10 * kDeg, 0.0, 10 * kDeg, 20 * kDeg});
   std::mt19937 rng(seed);
   std::normal_distribution<double> gauss(0.0, noise);
   const Eigen::VectorXd truth = Truth();
@@ -221,8 +222,8 @@ int main(int argc, char** argv) {
       (truth.array() != 0).count());
   std::cout << search.BriefReport() << "\n";
   if (!search.excluded_dependent.empty()) {
-    std::cout << "dependent columns left out (functions of alpha alone, in both CL(a,M) and "
-                 "CL_sweep(a,dSweep)):";
+    std::cout << "dependent columns left out (alpha-only functions spanned by both CL(a,M) and "
+                 "CL_sweep(a,dSweep); knots the data do not excite):";
     for (int c : search.excluded_dependent) std::cout << " " << CandidateNames()[c];
     std::cout << "\n";
   }
