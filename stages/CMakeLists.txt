@@ -3,3 +3,6 @@
 
 add_executable(aeroid_kinematic aeroid_kinematic.cc)
 target_link_libraries(aeroid_kinematic PRIVATE aeroid_stages CLI11::CLI11)
+
+add_executable(aeroid_ingest aeroid_ingest.cc)
+target_link_libraries(aeroid_ingest PRIVATE aeroid_stages CLI11::CLI11)

@@ -20,3 +20,6 @@ target_link_libraries(bench_kinematic PRIVATE aeroid_stages CLI11::CLI11)
 
 add_executable(bench_estimate bench_estimate.cc)
 target_link_libraries(bench_estimate PRIVATE aeroid_estimation CLI11::CLI11)
+
+add_executable(bench_ingest bench_ingest.cc)
+target_link_libraries(bench_ingest PRIVATE aeroid_stages CLI11::CLI11)

@@ -4,6 +4,7 @@ add_library(aeroid_stages
   estimate.cc
   estimate_report.cc
   batch.cc
+  ingest.cc
   kinematic.cc
   kinematic_report.cc
 )

@@ -1,0 +1,264 @@
+// The ingest stage (see ingest.h): list the inputs, map and check each file in
+// parallel, write one artifact per maneuver, and sum up in input order.
+#include "stages/ingest.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <set>
+
+#include "core/error.h"
+#include "core/options.h"
+#include "core/parallel.h"
+#include "core/progress.h"
+#include "io/maneuver_artifact.h"
+#include "io/maneuver_builder.h"
+#include "io/manifest.h"
+#include "io/map_channels.h"
+
+namespace aeroid {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct FileResult {
+  std::vector<IngestedManeuver> written;
+  int64_t bytes = 0;
+  int warnings = 0;
+  std::string failure;  // empty on success
+};
+
+std::string WithThousands(int64_t v) {
+  std::string s = std::to_string(v);
+  for (int i = static_cast<int>(s.size()) - 3; i > (s[0] == '-' ? 1 : 0); i -= 3) s.insert(i, ",");
+  return s;
+}
+
+// Options recorded in provenance: everything but the thread count, which never
+// changes a result (so 1 and 2 threads give byte-identical artifacts).
+std::vector<OptionField> ProvenanceOptions(const IngestOptions& o) {
+  std::vector<OptionField> out;
+  for (auto& f : OptionFields(o))
+    if (f.name != "num_threads") out.push_back(f);
+  return out;
+}
+
+FileResult IngestFile(const std::string& path, const std::string& id, const ChannelMap& map,
+                      const Manifest* manifest, const IngestOptions& options,
+                      const QualityPolicy& policy) {
+  FileResult result;
+  RawFile raw = ReadRawFile(map, path);
+  result.bytes += raw.bytes;
+  std::optional<RawFile> time_file;
+  const std::string time_path = map.TimeFileFor(path);
+  if (!time_path.empty()) {
+    time_file = ReadDelimitedFile(time_path, map.time_file_format);
+    result.bytes += time_file->bytes;
+  }
+  RawSeries series = ApplyChannelMap(map, raw, time_file ? &*time_file : nullptr);
+
+  ManeuverInfo base;
+  base.id = id;
+  base.source_file = path;
+  base.source_sha256 = raw.sha256;
+  base.aircraft = map.aircraft;
+  base.maneuver_type = map.maneuver_type;
+  base.configuration = map.configuration;
+  if (manifest) {
+    if (const ManifestEntry* e = manifest->Find(path)) {
+      if (!e->maneuver_type.empty()) base.maneuver_type = e->maneuver_type;
+      base.mach = e->mach;
+      base.altitude = e->altitude;
+      for (const auto& [k, v] : e->configuration) base.configuration[k] = v;
+    }
+  }
+  std::vector<Maneuver> maneuvers = BuildManeuvers(std::move(series), map, policy, base);
+
+  Provenance prov;
+  prov.stage = "ingest";
+  prov.inputs.push_back({path, raw.sha256, "raw_data"});
+  if (time_file) prov.inputs.push_back({time_path, time_file->sha256, "time_data"});
+  prov.inputs.push_back({map.path, map.sha256, "channel_map"});
+  if (manifest) prov.inputs.push_back({manifest->path, manifest->sha256, "manifest"});
+  prov.options = ProvenanceOptions(options);
+
+  for (const Maneuver& m : maneuvers) {
+    IngestedManeuver w;
+    w.id = m.info.id;
+    w.source = path;
+    w.artifact = (fs::path(options.output) / (m.info.id + ".h5")).string();
+    w.samples = m.num_samples();
+    w.sample_rate = m.info.sample_rate;
+    w.duration = m.num_samples() > 1 ? m.time[m.num_samples() - 1] - m.time[0] : 0.0;
+    for (const auto& q : m.quality) w.warnings += q.severity != Severity::kInfo;
+    WriteManeuverArtifact(w.artifact, m, prov);
+    result.warnings += w.warnings;
+    result.written.push_back(std::move(w));
+  }
+  return result;
+}
+
+void CollectFolder(const fs::path& dir, bool recursive, const ChannelMap& map,
+                   std::vector<std::string>* out) {
+  auto take = [&](const fs::directory_entry& e) {
+    if (e.is_regular_file() && map.Includes(e.path().filename().string()))
+      out->push_back(e.path().string());
+  };
+  if (recursive)
+    for (const auto& e : fs::recursive_directory_iterator(dir)) take(e);
+  else
+    for (const auto& e : fs::directory_iterator(dir)) take(e);
+}
+
+}  // namespace
+
+bool IngestOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    *error = m;
+    return false;
+  };
+  if (inputs.empty()) return fail("inputs is empty: give at least one data file or folder");
+  if (channel_map.empty()) return fail("channel_map is empty: give the channel map (TOML)");
+  if (output.empty()) return fail("output is empty: give the output folder");
+  if (num_threads < 0) return fail("num_threads must be >= 0, got " + std::to_string(num_threads));
+  if (gap_policy != "split" && gap_policy != "interpolate" && gap_policy != "fail")
+    return fail("gap_policy must be split, interpolate or fail, got '" + gap_policy + "'");
+  if (!(gap_factor > 1.0))
+    return fail("gap_factor must be > 1, got " + FormatOptionValue(gap_factor));
+  if (!(uniform_tolerance > 0.0 && uniform_tolerance < 0.5))
+    return fail("uniform_tolerance must be in (0, 0.5), got " +
+                FormatOptionValue(uniform_tolerance));
+  if (max_fill_samples < 0)
+    return fail("max_fill_samples must be >= 0, got " + std::to_string(max_fill_samples));
+  if (!(min_segment_duration >= 0.0))
+    return fail("min_segment_duration must be >= 0 s, got " +
+                FormatOptionValue(min_segment_duration));
+  if (!(sample_rate >= 0.0))
+    return fail("sample_rate must be >= 0 Hz, got " + FormatOptionValue(sample_rate));
+  return true;
+}
+
+QualityPolicy IngestOptions::Policy() const {
+  QualityPolicy p;
+  p.gap_policy = ParseGapPolicy(gap_policy);
+  p.gap_factor = gap_factor;
+  p.uniform_tolerance = uniform_tolerance;
+  p.max_fill_samples = max_fill_samples;
+  p.min_segment_duration = min_segment_duration;
+  p.sample_rate = sample_rate;
+  return p;
+}
+
+std::vector<std::string> ListIngestInputs(const IngestOptions& options, const ChannelMap& map) {
+  std::vector<std::string> files;
+  for (const auto& in : options.inputs) {
+    std::error_code ec;
+    if (fs::is_directory(in, ec)) {
+      std::vector<std::string> found;
+      CollectFolder(in, options.recursive, map, &found);
+      std::sort(found.begin(), found.end());
+      if (found.empty())
+        throw InputError(in, "folder has no file matching the channel map's include patterns",
+                         "Check the folder, or 'include' in " + map.path);
+      files.insert(files.end(), found.begin(), found.end());
+    } else if (fs::exists(in, ec)) {
+      files.push_back(in);
+    } else {
+      throw InputError(in, "input does not exist", "Check the path");
+    }
+  }
+  return files;
+}
+
+IngestSummary RunIngest(const IngestOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError("ingest options", error, "Fix the option");
+  const QualityPolicy policy = options.Policy();
+  const ChannelMap map = ReadChannelMap(options.channel_map);
+  std::optional<Manifest> manifest;
+  if (!options.manifest.empty()) manifest = ReadManifest(options.manifest);
+  const std::vector<std::string> files = ListIngestInputs(options, map);
+  std::error_code ec;
+  fs::create_directories(options.output, ec);
+  if (ec)
+    throw InputError(options.output, "cannot create the output folder: " + ec.message(),
+                     "Check the path and permissions");
+
+  // Maneuver ids are the file stems; a repeated stem would overwrite another
+  // file's artifact, so the later file fails instead.
+  const int n = static_cast<int>(files.size());
+  std::vector<std::string> ids(n);
+  std::vector<std::string> clash(n);
+  std::map<std::string, std::string> first_with;
+  for (int i = 0; i < n; ++i) {
+    ids[i] = fs::path(files[i]).stem().string();
+    auto [it, inserted] = first_with.emplace(ids[i], files[i]);
+    if (!inserted)
+      clash[i] = files[i] + ": maneuver id '" + ids[i] + "' is already taken by " + it->second +
+                 ". Rename one of the files or ingest them into different output folders";
+  }
+
+  std::vector<FileResult> results(n);
+  Progress progress("ingest", n, "files");
+  ParallelFor(n, options.num_threads, [&](int i) {
+    if (!clash[i].empty()) {
+      results[i].failure = clash[i];
+    } else {
+      try {
+        results[i] =
+            IngestFile(files[i], ids[i], map, manifest ? &*manifest : nullptr, options, policy);
+      } catch (const InputError& e) {
+        results[i] = FileResult{};
+        results[i].failure = e.what();
+      } catch (const std::exception& e) {
+        results[i] = FileResult{};
+        results[i].failure = files[i] + ": " + e.what();
+      }
+    }
+    progress.Advance();
+  });
+  progress.Finish();
+
+  IngestSummary s;
+  s.files = n;
+  s.outcome.items = n;
+  for (int i = 0; i < n; ++i) {
+    const FileResult& r = results[i];
+    s.bytes_read += r.bytes;
+    if (!r.failure.empty()) {
+      s.outcome.failures.push_back({files[i], r.failure});
+      continue;
+    }
+    ++s.outcome.succeeded;
+    s.warnings += r.warnings;
+    for (const auto& w : r.written) {
+      ++s.maneuvers;
+      s.samples += w.samples;
+      s.flight_hours += w.duration / 3600.0;
+      s.written.push_back(w);
+    }
+  }
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return s;
+}
+
+std::string IngestSummary::BriefReport() const {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "ingest: %d of %d files ingested, %d maneuvers, %s samples (%.3f h of flight "
+                "data), %d quality warnings, %d failed; %.1f MB read in %.2f s (%.1f MB/s)",
+                outcome.succeeded, files, maneuvers, WithThousands(samples).c_str(), flight_hours,
+                warnings, static_cast<int>(outcome.failures.size()), bytes_read / 1e6, seconds,
+                MegabytesPerSecond());
+  std::string s = buf;
+  if (!outcome.failures.empty()) {
+    s += "\nfailed:";
+    for (const auto& f : outcome.failures) s += "\n  " + f.reason;  // names the file
+  }
+  return s;
+}
+
+}  // namespace aeroid
