@@ -10,13 +10,17 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "core/channels.h"
+#include "core/parallel.h"
 #include "core/progress.h"
 #include "io/delimited_reader.h"
+#include "io/maneuver_builder.h"
+#include "io/map_channels.h"
 #include "stages/ingest.h"
 
 namespace {
@@ -104,6 +108,26 @@ int main(int argc, char** argv) {
                 bytes / 1e6 / sec, values / 1e6 / sec);
   }
 
+  // Everything ingest does but writing (read, sha256, parse, map, checks,
+  // maneuver building): the part that does not wait on the disk.
+  std::vector<std::string> paths;
+  for (const auto& e : fs::directory_iterator(dir / "raw")) paths.push_back(e.path().string());
+  const aeroid::ChannelMap map = aeroid::ReadChannelMap((dir / "map.toml").string());
+  for (int n : threads) {
+    auto s = std::chrono::steady_clock::now();
+    std::vector<int64_t> samples(paths.size());
+    aeroid::ParallelFor(static_cast<int>(paths.size()), n, [&](int i) {
+      aeroid::RawFile raw = aeroid::ReadRawFile(map, paths[i]);
+      auto ms = aeroid::BuildManeuvers(aeroid::ApplyChannelMap(map, raw, nullptr), map,
+                                       aeroid::QualityPolicy{}, aeroid::ManeuverInfo{});
+      samples[i] = ms[0].num_samples();
+    });
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - s).count();
+    std::printf(
+        "ingest without writing, %d thread(s): %.2f s, %.1f MB/s of CSV, %.1f maneuvers/s\n", n,
+        sec, bytes / 1e6 / sec, paths.size() / sec);
+  }
+
   aeroid::SetProgressSink({});
   int exit_code = 0;
   for (int n : threads) {
@@ -112,15 +136,18 @@ int main(int argc, char** argv) {
     o.channel_map = (dir / "map.toml").string();
     o.output = (dir / ("out" + std::to_string(n))).string();
     o.num_threads = n;
+    const std::clock_t cpu0 = std::clock();
     const aeroid::IngestSummary s = aeroid::RunIngest(o);
+    const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
     if (!s.outcome.ok()) {
       std::printf("%s\n", s.BriefReport().c_str());
       exit_code = 1;
     }
     std::printf(
-        "ingest, %d thread(s): %.2f s, %.1f MB/s of CSV, %.1f maneuvers/s (%d maneuvers, "
-        "%.2f h of flight data)\n",
-        n, s.seconds, s.MegabytesPerSecond(), s.maneuvers / s.seconds, s.maneuvers, s.flight_hours);
+        "ingest with artifacts, %d thread(s): %.2f s, %.1f MB/s of CSV, %.1f maneuvers/s "
+        "(%d maneuvers, %.2f h of flight data; %.1f s of CPU, the rest waits on fsync)\n",
+        n, s.seconds, s.MegabytesPerSecond(), s.maneuvers / s.seconds, s.maneuvers, s.flight_hours,
+        cpu);
   }
   if (!keep) fs::remove_all(dir);
   return exit_code;
