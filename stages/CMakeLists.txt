@@ -6,3 +6,11 @@ target_link_libraries(aeroid_kinematic PRIVATE aeroid_stages CLI11::CLI11)
 
 add_executable(aeroid_ingest aeroid_ingest.cc)
 target_link_libraries(aeroid_ingest PRIVATE aeroid_stages CLI11::CLI11)
+
+# aeroid: the umbrella executable; one <name>_command.cc per subcommand.
+add_executable(aeroid
+  aeroid.cc
+  model_check_command.cc
+  model_trim_command.cc
+)
+target_link_libraries(aeroid PRIVATE aeroid_stages aeroid_model CLI11::CLI11)

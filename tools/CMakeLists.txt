@@ -23,3 +23,7 @@ target_link_libraries(bench_estimate PRIVATE aeroid_estimation CLI11::CLI11)
 
 add_executable(bench_ingest bench_ingest.cc)
 target_link_libraries(bench_ingest PRIVATE aeroid_stages CLI11::CLI11)
+
+add_executable(bench_daveml bench_daveml.cc)
+target_link_libraries(bench_daveml PRIVATE aeroid_model)
+target_compile_definitions(bench_daveml PRIVATE AEROID_SHARED_DIR="${AEROID_SHARED_DIR}")
