@@ -70,6 +70,8 @@ KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
   if (!options.IsValid(&error)) throw InputError("kinematic options", error, "Fix the option");
   const auto start = std::chrono::steady_clock::now();
   KinematicSummary s;
+  s.rms_before.fill(kNaN);
+  s.rms_after.fill(kNaN);
   s.outcome.items = static_cast<int>(maneuvers.size() + failures.size());
 
   // Data of every maneuver that loads; one bad maneuver fails alone.

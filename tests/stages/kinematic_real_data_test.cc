@@ -71,8 +71,11 @@ TEST(KinematicRealData, AttasElevatorAileronAndRudderManeuversAgreeAfterCalibrat
   for (const char* b : {"b_p", "b_q", "b_r"})
     EXPECT_LT(std::abs(Estimate(s, b)), M_PI / 180.0) << b;
   for (const auto& e : s.estimates) EXPECT_GT(e.std_error, 0.0) << e.name;
-  for (int j = 0; j < kKinOutputs; ++j)
-    if (std::isfinite(s.rms_before[j])) EXPECT_LE(s.rms_after[j], s.rms_before[j]) << j;
+  for (int j = 0; j < kKinOutputs; ++j) {
+    if (std::isfinite(s.rms_before[j])) {
+      EXPECT_LE(s.rms_after[j], s.rms_before[j]) << j;
+    }
+  }
   const auto problems =
       CheckArtifactAgainstSchema(o.output, testing::SourcePath("schemas/calibration.schema.toml"));
   for (const auto& p : problems) ADD_FAILURE() << p;
@@ -95,8 +98,11 @@ TEST(KinematicRealData, HarvCompatibilityManeuversAgreeAfterCalibration) {
   std::printf("%s", s.BriefReport().c_str());
   EXPECT_EQ(s.maneuvers_used, 2);
   EXPECT_LT(std::abs(Estimate(s, "b_alpha")), 3.0 * M_PI / 180.0);
-  for (int j = 0; j < kKinOutputs; ++j)
-    if (std::isfinite(s.rms_before[j])) EXPECT_LE(s.rms_after[j], s.rms_before[j]) << j;
+  for (int j = 0; j < kKinOutputs; ++j) {
+    if (std::isfinite(s.rms_before[j])) {
+      EXPECT_LE(s.rms_after[j], s.rms_before[j]) << j;
+    }
+  }
 }
 
 }  // namespace
