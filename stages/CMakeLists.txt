@@ -1,16 +1,24 @@
 # Thin stage executables: parse flags, build the stage's Options, call the
 # library's Run<Stage>(), print the Summary, map the outcome to an exit code.
 
-add_executable(aeroid_kinematic aeroid_kinematic.cc)
-target_link_libraries(aeroid_kinematic PRIVATE aeroid_stages CLI11::CLI11)
-
 add_executable(aeroid_ingest aeroid_ingest.cc)
 target_link_libraries(aeroid_ingest PRIVATE aeroid_stages CLI11::CLI11)
+
+add_executable(aeroid_kinematic aeroid_kinematic.cc)
+target_link_libraries(aeroid_kinematic PRIVATE aeroid_stages CLI11::CLI11)
 
 # aeroid: the umbrella executable; one <name>_command.cc per subcommand.
 add_executable(aeroid
   aeroid.cc
   model_check_command.cc
   model_trim_command.cc
+  simulate_command.cc
 )
 target_link_libraries(aeroid PRIVATE aeroid_stages aeroid_model CLI11::CLI11)
+
+# Stage executables carry the names users type (aeroid-ingest, ...).
+foreach(stage ingest kinematic)
+  if(TARGET aeroid_${stage})
+    set_target_properties(aeroid_${stage} PROPERTIES OUTPUT_NAME aeroid-${stage})
+  endif()
+endforeach()

@@ -8,6 +8,7 @@
 
 #include "model_check_command.h"
 #include "model_trim_command.h"
+#include "simulate_command.h"
 #include "stages/batch.h"
 
 int main(int argc, char** argv) {
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
   model->require_subcommand(1);
   aeroid::AddModelCheckCommand(*model, &exit_code);
   aeroid::AddModelTrimCommand(*model, &exit_code);
+  aeroid::AddSimulateCommand(app, &exit_code);
 
   try {
     app.parse(argc, argv);

@@ -1,14 +1,38 @@
 #!/usr/bin/env bash
 # The README's first command: sets up a fresh Debian 12 machine (as root),
-# builds aeroid, and runs the main job on the bundled demo: a small synthetic
-# flight-test archive pushed through every stage that exists so far.
+# builds aeroid, and runs the main job on the bundled demo: a synthetic F-16
+# flight-test archive with a known truth (workflows/simulate/f16_demo.toml),
+# pushed through the stages that exist:
+#   1. aeroid simulate    raw CSV archive + channel map + manifest + truth
+#   2. aeroid-ingest      one maneuver artifact per file
+#   3. aeroid-kinematic   instrument calibration (biases, scale factors)
+# Estimation (aeroid-estimate), structure determination and validation run on
+# in-memory maneuvers in the test suite; their executables are not wired yet,
+# and the demo says so at the end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/setup-debian.sh
 build=${AEROID_BUILD_DIR:-build}
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$build" -j2
+cmake --build "$build" -j2 --target aeroid aeroid_ingest aeroid_kinematic
 out=${AEROID_DEMO_DIR:-demo-output}
+bin="$build/stages"
+rm -rf "$out"
 mkdir -p "$out"
-echo "demo: the pipeline's stages are being built up; this demo runs as far as it goes."
-echo "demo: output folder $out"
+
+echo "== 1/3 simulate: the synthetic archive"
+"$bin/aeroid" simulate --config workflows/simulate/f16_demo.toml --output "$out/archive"
+
+echo "== 2/3 ingest"
+"$bin/aeroid-ingest" --channel-map "$out/archive/channel_map.toml" \
+  --manifest "$out/archive/manifest.csv" --output "$out/maneuvers" "$out/archive/raw"
+
+echo "== 3/3 kinematic consistency"
+"$bin/aeroid-kinematic" --output "$out/calibration.h5" "$out"/maneuvers/*.h5 || {
+  echo "demo: the kinematic stage reported problems (see above)"; }
+
+echo
+echo "demo: done. Archive in $out/archive (truth in $out/archive/truth), maneuver"
+echo "artifacts in $out/maneuvers, calibration in $out/calibration.h5."
+echo "demo: aeroid-structure, aeroid-estimate and aeroid-validate are not wired as"
+echo "executables yet; the pipeline runs as far as the kinematic stage."

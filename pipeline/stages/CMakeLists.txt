@@ -4,6 +4,11 @@ add_library(aeroid_stages
   estimate.cc
   estimate_report.cc
   batch.cc
+  simulate.cc
+  simulate_config.cc
+  synthetic_data_system.cc
+  synthetic_flight.cc
+  synthetic_maneuvers.cc
   ingest.cc
   kinematic.cc
   kinematic_report.cc
