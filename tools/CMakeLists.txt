@@ -27,3 +27,7 @@ target_link_libraries(bench_ingest PRIVATE aeroid_stages CLI11::CLI11)
 add_executable(bench_daveml bench_daveml.cc)
 target_link_libraries(bench_daveml PRIVATE aeroid_model)
 target_compile_definitions(bench_daveml PRIVATE AEROID_SHARED_DIR="${AEROID_SHARED_DIR}")
+
+add_executable(bench_simulate bench_simulate.cc)
+target_link_libraries(bench_simulate PRIVATE aeroid_stages CLI11::CLI11 fmt::fmt)
+target_compile_definitions(bench_simulate PRIVATE AEROID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
