@@ -13,6 +13,7 @@
 #include "core/progress.h"
 #include "io/maneuver_artifact.h"
 #include "stages/ingest.h"
+#include "stages/simulate_config.h"
 #include "support/test_support.h"
 
 namespace aeroid {
@@ -119,6 +120,73 @@ TEST_F(SimulateTest, ShowsTheTruthIncrementWellAboveTheNoise) {
   ASSERT_EQ(a.num_samples(), b.num_samples());
   const double rms = std::sqrt((a.at("q") - b.at("q")).squaredNorm() / a.num_samples());
   EXPECT_GT(rms, 20 * 0.05 * 3.14159 / 180) << "q differs by " << rms << " rad/s rms";
+}
+
+// Kinematic consistency of the recorded channels: with the sensors at the CG,
+// no delay, no turbulence and no noise, and the known biases and scale
+// factors removed, the altitude rate and the x-axis velocity rate agree with
+// what the air data, attitude, rates and accelerometers imply; with the errors
+// left in, they do not.
+TEST_F(SimulateTest, RecordsKinematicallyConsistentChannelsOnceTheKnownSensorErrorsAreRemoved) {
+  std::string t = Read(config_);
+  const fs::path sim_dir = fs::path(config_).parent_path();
+  auto replace = [&t](const std::string& from, const std::string& to) {
+    const size_t at = t.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    t.replace(at, from.size(), to);
+  };
+  replace("\"../aircraft/f16.toml\"", "\"" + (sim_dir / "../aircraft/f16.toml").string() + "\"");
+  replace("increment = \"f16_truth_increment.toml\"",
+          "increment = \"" + (sim_dir / "f16_truth_increment.toml").string() + "\"");
+  replace("enabled = true", "enabled = false");
+  t = t.substr(0, t.find("[noise]")) + "[turbulence]\nenabled = false\n";  // no noise
+  for (const char* sensor :
+       {"alpha_vane = [4.6, 0.0, -0.30]", "beta_vane = [4.6, 0.0, -0.30]",
+        "airspeed_probe = [4.9, 0.0, -0.30]", "accelerometer = [0.35, 0.08, 0.12]"})
+    replace(sensor, std::string(sensor).substr(0, std::string(sensor).find('=')) + "= [0, 0, 0]");
+  replace("air_data_delay = 0.04", "air_data_delay = 0.0");
+  const std::string config = dir_ + "/consistent.toml";
+  std::ofstream(config) << t;
+  Simulate(dir_ + "/archive", 3, 2, config);
+  IngestOptions in;
+  in.channel_map = dir_ + "/archive/channel_map.toml";
+  in.inputs = {dir_ + "/archive/raw/m0003_swept_sine_lateral.csv"};
+  in.output = dir_ + "/m";
+  RunIngest(in);
+  const Maneuver m = ReadManeuverArtifact(dir_ + "/m/m0003_swept_sine_lateral.h5");
+  const SimulateConfig truth = ReadSimulateConfig(config);
+
+  auto residuals = [&](bool remove_errors) {
+    auto ch = [&](const std::string& name) {
+      Eigen::VectorXd v = m.at(name);
+      if (!remove_errors) return v;
+      const double b = truth.errors.bias.count(name) ? truth.errors.bias.at(name) : 0.0;
+      const double k = truth.errors.scale.count(name) ? truth.errors.scale.at(name) : 0.0;
+      return Eigen::VectorXd((v.array() - b) / (1.0 + k));
+    };
+    const Eigen::VectorXd V = ch("airspeed"), a = ch("alpha"), b = ch("beta"), phi = ch("phi"),
+                          th = ch("theta"), h = ch("altitude"), q = ch("q"), r = ch("r"),
+                          ax = ch("ax");
+    const double dt = m.time[1] - m.time[0];
+    double hdot_sq = 0, udot_sq = 0;
+    const int n = m.num_samples();
+    auto u_of = [&](int i) { return V[i] * std::cos(a[i]) * std::cos(b[i]); };
+    for (int i = 1; i + 1 < n; ++i) {
+      const double u = u_of(i), v = V[i] * std::sin(b[i]),
+                   w = V[i] * std::sin(a[i]) * std::cos(b[i]);
+      const double hdot = u * std::sin(th[i]) - v * std::sin(phi[i]) * std::cos(th[i]) -
+                          w * std::cos(phi[i]) * std::cos(th[i]);
+      const double udot = ax[i] + r[i] * v - q[i] * w - 9.80665 * std::sin(th[i]);
+      hdot_sq += std::pow((h[i + 1] - h[i - 1]) / (2 * dt) - hdot, 2);
+      udot_sq += std::pow((u_of(i + 1) - u_of(i - 1)) / (2 * dt) - udot, 2);
+    }
+    return std::pair{std::sqrt(hdot_sq / (n - 2)), std::sqrt(udot_sq / (n - 2))};
+  };
+  auto [hdot_clean, udot_clean] = residuals(true);
+  auto [hdot_raw, udot_raw] = residuals(false);
+  EXPECT_LT(hdot_clean, 0.05) << "altitude rate residual, m/s";
+  EXPECT_LT(udot_clean, 0.05) << "x velocity rate residual, m/s^2";
+  EXPECT_GT(hdot_raw, 10 * hdot_clean) << "the sensor errors must show before they are removed";
 }
 
 TEST_F(SimulateTest, RefusesABadConfigNamingTheFileAndLine) {
