@@ -6,33 +6,40 @@
 #   1. aeroid simulate    raw CSV archive + channel map + manifest + truth
 #   2. aeroid-ingest      one maneuver artifact per file
 #   3. aeroid-kinematic   instrument calibration (biases, scale factors)
-# Estimation (aeroid-estimate), structure determination and validation run on
-# in-memory maneuvers in the test suite; their executables are not wired yet,
-# and the demo says so at the end.
+#   4. aeroid-estimate    tau-scheduled filter-error estimation of the increment
+#                         (workflows/simulate/f16_demo_structure.toml, from zero)
+# Structure determination and validation are not executables yet; the demo
+# says so at the end. Compare the estimates with archive/truth/increment.toml.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/setup-debian.sh
 build=${AEROID_BUILD_DIR:-build}
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$build" -j2 --target aeroid aeroid_ingest aeroid_kinematic
+cmake --build "$build" -j2 --target aeroid aeroid_ingest aeroid_kinematic aeroid_estimate
 out=${AEROID_DEMO_DIR:-demo-output}
 bin="$build/stages"
 rm -rf "$out"
 mkdir -p "$out"
 
-echo "== 1/3 simulate: the synthetic archive"
+echo "== 1/4 simulate: the synthetic archive"
 "$bin/aeroid" simulate --config workflows/simulate/f16_demo.toml --output "$out/archive"
 
-echo "== 2/3 ingest"
+echo "== 2/4 ingest"
 "$bin/aeroid-ingest" --channel-map "$out/archive/channel_map.toml" \
   --manifest "$out/archive/manifest.csv" --output "$out/maneuvers" "$out/archive/raw"
 
-echo "== 3/3 kinematic consistency"
+echo "== 3/4 kinematic consistency"
 "$bin/aeroid-kinematic" --output "$out/calibration.h5" "$out"/maneuvers/*.h5 || {
   echo "demo: the kinematic stage reported problems (see above)"; }
 
+echo "== 4/4 filter-error estimation (the maneuvers of the first flight condition)"
+"$bin/aeroid-estimate" --aircraft workflows/aircraft/f16.toml \
+  --structure workflows/simulate/f16_demo_structure.toml --calibration "$out/calibration.h5" \
+  --output "$out/model.h5" "$out"/maneuvers/m00{01..15}_*.h5 || {
+  echo "demo: the estimation stage reported problems (see above)"; }
+
 echo
 echo "demo: done. Archive in $out/archive (truth in $out/archive/truth), maneuver"
-echo "artifacts in $out/maneuvers, calibration in $out/calibration.h5."
-echo "demo: aeroid-structure, aeroid-estimate and aeroid-validate are not wired as"
-echo "executables yet; the pipeline runs as far as the kinematic stage."
+echo "artifacts in $out/maneuvers, calibration in $out/calibration.h5, model in $out/model.h5."
+echo "demo: aeroid-structure and aeroid-validate are not executables yet; the pipeline"
+echo "runs as far as the estimation stage."

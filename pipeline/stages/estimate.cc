@@ -1,6 +1,8 @@
 // The estimate stage: load, arrange, schedule, bounds, artifact.
 #include "stages/estimate.h"
 
+#include "estimation/increment_binding.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -104,7 +106,7 @@ EstimateSummary RunEstimate(const EstimateOptions& options, const Aircraft& airc
   return s;
 }
 
-EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options, const Aircraft& aircraft,
+EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options, const Aircraft& apriori_aircraft,
                                        std::vector<Maneuver> maneuvers,
                                        std::vector<InputRecord> inputs) {
   const auto start = std::chrono::steady_clock::now();
@@ -122,6 +124,11 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options, const Air
     }
     model.SetFreeSet(free);
   }
+  // The increment may read channels the a priori aircraft has no input for
+  // (delta_sb on an aircraft without speed brake): add them first, so every
+  // input vector of the filter has the layout of the aircraft it drives.
+  Aircraft aircraft = WithIncrement(apriori_aircraft, model, model.parameter_values());
+  aircraft.increment = BoundModel{};
   inputs.insert(inputs.begin(), {options.structure, Sha256OfFile(options.structure), "structure"});
 
   const AeroProblemConfig config = ProblemConfig(options);
