@@ -133,6 +133,11 @@ LmSummary SolveMultiManeuver(const MultiManeuverProblem& problem, const LmOption
       break;
     }
 
+    // Diagonal of the global Hessian, for the predicted decrease of each trial.
+    Eigen::VectorXd diag_h = Eigen::VectorXd::Zero(g);
+    for (int k = 0; k < m; ++k)
+      if (!skip[k]) diag_h += normals[k].h_gg.diagonal();
+
     LmIteration record;
     record.iteration = it;
     bool accepted = false;
@@ -153,9 +158,6 @@ LmSummary SolveMultiManeuver(const MultiManeuverProblem& problem, const LmOption
       // Predicted decrease 1/2 (lambda d'Dd - g'd), summed over globals and locals.
       double predicted = 0.0, step_sq = dg_taken.squaredNorm(),
              x_sq = estimate->global.squaredNorm();
-      Eigen::VectorXd diag_h = Eigen::VectorXd::Zero(g);
-      for (int k = 0; k < m; ++k)
-        if (!skip[k]) diag_h += normals[k].h_gg.diagonal();
       predicted +=
           0.5 * (lambda * dg_taken.dot(diag_h.cwiseProduct(dg_taken)) - grad.dot(dg_taken));
       for (int k = 0; k < m; ++k) {

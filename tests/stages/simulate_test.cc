@@ -5,7 +5,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -43,12 +42,7 @@ class SimulateTest : public ::testing::Test {
   std::string dir_, config_;
 };
 
-std::string Read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string Read(const fs::path& p) { return testing::ReadFileOrEmpty(p.string()); }
 
 TEST_F(SimulateTest, WritesAnArchiveThatReIngestsCleanlyWithItsChannelMapAndManifest) {
   SimulateSummary s = Simulate(dir_ + "/archive", 15, 2);
