@@ -30,7 +30,7 @@ void AddGradeCommand(CLI::App& app, int* exit_code) {
                                    GradeCalibrationAgainstTruth(flags->calibration, flags->truth));
       if (!flags->model.empty())
         std::cout << GradingReport("estimates (" + flags->model + ")",
-                                   GradeModelAgainstTruth(flags->model, flags->truth));
+                                   GradeModelAgainstTruth(flags->model, flags->truth, flags->calibration));
       *exit_code = kExitOk;
     } catch (const InputError& e) {
       std::cerr << "aeroid grade: " << e.what() << "\n";

@@ -200,7 +200,7 @@ int main(int argc, char** argv) {
       // Grade.
       const std::string truth_dir = (dir / "archive" / "truth").string();
       int within3 = 0;
-      const std::vector<GradedEstimate> graded = GradeModelAgainstTruth(eo.output, truth_dir);
+      const std::vector<GradedEstimate> graded = GradeModelAgainstTruth(eo.output, truth_dir, eo.calibration);
       for (const GradedEstimate& g : graded) {
         estimate_grades[g.name].Add(g.value - g.truth, g.bound_white, g.bound_colored);
         within3 += g.off_by() <= 3.0;

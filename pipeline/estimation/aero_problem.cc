@@ -53,6 +53,7 @@ void ValidateAeroProblemConfig(const AeroProblemConfig& config, const std::strin
   if (config.outputs.empty()) throw InputError(where, "no outputs to fit", "List outputs");
   for (const auto& o : config.outputs) OutputOrThrow(o, where + ": outputs");
   for (const auto& o : config.output_biases) OutputOrThrow(o, where + ": output_biases");
+  for (const auto& o : config.instrument_biases) OutputOrThrow(o, where + ": instrument_biases");
   for (const auto& s : config.initial_states) StateOrThrow(s, where + ": initial_states");
   for (const auto& s : config.clamped_states) StateOrThrow(s, where + ": clamped_states");
   if (!(config.velocity_tau_s > 0.0))
@@ -183,6 +184,8 @@ AeroProblem::AeroProblem(Aircraft aircraft, IncrementModel model, std::vector<Fi
   columns_.engine_scale = config.estimate_engine_scale;
   for (const auto& s : config.initial_states) columns_.initial_states.push_back(*FindStateIndex(s));
   for (const auto& o : config.output_biases) columns_.output_biases.push_back(*FindAeroOutput(o));
+  for (const auto& o : config.instrument_biases)
+    columns_.global_output_biases.push_back(*FindAeroOutput(o));
   for (const auto& s : config.clamped_states) settings_.clamped[*FindStateIndex(s)] = true;
   velocity_tau_s_ = config.velocity_tau_s;
   settings_.prediction =
@@ -228,10 +231,15 @@ double AeroProblem::EngineScale(const Eigen::VectorXd& global) const {
                                : aircraft_.engine_scale;
 }
 
+std::span<const double> AeroProblem::GlobalBiases(const Eigen::VectorXd& global) const {
+  const int n = static_cast<int>(columns_.global_output_biases.size());
+  return {global.data() + columns_.first_global_bias(), static_cast<size_t>(n)};
+}
+
 bool AeroProblem::Evaluate(int k, const Eigen::VectorXd& global, const Eigen::VectorXd& local,
                            bool want_jacobians, ManeuverResiduals* out) const {
   const std::vector<double> theta = IncrementValues(global);
-  FilterValues values{theta, EngineScale(global), local};
+  FilterValues values{theta, EngineScale(global), local, GlobalBiases(global)};
   if (!RunSimpleFilter(aircraft_, model_, data_[k], settings_, columns_, values, want_jacobians,
                        out))
     return false;
@@ -242,7 +250,8 @@ bool AeroProblem::Evaluate(int k, const Eigen::VectorXd& global, const Eigen::Ve
 bool AeroProblem::Simulate(int k, const MultiManeuverEstimate& estimate, ManeuverResiduals* out,
                            FilterTrace* trace) const {
   const std::vector<double> theta = IncrementValues(estimate.global);
-  FilterValues values{theta, EngineScale(estimate.global), estimate.local[k]};
+  FilterValues values{theta, EngineScale(estimate.global), estimate.local[k],
+                      GlobalBiases(estimate.global)};
   if (!RunSimpleFilter(aircraft_, model_, data_[k], settings_, columns_, values, false, out, trace))
     return false;
   MarkMeasured(data_[k], out);
@@ -259,7 +268,7 @@ MultiManeuverEstimate AeroProblem::InitialEstimate() const {
   e.global_lower.setConstant(ng, -std::numeric_limits<double>::infinity());
   e.global_upper.setConstant(ng, std::numeric_limits<double>::infinity());
   if (columns_.engine_scale) {
-    const int c = ng - 1;
+    const int c = static_cast<int>(columns_.increment_parameters.size());
     e.global[c] = std::clamp(aircraft_.engine_scale, 1e-3, 1.0);
     e.global_lower[c] = 1e-3;
     e.global_upper[c] = 1.0;
@@ -272,6 +281,8 @@ std::vector<std::string> AeroProblem::GlobalNames() const {
   std::vector<std::string> names;
   for (int j : columns_.increment_parameters) names.push_back(model_.parameter_names()[j]);
   if (columns_.engine_scale) names.push_back("K_e");
+  for (AeroOutput o : columns_.global_output_biases)
+    names.push_back("bias." + std::string(AeroOutputChannel(o)));
   return names;
 }
 
@@ -398,6 +409,12 @@ std::vector<long> CountExcitingSamples(const AeroProblem& problem, int num_threa
         if (inside) ++count[c];
       }
       if (cols.engine_scale) ++count[ninc];
+    }
+    // An instrument bias is excited by every sample that measures its channel.
+    for (size_t b = 0; b < cols.global_output_biases.size(); ++b) {
+      const int o = static_cast<int>(cols.global_output_biases[b]);
+      for (int i = 0; i < d.num_samples(); ++i)
+        if (std::isfinite(d.measured(o, i))) ++count[cols.first_global_bias() + b];
     }
   });
   std::vector<long> total(ng, 0);

@@ -15,6 +15,7 @@
 #include <array>
 #include <limits>
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,11 @@ struct AeroProblemConfig {
                                       "ay",       "az",    "phi",  "theta", "psi", "altitude"};
   std::vector<std::string> initial_states;  // per-maneuver corrections (state names)
   std::vector<std::string> output_biases;   // per-maneuver biases (channel names)
+  // Instrument biases shared by every maneuver (channel names), estimated
+  // beside the aerodynamic parameters as the paper freed instrumentation
+  // parameters: what the kinematic calibration left (its bounds propagate
+  // into the aerodynamic ones only this way).
+  std::vector<std::string> instrument_biases;
   // State outputs (channel, SI value) every maneuver starts from instead of
   // its first sample's measurement; held, not estimated (FilterData).
   std::vector<std::pair<std::string, double>> initial_outputs;
@@ -95,12 +101,14 @@ class AeroProblem final : public MultiManeuverProblem {
   std::map<std::string, double> Weights() const;
   const FilterSettings& settings() const { return settings_; }
 
-  // Start: the model's values, K_e of the aircraft, zero locals, K_e bounded
-  // to [1e-3, 1].
+  // Start: the model's values, K_e of the aircraft, zero instrument biases
+  // and locals, K_e bounded to [1e-3, 1].
   MultiManeuverEstimate InitialEstimate() const;
   // Every increment parameter value for a global vector.
   std::vector<double> IncrementValues(const Eigen::VectorXd& global) const;
   double EngineScale(const Eigen::VectorXd& global) const;
+  // The instrument biases' values within a global vector.
+  std::span<const double> GlobalBiases(const Eigen::VectorXd& global) const;
   std::vector<std::string> GlobalNames() const;
   std::vector<std::string> LocalNames() const;
 

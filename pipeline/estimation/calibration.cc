@@ -1,4 +1,5 @@
 // Applying a kinematic calibration to a maneuver (see calibration.h).
+#include <algorithm>
 #include "estimation/calibration.h"
 
 #include <cmath>
@@ -36,7 +37,8 @@ double Calibration::Value(const std::string& name) const {
 }
 
 std::array<double, 3> AirDataDelays(const Calibration& cal) {
-  return {cal.Value("tau_V"), cal.Value("tau_alpha"), cal.Value("tau_beta")};
+  return {std::max(0.0, cal.Value("tau_V")), std::max(0.0, cal.Value("tau_alpha")),
+          std::max(0.0, cal.Value("tau_beta"))};
 }
 
 void ApplyCalibration(const Calibration& cal, Maneuver* m, const CalibrationUse& how) {

@@ -79,7 +79,10 @@ struct CalibrationUse {
 };
 void ApplyCalibration(const Calibration& calibration, Maneuver* maneuver,
                       const CalibrationUse& how = {});
-// tau_V, tau_alpha, tau_beta, s.
+// tau_V, tau_alpha, tau_beta, s, as the aerodynamic mode's delay line takes
+// them. A delay cannot be negative: an estimate below zero (on undelayed air
+// data it lands there half the time, within its bound) means no delay, and
+// is taken as 0.
 std::array<double, 3> AirDataDelays(const Calibration& calibration);
 
 void WriteCalibrationArtifact(const std::string& path, const Calibration& calibration,

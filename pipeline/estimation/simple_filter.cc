@@ -55,12 +55,28 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
   AEROID_CHECK(values.local.size() == 0 || values.local.size() == nl);
   const Eigen::VectorXd local = values.local.size() == 0 ? Eigen::VectorXd::Zero(nl) : values.local;
 
-  // Output biases (zero for outputs without a bias column).
+  AEROID_CHECK(values.global_bias.empty() ||
+               values.global_bias.size() == columns.global_output_biases.size());
+  // Output biases (zero for outputs without a bias column): the archive's
+  // (global columns) and the maneuver's (local columns), by output and column.
   Eigen::Matrix<double, kAeroOutputCount, 1> bias =
       Eigen::Matrix<double, kAeroOutputCount, 1>::Zero();
+  struct BiasColumn {
+    int output;
+    int column;
+  };
+  std::vector<BiasColumn> bias_columns;
+  for (size_t b = 0; b < columns.global_output_biases.size(); ++b) {
+    const int o = static_cast<int>(columns.global_output_biases[b]);
+    if (!values.global_bias.empty()) bias[o] += values.global_bias[b];
+    bias_columns.push_back({o, columns.first_global_bias() + static_cast<int>(b)});
+  }
   const int first_bias = static_cast<int>(columns.initial_states.size());
-  for (size_t b = 0; b < columns.output_biases.size(); ++b)
-    bias[static_cast<int>(columns.output_biases[b])] += local[first_bias + b];
+  for (size_t b = 0; b < columns.output_biases.size(); ++b) {
+    const int o = static_cast<int>(columns.output_biases[b]);
+    bias[o] += local[first_bias + b];
+    bias_columns.push_back({o, ng + first_bias + static_cast<int>(b)});
+  }
 
   Aircraft ac = WithIncrement(aircraft, model, values.increment);
   ac.engine_scale = values.engine_scale;
@@ -87,9 +103,8 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
                                                      : std::exp(-data.dt / settings.tau[s]);
 
   // d x_meas / d theta is non-zero only in the bias columns of state outputs.
-  auto meas_sens = [&](const MeasuredState& m, int s, int col) -> double {
-    const AeroOutput o = columns.output_biases[col - ng - first_bias];
-    return IsStateOutput(o) ? -m.d_outputs(s, static_cast<int>(o)) : 0.0;
+  auto meas_sens = [&](const MeasuredState& m, int s, const BiasColumn& b) -> double {
+    return b.output < kStateOutputCount ? -m.d_outputs(s, b.output) : 0.0;
   };
   auto measured_outputs = [&](int i) {
     Eigen::Matrix<double, kStateOutputCount, 1> z =
@@ -110,11 +125,10 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
       if (!m.measured[s]) continue;
       x[s] = m.x[s];
       if (want_jacobians)
-        for (int c = ng + first_bias; c < nc; ++c) {
-          const AeroOutput o = columns.output_biases[c - ng - first_bias];
+        for (const BiasColumn& b : bias_columns) {
           const bool held =
-              IsStateOutput(o) && std::isfinite(data.initial_outputs[static_cast<int>(o)]);
-          sens(s, c) = held ? 0.0 : meas_sens(m, s, c);
+              b.output < kStateOutputCount && std::isfinite(data.initial_outputs[b.output]);
+          sens(s, b.column) = held ? 0.0 : meas_sens(m, s, b);
         }
     }
     for (size_t c = 0; c < columns.initial_states.size(); ++c) {
@@ -183,11 +197,9 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
       if (accel) dy_accel.col(col_ke) += jac.matrix.block<3, 1>(kStateSize, kStateSize + nu);
     }
     if (accel) {
-      for (size_t b = 0; b < columns.output_biases.size(); ++b) {
-        const int o = static_cast<int>(columns.output_biases[b]);
-        if (o >= kFirstSpecificForceOutput && o < kFirstAngularAccelerationOutput)
-          dy_accel(o - kFirstSpecificForceOutput, ng + first_bias + b) += 1.0;
-      }
+      for (const BiasColumn& b : bias_columns)
+        if (b.output >= kFirstSpecificForceOutput && b.output < kFirstAngularAccelerationOutput)
+          dy_accel(b.output - kFirstSpecificForceOutput, b.column) += 1.0;
     }
     return true;
   };
@@ -207,10 +219,8 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
     h_value = h.value;
     if (want_jacobians) {
       SparseTimes(h.d_state, sens, &dy_state);
-      for (size_t b = 0; b < columns.output_biases.size(); ++b) {
-        const int o = static_cast<int>(columns.output_biases[b]);
-        if (o < kStateOutputCount) dy_state(o, ng + first_bias + b) += 1.0;
-      }
+      for (const BiasColumn& b : bias_columns)
+        if (b.output < kStateOutputCount) dy_state(b.output, b.column) += 1.0;
     }
     if (delay.active()) {  // the air data answer tau late: y(t_i) = h(x(t_i - tau))
       delay.Push(h_value, dy_state);
@@ -227,7 +237,7 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
       x[s] = k * x[s] + (1.0 - k) * xm;
       if (want_jacobians) {
         sens.row(s) *= k;
-        for (int c = ng + first_bias; c < nc; ++c) sens(s, c) += (1.0 - k) * meas_sens(m, s, c);
+        for (const BiasColumn& b : bias_columns) sens(s, b.column) += (1.0 - k) * meas_sens(m, s, b);
       }
     }
     // Dynamics at the updated state: accelerations now, prediction next.
@@ -265,9 +275,8 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
         jac_block.row(k) = w * dy_accel.row(o - kFirstSpecificForceOutput);
       } else {  // pdot, qdot, rdot: the rows of p, q, r of the sensitivities' rate
         jac_block.row(k) = w * a_sens.row(kStateP + o - kFirstAngularAccelerationOutput);
-        for (size_t b = 0; b < columns.output_biases.size(); ++b)
-          if (static_cast<int>(columns.output_biases[b]) == o)
-            jac_block(k, ng + first_bias + b) += w;
+        for (const BiasColumn& b : bias_columns)
+          if (b.output == o) jac_block(k, b.column) += w;
       }
     }
     if (want_jacobians) {

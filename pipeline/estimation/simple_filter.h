@@ -91,15 +91,21 @@ struct FilterSettings {
 };
 
 // The parameters with Jacobian columns: global block first
-// (increment parameters, then K_e), local block after (initial-state
-// corrections, then output biases).
+// (increment parameters, then K_e, then instrument biases shared by every
+// maneuver), local block after (initial-state corrections, then output
+// biases of the maneuver). A bias b of output o, global or local, enters as
+// yhat_o + b and, for state outputs, x_meas = h^-1(y - b).
 struct FilterColumns {
   std::vector<int> increment_parameters;  // indices into the model's parameters
   bool engine_scale = false;
+  std::vector<AeroOutput> global_output_biases;  // per global column, after K_e
   std::vector<int> initial_states;        // StateIndex per column
   std::vector<AeroOutput> output_biases;  // per column
-  int num_global() const {
+  int first_global_bias() const {
     return static_cast<int>(increment_parameters.size()) + (engine_scale ? 1 : 0);
+  }
+  int num_global() const {
+    return first_global_bias() + static_cast<int>(global_output_biases.size());
   }
   int num_local() const { return static_cast<int>(initial_states.size() + output_biases.size()); }
 };
@@ -108,6 +114,7 @@ struct FilterValues {
   std::span<const double> increment;  // every model parameter (parameter_count values)
   double engine_scale = 1.0;          // K_e
   Eigen::VectorXd local;              // FilterColumns local layout (empty = all 0)
+  std::span<const double> global_bias;  // per global_output_biases column (empty = all 0)
 };
 
 // Optional time histories: predicted outputs (before the update; the

@@ -64,6 +64,7 @@ AeroProblemConfig ProblemConfig(const EstimateOptions& o) {
   c.outputs = o.outputs;
   c.initial_states = o.initial_states;
   c.output_biases = o.output_biases;
+  c.instrument_biases = o.instrument_biases;
   c.clamped_states = o.clamped_states;
   c.estimate_engine_scale = o.estimate_engine_scale;
   c.prediction = o.prediction;

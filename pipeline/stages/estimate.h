@@ -44,6 +44,7 @@ struct EstimateOptions {
   std::vector<double> initial_values;
   std::vector<std::string> initial_states;   // per-maneuver initial-state corrections
   std::vector<std::string> output_biases;    // per-maneuver output biases
+  std::vector<std::string> instrument_biases;  // archive-wide instrument biases, estimated
   std::vector<std::string> clamped_states;   // states taken from the measurements
   std::vector<std::string> free_parameters;  // increment parameters to estimate, [] = structure's
   std::string structure_selection;           // structure artifact: its selection is the free set
@@ -84,6 +85,10 @@ struct EstimateOptions {
     v("initial_values", initial_values, "start values of initial_channels", "SI");
     v("initial_states", initial_states, "per-maneuver initial-state corrections", "");
     v("output_biases", output_biases, "per-maneuver output biases", "");
+    v("instrument_biases", instrument_biases,
+      "instrument biases shared by every maneuver, estimated beside the aerodynamic parameters "
+      "(what the calibration left; channel names)",
+      "");
     v("clamped_states", clamped_states, "states replaced by their measurement", "");
     v("free_parameters", free_parameters, "increment parameters to estimate, [] = structure's", "");
     v("structure_selection", structure_selection,

@@ -47,12 +47,24 @@ double GradedEstimate::off_by() const {
 }
 
 std::vector<GradedEstimate> GradeModelAgainstTruth(const std::string& model_artifact,
-                                                   const std::string& truth_dir) {
+                                                   const std::string& truth_dir,
+                                                   const std::string& calibration_artifact) {
   namespace fs = std::filesystem;
   const toml::table truth = ParseTomlFile((fs::path(truth_dir) / "truth.toml").string());
   const IncrementModel truth_model =
       LoadModelStructure((fs::path(truth_dir) / "increment.toml").string());
   const ModelArtifact model = ReadModelArtifact(model_artifact);
+  std::optional<Calibration> cal;
+  if (!calibration_artifact.empty()) cal = ReadCalibrationArtifact(calibration_artifact);
+  // The calibration's name of a channel's bias and scale factor (b_V, k_alpha).
+  auto calibrated = [&](const std::string& prefix, const std::string& channel) {
+    static const std::map<std::string, std::string> kName = {{"airspeed", "V"}, {"altitude", "h"}};
+    const auto it = kName.find(channel);
+    const std::string name = prefix + (it == kName.end() ? channel : it->second);
+    const std::vector<std::string>& names = KinematicGlobalNames();
+    if (!cal || std::find(names.begin(), names.end(), name) == names.end()) return 0.0;
+    return cal->Value(name);
+  };
   std::vector<GradedEstimate> out;
   for (size_t j = 0; j < model.estimate_names.size(); ++j) {
     if (std::find(model.not_excited.begin(), model.not_excited.end(), static_cast<int>(j)) !=
@@ -64,6 +76,11 @@ std::vector<GradedEstimate> GradeModelAgainstTruth(const std::string& model_arti
       g.truth = truth["engine_scale"].value<double>().value_or(1.0);
     else if (auto p = truth_model.FindParameter(g.name))
       g.truth = truth_model.parameter_values()[*p];
+    else if (g.name.rfind("bias.", 0) == 0) {
+      const std::string channel = g.name.substr(5);
+      g.truth = (truth["bias"][channel].value<double>().value_or(0.0) - calibrated("b_", channel)) /
+                (1.0 + calibrated("k_", channel));
+    }
     g.value = model.estimate_values[j];
     g.bound_white = model.crlb_white[j];
     g.bound_colored = std::isfinite(model.crlb_colored[j]) ? model.crlb_colored[j] : 0.0;

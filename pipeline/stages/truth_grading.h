@@ -21,11 +21,16 @@ struct GradedEstimate {
   double off_by() const;  // |value - truth| / bound
 };
 
-// The model artifact's estimated globals (increment knots by name, K_e)
-// against truth/increment.toml and truth/truth.toml; knots held as not
-// excited are left out. InputError for unreadable files.
+// The model artifact's estimated globals (increment knots by name, K_e,
+// instrument biases) against truth/increment.toml and truth/truth.toml;
+// knots held as not excited are left out. An instrument bias bias.<channel>
+// is what the calibration the estimate ran on left of the true bias:
+// (b_true - b_cal) / (1 + k_cal), so `calibration_artifact` should be that
+// calibration (empty = none was applied: the true bias). InputError for
+// unreadable files.
 std::vector<GradedEstimate> GradeModelAgainstTruth(const std::string& model_artifact,
-                                                   const std::string& truth_dir);
+                                                   const std::string& truth_dir,
+                                                   const std::string& calibration_artifact = "");
 // The calibration's free instrument parameters (biases, scale factors, delays).
 std::vector<GradedEstimate> GradeCalibrationAgainstTruth(const std::string& calibration_artifact,
                                                          const std::string& truth_dir);
