@@ -111,6 +111,11 @@ Eigen::Matrix<double, kStateOutputCount, Eigen::Dynamic> MeasurementToCgCorrecti
   return c;
 }
 
+std::array<double, 4> CubicLagrangeWeights(double s) {
+  return {-(s - 1.0) * (s - 2.0) * (s - 3.0) / 6.0, s * (s - 2.0) * (s - 3.0) / 2.0,
+          -s * (s - 1.0) * (s - 3.0) / 2.0, s * (s - 1.0) * (s - 2.0) / 6.0};
+}
+
 AirDataDelayLine::AirDataDelayLine(const AeroSensors& s, double dt, int num_columns) {
   active_ = s.AirDataDelayed();
   for (int c = 0; c < 3; ++c) {

@@ -69,10 +69,16 @@ Eigen::Matrix<double, kStateOutputCount, Eigen::Dynamic> MeasurementToCgCorrecti
     const AeroSensors& s);
 
 // The filter's own history of predicted air data (value and Jacobian rows),
-// read back at t_i - tau by linear interpolation between samples.
+// read back at t_i - tau by cubic (four-sample Lagrange) interpolation;
+// linear while the history is shorter than four samples. Linear
+// interpolation alone shrinks an oscillation between samples: at 20 Hz a
+// 1 Hz alpha oscillation read 0.04 s late comes out 0.7 % too large, an
+// apparent vane scale factor that biased CL(alpha) by 3-6 bounds. The cubic
+// error there is below 0.02 %.
 class AirDataDelayLine {
  public:
   static constexpr int kMaxSamples = 16;  // longest delay, in samples
+  static constexpr int kSlots = kMaxSamples + 4;  // history kept
   AirDataDelayLine(const AeroSensors& s, double dt, int num_columns);
   bool active() const { return active_; }
   // Records sample i's predicted air data (rows 0-2 of `value` and `rows`).
@@ -87,14 +93,18 @@ class AirDataDelayLine {
   std::array<int, 3> whole_{};     // whole samples of each delay
   std::array<double, 3> frac_{};   // and the fraction of the next
   int count_ = 0;                  // samples pushed
-  Eigen::Matrix<double, 3, kMaxSamples + 2> values_;
-  std::array<Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>, kMaxSamples + 2> rows_;
+  Eigen::Matrix<double, 3, kSlots> values_;
+  std::array<Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>, kSlots> rows_;
 };
+
+// Weights of the four samples newest, newest - 1, ... at `s` samples before
+// the newest (cubic Lagrange on equally spaced nodes), s in [0, 3].
+std::array<double, 4> CubicLagrangeWeights(double s);
 
 template <typename Rows>
 void AirDataDelayLine::Push(const Eigen::Matrix<double, kStateOutputCount, 1>& value,
                             const Rows& rows) {
-  const int slot = count_ % (kMaxSamples + 2);
+  const int slot = count_ % kSlots;
   values_.col(slot) = value.head<3>();
   rows_[slot] = rows.topRows(3);
   ++count_;
@@ -105,8 +115,23 @@ void AirDataDelayLine::Read(Eigen::Matrix<double, kStateOutputCount, 1>* value,
                             Rows* rows) const {
   const int newest = count_ - 1;
   for (int c = 0; c < 3; ++c) {
+    // Four nodes j0 .. j0 - 3 around the delayed time, one newer than it
+    // where the history has one.
+    const int j0 = newest - std::max(0, whole_[c] - 1);
+    if (j0 - 3 >= 0) {
+      const std::array<double, 4> w =
+          CubicLagrangeWeights(whole_[c] + frac_[c] - (newest - j0));
+      double v = 0.0;
+      for (int n = 0; n < 4; ++n) v += w[n] * values_(c, (j0 - n) % kSlots);
+      (*value)[c] = v;
+      if (rows->cols() > 0) {
+        rows->row(c) = w[0] * rows_[j0 % kSlots].row(c);
+        for (int n = 1; n < 4; ++n) rows->row(c) += w[n] * rows_[(j0 - n) % kSlots].row(c);
+      }
+      continue;
+    }
     const int a = std::max(newest - whole_[c], 0), b = std::max(newest - whole_[c] - 1, 0);
-    const int sa = a % (kMaxSamples + 2), sb = b % (kMaxSamples + 2);
+    const int sa = a % kSlots, sb = b % kSlots;
     const double f = frac_[c];
     (*value)[c] = (1.0 - f) * values_(c, sa) + f * values_(c, sb);
     if (rows->cols() > 0) rows->row(c) = (1.0 - f) * rows_[sa].row(c) + f * rows_[sb].row(c);

@@ -37,11 +37,24 @@ struct SampleBuffers {
       mach, qbar, temperature, de, da, dr, dsb, pla;
 };
 
+// v at `at` from the fine history: cubic Lagrange through the four samples
+// around it (linear at the ends), so that the truth's delayed air data err
+// far less than any estimator's reading of them between data samples.
 double Interpolate(const std::vector<double>& t, const std::vector<double>& v, double at) {
   if (at <= t.front()) return v.front();
   auto it = std::upper_bound(t.begin(), t.end(), at);
   if (it == t.end()) return v.back();
   const size_t i = it - t.begin();
+  if (i >= 2 && i + 1 < t.size()) {
+    double sum = 0.0;
+    for (size_t j = i - 2; j <= i + 1; ++j) {
+      double w = 1.0;
+      for (size_t m = i - 2; m <= i + 1; ++m)
+        if (m != j) w *= (at - t[m]) / (t[j] - t[m]);
+      sum += w * v[j];
+    }
+    return sum;
+  }
   const double f = (at - t[i - 1]) / (t[i] - t[i - 1]);
   return v[i - 1] + f * (v[i] - v[i - 1]);
 }

@@ -3,6 +3,7 @@
 // implementation) and against central differences.
 #include "estimation/aero_sensors.h"
 
+#include <cmath>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -109,6 +110,48 @@ TEST(AeroSensors, TheCgCorrectionUndoesDelayAndLeverArmOfNoiseFreeData) {
   for (int i = 0; i + 1 < n; ++i)
     for (int k = 0; k < 3; ++k)
       EXPECT_NEAR(y(k, i) + c(k, i), cg[i][k], k == 0 ? 2e-3 : 2e-5) << i << " " << k;
+}
+
+
+TEST(AirDataDelayLine, CubicWeightsReproduceACubicExactly) {
+  // Lagrange weights on nodes 0, 1, 2, 3 samples back: a cubic in the sample
+  // offset comes out exact at any s.
+  auto cubic = [](double s) { return 0.3 - 1.2 * s + 0.7 * s * s - 0.25 * s * s * s; };
+  for (double s : {0.0, 0.37, 0.8, 1.5, 2.9}) {
+    const std::array<double, 4> w = CubicLagrangeWeights(s);
+    double v = 0.0;
+    for (int n = 0; n < 4; ++n) v += w[n] * cubic(n);
+    EXPECT_NEAR(v, cubic(s), 1e-13) << s;
+  }
+}
+
+TEST(AirDataDelayLine, ReadsAOneHertzOscillationLateWithoutShrinkingIt) {
+  // alpha = A sin(2 pi t) at 20 Hz, read 0.04 s and 0.13 s late: within
+  // 0.05 % of A (linear interpolation between samples errs by 0.7 %), with
+  // the Jacobian rows interpolated by the same weights.
+  const double dt = 0.05, amplitude = 0.05, w = 2.0 * M_PI;
+  for (double delay : {0.04, 0.13}) {
+    AeroSensors s;
+    s.air_data_delay_s = {0.0, delay, 0.0};
+    AirDataDelayLine line(s, dt, 1);
+    double worst = 0.0;
+    for (int i = 0; i < 80; ++i) {
+      const double t = i * dt;
+      Eigen::Matrix<double, kStateOutputCount, 1> value =
+          Eigen::Matrix<double, kStateOutputCount, 1>::Zero();
+      Eigen::Matrix<double, kStateOutputCount, 1> rows =
+          Eigen::Matrix<double, kStateOutputCount, 1>::Zero();
+      value[1] = amplitude * std::sin(w * t);
+      rows(1, 0) = 2.0 * value[1];  // a Jacobian row proportional to the value
+      line.Push(value, rows);
+      line.Read(&value, &rows);
+      EXPECT_NEAR(rows(1, 0), 2.0 * value[1], 1e-15);
+      if (i < 8) continue;  // the cubic needs the history
+      worst = std::max(worst, std::abs(value[1] - amplitude * std::sin(w * (t - delay))));
+    }
+    EXPECT_LT(worst, 5e-4 * amplitude) << delay;
+    EXPECT_GT(worst, 0.0);
+  }
 }
 
 }  // namespace

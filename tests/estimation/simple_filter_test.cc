@@ -136,7 +136,8 @@ TEST(SimpleFilter, JacobianMatchesCentralDifferencesWithSensorsAwayFromTheCgAndD
 
 TEST(SimpleFilter, DelayedAirDataAreTheUndelayedOutputsReadTauEarlier) {
   // Output error: the delayed alpha at sample i is the undelayed alpha
-  // interpolated at t_i - tau (70 ms = 1.4 samples at 20 Hz).
+  // interpolated at t_i - tau (70 ms = 1.4 samples at 20 Hz): cubic through
+  // samples i .. i-3 once there are four, linear before.
   Case c;
   c.columns = FilterColumns();
   std::vector<double> theta(c.model.parameter_count(), 0.0);
@@ -153,8 +154,13 @@ TEST(SimpleFilter, DelayedAirDataAreTheUndelayedOutputsReadTauEarlier) {
   const int whole = static_cast<int>(s);
   const double f = s - whole;
   const int a = static_cast<int>(AeroOutput::kAlpha);
+  const std::array<double, 4> w = CubicLagrangeWeights(s);
   for (int i = whole + 1; i < 40; ++i) {
-    const double expected = (1 - f) * plain.outputs(a, i - whole) + f * plain.outputs(a, i - whole - 1);
+    double expected = (1 - f) * plain.outputs(a, i - whole) + f * plain.outputs(a, i - whole - 1);
+    if (i >= 3) {
+      expected = 0.0;
+      for (int n = 0; n < 4; ++n) expected += w[n] * plain.outputs(a, i - n);
+    }
     EXPECT_NEAR(late.outputs(a, i), expected, 1e-12) << i;
   }
   EXPECT_GT(std::abs(late.outputs(a, 30) - plain.outputs(a, 30)), 1e-6);  // the test has teeth
