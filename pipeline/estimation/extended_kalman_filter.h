@@ -76,12 +76,15 @@ struct KinematicFilterOutput {
   int diverged_at = -1;             // sample of divergence, or -1
 };
 
-// The raw sample of output j that measured the truth nearest before t_i
-// (sample lo = floor(i + tau/dt) measured the truth at t_i + offset, offset in
-// (-dt, 0]); false if unavailable. The model output is interpolated to t_i +
-// offset (see RunKinematicFilter), so the noise of every sample counts
-// alike: interpolating between noisy samples instead would average noise and
-// pull every delay towards half a sample.
+// The raw sample of output j that measured the truth nearest to t_i
+// (sample lo = round(i + tau/dt) measured the truth at t_i + offset, offset in
+// [-dt/2, dt/2)); false if unavailable. The model output is carried to t_i +
+// offset along the model's own path (see RunKinematicFilter), so the noise
+// of every sample counts alike: interpolating between noisy samples instead
+// would average noise and pull every delay towards half a sample. The
+// nearest sample, not the one before: the update corrects the state at t_i,
+// and a sample that saw the air up to a whole sample earlier (floor) made the
+// gust states lag and, in turbulence, every delay come out late.
 template <typename T>
 bool DelayedMeasurement(const KinematicData& d, int j, int i, const T& tau, double* y, T* offset) {
   if (IsConstantZero(tau)) {
@@ -90,7 +93,7 @@ bool DelayedMeasurement(const KinematicData& d, int j, int i, const T& tau, doub
     return std::isfinite(*y);
   }
   const double s = i + ValueOf(tau) / d.dt;
-  const int lo = static_cast<int>(std::floor(s));
+  const int lo = static_cast<int>(std::floor(s + 0.5));
   if (lo < 0 || lo >= d.n) return false;
   *y = d.outputs(lo, j);
   *offset = T((lo - i) * d.dt) - tau;
@@ -300,8 +303,9 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
       T offset;
       if (!DelayedMeasurement(d, j, i, g[kin::kDelayOut + j], &y, &offset)) continue;
       T v = T(y) - yhat[j];
-      // The model output at t_i + offset: linear between the output after the
-      // last update and the prediction now (the model's own path, noise-free).
+      // The model output at t_i + offset: on the line through the output after
+      // the last update and the prediction now (the model's own path,
+      // noise-free), back for offset < 0, on for offset > 0.
       if (!IsConstantZero(offset) && i > 0) v -= offset / dt * (yhat[j] - yhat_after_prev[j]);
       if (j == 5) v -= T(2.0 * M_PI * std::round(ValueOf(v) / (2.0 * M_PI)));
       // The output row is sparse (an attitude or altitude output is one
