@@ -4,9 +4,11 @@
 #   io          HDF5 artifacts, raw flight-data readers, channel maps
 #   model       DAVE-ML, atmosphere, 6-DOF dynamics, trim, splines
 #   estimation  filters, Levenberg-Marquardt, subset regression, covariance
+#   archive     model archive (SQLite index), DAVE-ML and C export
 #   stages      the Run<Stage> functions behind the executables
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(model)
 add_subdirectory(estimation)
+add_subdirectory(archive)
 add_subdirectory(stages)

@@ -8,7 +8,7 @@ add_executable(aeroid_kinematic aeroid_kinematic.cc)
 target_link_libraries(aeroid_kinematic PRIVATE aeroid_stages CLI11::CLI11)
 
 add_executable(aeroid_estimate aeroid_estimate.cc)
-target_link_libraries(aeroid_estimate PRIVATE aeroid_stages CLI11::CLI11)
+target_link_libraries(aeroid_estimate PRIVATE aeroid_stages aeroid_archive CLI11::CLI11)
 
 add_executable(aeroid_structure aeroid_structure.cc)
 target_link_libraries(aeroid_structure PRIVATE aeroid_stages CLI11::CLI11)
@@ -23,8 +23,9 @@ add_executable(aeroid
   model_trim_command.cc
   simulate_command.cc
   grade_command.cc
+  models_command.cc
 )
-target_link_libraries(aeroid PRIVATE aeroid_stages aeroid_model CLI11::CLI11)
+target_link_libraries(aeroid PRIVATE aeroid_stages aeroid_archive aeroid_model CLI11::CLI11)
 
 # Stage executables carry the names users type (aeroid-ingest, ...).
 foreach(stage ingest kinematic estimate structure validate)

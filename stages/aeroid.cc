@@ -9,6 +9,7 @@
 #include "grade_command.h"
 #include "model_check_command.h"
 #include "model_trim_command.h"
+#include "models_command.h"
 #include "simulate_command.h"
 #include "stages/batch.h"
 
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
   aeroid::AddModelTrimCommand(*model, &exit_code);
   aeroid::AddSimulateCommand(app, &exit_code);
   aeroid::AddGradeCommand(app, &exit_code);
+  aeroid::AddModelsCommand(app, &exit_code);
 
   try {
     app.parse(argc, argv);

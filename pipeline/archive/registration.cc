@@ -1,0 +1,65 @@
+// Registering a model artifact (see registration.h).
+#include "archive/registration.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "archive/model_archive.h"
+#include "archive/model_version.h"
+#include "core/error.h"
+#include "core/sha256.h"
+
+namespace aeroid {
+
+std::string DefaultArchiveFor(const std::string& artifact_path) {
+  std::filesystem::path folder = std::filesystem::path(artifact_path).parent_path();
+  return (folder / "aeroid-archive").string();
+}
+
+std::string RegistrationSummary::BriefReport() const {
+  if (termination == "disabled") return "archive: registration disabled";
+  std::string s = "archive: " + std::string(termination == "registered" ? "registered " : "already archived ") +
+                  id.substr(0, 12) + " in " + archive;
+  if (!parent.empty()) s += " (parent " + parent.substr(0, 12) + ")";
+  return s;
+}
+
+RegistrationSummary RegisterModel(const std::string& artifact_path,
+                                  const RegistrationOptions& options) {
+  RegistrationSummary s;
+  if (!options.enabled) {
+    s.termination = "disabled";
+    return s;
+  }
+  s.archive = options.archive.empty() ? DefaultArchiveFor(artifact_path) : options.archive;
+  ModelArchive archive = ModelArchive::Open(s.archive, true);
+  // Hash the bytes we store, so the id and the copy agree even if the file
+  // is overwritten meanwhile.
+  std::ifstream in(artifact_path, std::ios::binary);
+  if (!in)
+    throw InputError(artifact_path, "cannot be read", "Give the model artifact the stage wrote");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  ModelVersion v = MakeModelVersion(artifact_path, &archive);
+  if (Sha256Hex(bytes.str()) != v.id)
+    throw InputError(artifact_path, "changed while it was being registered",
+                     "Register it again when nothing writes to it");
+  s.id = v.id;
+  s.parent = v.parent;
+  if (!archive.Register(v, bytes.str())) s.termination = "already_archived";
+  return s;
+}
+
+bool RegisterStageOutput(const std::string& artifact_path, const RegistrationOptions& options,
+                         std::ostream& out, std::ostream& err) {
+  try {
+    out << RegisterModel(artifact_path, options).BriefReport() << "\n";
+    return true;
+  } catch (const InputError& e) {
+    err << "the model was written but not archived: " << e.what() << "\n";
+    return false;
+  }
+}
+
+}  // namespace aeroid
