@@ -13,8 +13,8 @@
 
 #include <iostream>
 
-#include "core/error.h"
 #include "archive/registration.h"
+#include "core/error.h"
 #include "io/options_toml.h"
 #include "model/aircraft_config.h"
 #include "stages/batch.h"
@@ -44,8 +44,9 @@ int main(int argc, char** argv) {
                  "filter prediction: euler (the paper's), heun or rk4");
   app.add_option("-j,--threads", flags.num_threads, "worker threads, 0 = all cores");
   RegistrationOptions archive;
-  app.add_option("--archive", archive.archive,
-                 "model archive to register the model in (default: aeroid-archive beside --output)");
+  app.add_option(
+      "--archive", archive.archive,
+      "model archive to register the model in (default: aeroid-archive beside --output)");
   app.add_flag("!--no-archive", archive.enabled, "do not register the model in an archive");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -83,8 +84,8 @@ int main(int argc, char** argv) {
     const Aircraft aircraft = LoadAircraftConfig(aircraft_config);
     const EstimateSummary summary = RunEstimate(options, aircraft);
     std::cout << summary.BriefReport() << std::endl;
-    const bool archived =
-        summary.artifact.empty() || RegisterStageOutput(summary.artifact, archive, std::cout, std::cerr);
+    const bool archived = summary.artifact.empty() ||
+                          RegisterStageOutput(summary.artifact, archive, std::cout, std::cerr);
     std::cerr << summary.outcome.FailureLines();
     if (summary.maneuvers == 0) return kExitNothingDone;
     return summary.outcome.ok() && archived ? kExitOk : kExitSomeFailed;

@@ -42,8 +42,8 @@ void PrintVersion(const ModelVersion& v) {
   for (const std::string& t : v.tags) std::cout << t << " ";
   std::cout << "\ninputs:\n";
   for (const VersionInput& in : v.inputs)
-    std::cout << "  " << std::left << std::setw(20) << in.role << " " << in.sha256 << "  " << in.path
-              << "\n";
+    std::cout << "  " << std::left << std::setw(20) << in.role << " " << in.sha256 << "  "
+              << in.path << "\n";
   std::cout << "envelope (SI):\n";
   for (const EnvelopeRange& r : v.envelope)
     std::cout << "  " << std::setw(12) << r.variable << " [" << r.min << ", " << r.max << "] from "
@@ -69,8 +69,9 @@ int Run(const std::string& what, const ModelsFlags& f) {
     ModelArchive archive = ModelArchive::Open(ArchiveFolder(f), false);
     if (what == "list") {
       const std::vector<ModelVersion> versions = archive.List({f.aircraft, f.tag});
-      std::cout << std::left << std::setw(14) << "id" << std::setw(22) << "created"
-                << std::setw(14) << "parent" << std::setw(24) << "aircraft" << "est  tags\n";
+      std::cout << std::left << std::setw(14) << "id" << std::setw(22) << "created" << std::setw(14)
+                << "parent" << std::setw(24) << "aircraft"
+                << "est  tags\n";
       for (const ModelVersion& v : versions) {
         std::cout << std::setw(14) << v.id.substr(0, 12) << std::setw(22) << v.created_utc
                   << std::setw(14) << (v.parent.empty() ? "-" : v.parent.substr(0, 12))
@@ -106,8 +107,9 @@ int Run(const std::string& what, const ModelsFlags& f) {
       const ValidationMetrics m = ReadValidationMetrics(f.file);
       const auto v = archive.Find(m.model_sha256);
       if (!v)
-        throw InputError(f.file, "validated model " + m.model_sha256.substr(0, 12) +
-                                     ", which is not in " + archive.folder(),
+        throw InputError(f.file,
+                         "validated model " + m.model_sha256.substr(0, 12) + ", which is not in " +
+                             archive.folder(),
                          "Register the model first: aeroid models register MODEL.h5");
       archive.SetMetrics(v->id, m.metrics, m.validation_sha256);
       std::cout << "metrics: " << m.metrics.size() << " values attached to " << v->id.substr(0, 12)
@@ -144,7 +146,8 @@ void AddModelsCommand(CLI::App& app, int* exit_code) {
   CLI::App* tag = sub("tag", "Tag a version");
   tag->add_option("id", f->id, "id, id prefix or tag")->required();
   tag->add_option("name", f->name, "the tag")->required();
-  CLI::App* exp = sub("export", "Export a version to DAVE-ML (total and increment), C or a structure");
+  CLI::App* exp =
+      sub("export", "Export a version to DAVE-ML (total and increment), C or a structure");
   exp->add_option("id", f->id, "id, id prefix or tag")->required();
   exp->add_option("--format", f->export_options.format, "daveml, c or structure")->required();
   exp->add_option("-o,--output", f->export_options.output, "file to write")->required();
@@ -153,7 +156,8 @@ void AddModelsCommand(CLI::App& app, int* exit_code) {
   exp->add_option("--check-points", f->export_options.check_points,
                   "staticShots / test-vector points (1..10000, default 8)");
   sub("register", "Register a model artifact (aeroid-estimate does this itself)")
-      ->add_option("model", f->file, "model artifact (.h5)")->required();
+      ->add_option("model", f->file, "model artifact (.h5)")
+      ->required();
   sub("metrics", "Attach a validation artifact's metrics to the model it validated")
       ->add_option("validation", f->file, "validation artifact of aeroid-validate (.h5)")
       ->required();

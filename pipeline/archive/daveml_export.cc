@@ -29,16 +29,26 @@ void Print(const ProgramExpr& e, const std::string& prefix, std::string* out) {
       // "@name" is a variable of the enclosing file (the baseline's), unprefixed.
       *out += "<ci>" + (e.name[0] == '@' ? e.name.substr(1) : prefix + e.name) + "</ci>";
       return;
-    case Kind::kAdd: return Apply("plus", e, prefix, out);
-    case Kind::kSub: return Apply("minus", e, prefix, out);
-    case Kind::kMul: return Apply("times", e, prefix, out);
-    case Kind::kDiv: return Apply("divide", e, prefix, out);
-    case Kind::kLess: return Apply("lt", e, prefix, out);
-    case Kind::kMin: return Apply("min", e, prefix, out);
-    case Kind::kMax: return Apply("max", e, prefix, out);
-    case Kind::kCos: return Apply("cos", e, prefix, out);
-    case Kind::kSin: return Apply("sin", e, prefix, out);
-    case Kind::kPow: return Apply("power", e, prefix, out);
+    case Kind::kAdd:
+      return Apply("plus", e, prefix, out);
+    case Kind::kSub:
+      return Apply("minus", e, prefix, out);
+    case Kind::kMul:
+      return Apply("times", e, prefix, out);
+    case Kind::kDiv:
+      return Apply("divide", e, prefix, out);
+    case Kind::kLess:
+      return Apply("lt", e, prefix, out);
+    case Kind::kMin:
+      return Apply("min", e, prefix, out);
+    case Kind::kMax:
+      return Apply("max", e, prefix, out);
+    case Kind::kCos:
+      return Apply("cos", e, prefix, out);
+    case Kind::kSin:
+      return Apply("sin", e, prefix, out);
+    case Kind::kPow:
+      return Apply("power", e, prefix, out);
     case Kind::kSelect: {
       // A chain select(c1, a, select(c2, b, ... z)) is one piecewise whose
       // pieces are tried in order (the first true condition wins).
@@ -72,11 +82,16 @@ void Print(const ProgramExpr& e, const std::string& prefix, std::string* out) {
 std::string XmlEscape(const std::string& text) {
   std::string out;
   for (char c : text) {
-    if (c == '&') out += "&amp;";
-    else if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
+    if (c == '&')
+      out += "&amp;";
+    else if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '"')
+      out += "&quot;";
+    else
+      out += c;
   }
   return out;
 }
@@ -149,7 +164,8 @@ std::string IncrementDaveMl(const Program& program, const ExportHeader& header,
     << "    <author name=\"" << XmlEscape(header.author) << "\" org=\"aeroid\"/>\n"
     << "    <creationDate date=\"" << header.creation_date << "\"/>\n"
     << "    <fileVersion>" << XmlEscape(header.file_version) << "</fileVersion>\n"
-    << "    <description>\n" << XmlEscape(header.description) << "\n    </description>\n"
+    << "    <description>\n"
+    << XmlEscape(header.description) << "\n    </description>\n"
     << "  </fileHeader>\n"
     << ProgramVariableDefs(program, "") << CheckDataXml(shots) << "</DAVEfunc>\n";
   return o.str();

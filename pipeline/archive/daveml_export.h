@@ -22,7 +22,7 @@ struct ExportHeader {
   std::string file_version;   // the model version's id
   std::string creation_date;  // YYYY-MM-DD (the version's registration date)
   std::string author = "aeroid";
-  std::string description;    // provenance, one item a line
+  std::string description;  // provenance, one item a line
 };
 
 struct ExportSignal {

@@ -19,8 +19,7 @@ constexpr const char* kPrefix = "aeroid_";
 std::optional<IncrementVariable> CarriedVariable(const Aircraft& ac, const InputSource& s) {
   if (s.kind == InputSource::Kind::kFlightVariable)
     return FindIncrementVariable(FlightVariableName(static_cast<FlightVariable>(s.index)));
-  if (s.kind == InputSource::Kind::kAircraftInput)
-    return FindIncrementVariable(ac.inputs[s.index]);
+  if (s.kind == InputSource::Kind::kAircraftInput) return FindIncrementVariable(ac.inputs[s.index]);
   return std::nullopt;
 }
 
@@ -32,11 +31,22 @@ void Range(const ModelVersion& v, const std::string& name, double* lo, double* h
       return;
     }
   // Not an increment input: a plausible range of its kind.
-  if (name == "airspeed") { *lo = 60.0; *hi = 250.0; }
-  else if (name == "altitude") { *lo = 1000.0; *hi = 10000.0; }
-  else if (name == "mach") { *lo = 0.2; *hi = 0.8; }
-  else if (name == "p" || name == "q" || name == "r") { *lo = -0.5; *hi = 0.5; }
-  else { *lo = -0.1; *hi = 0.1; }
+  if (name == "airspeed") {
+    *lo = 60.0;
+    *hi = 250.0;
+  } else if (name == "altitude") {
+    *lo = 1000.0;
+    *hi = 10000.0;
+  } else if (name == "mach") {
+    *lo = 0.2;
+    *hi = 0.8;
+  } else if (name == "p" || name == "q" || name == "r") {
+    *lo = -0.5;
+    *hi = 0.5;
+  } else {
+    *lo = -0.1;
+    *hi = 0.1;
+  }
 }
 
 }  // namespace
@@ -79,9 +89,10 @@ TotalLayout TotalModelLayout(const Aircraft& ac, const LoadedIncrement& inc,
     if (src.kind == InputSource::Kind::kConstant) {
       in.min_si = in.max_si = src.offset;
     } else {
-      std::string name = src.kind == InputSource::Kind::kFlightVariable
-                             ? std::string(FlightVariableName(static_cast<FlightVariable>(src.index)))
-                             : ac.inputs[src.index];
+      std::string name =
+          src.kind == InputSource::Kind::kFlightVariable
+              ? std::string(FlightVariableName(static_cast<FlightVariable>(src.index)))
+              : ac.inputs[src.index];
       double lo, hi;
       Range(version, name, &lo, &hi);
       in.min_si = std::min(src.scale * lo, src.scale * hi) + src.offset;
@@ -100,7 +111,7 @@ TotalLayout TotalModelLayout(const Aircraft& ac, const LoadedIncrement& inc,
   for (size_t i = 0; i < vars.size(); ++i) {
     if (layout.increment_source[i] >= 0) continue;
     const ProgramInput& p = inc.program.program.inputs[i];
-    TotalInput in{kPrefix + p.name, p.standard_name, p.daveml_units, UnitConversion{}, 0, 0, -1,
+    TotalInput in{kPrefix + p.name,   p.standard_name, p.daveml_units, UnitConversion{}, 0, 0, -1,
                   static_cast<int>(i)};
     Range(version, p.name, &in.min_si, &in.max_si);
     layout.increment_source[i] = static_cast<int>(layout.inputs.size());
@@ -119,8 +130,7 @@ std::vector<double> TotalPoint(const TotalLayout& layout, std::mt19937_64* rng) 
 }
 
 std::array<double, 6> TotalReference(const TotalLayout& layout, const DaveMlModel& baseline,
-                                     const LoadedIncrement& inc,
-                                     const std::vector<double>& x) {
+                                     const LoadedIncrement& inc, const std::vector<double>& x) {
   std::vector<double> base_in = baseline.default_inputs_si(), base_out(baseline.num_outputs());
   for (size_t t = 0; t < layout.inputs.size(); ++t)
     if (layout.inputs[t].baseline_input >= 0) base_in[layout.inputs[t].baseline_input] = x[t];
@@ -212,8 +222,8 @@ TotalDaveMlResult TotalDaveMl(const Aircraft& ac, const LoadedIncrement& inc,
   mod.append_child("description")
       .text()
       .set(("Added the increment identified by aeroid; outputs are baseline plus increment.\n"
-            "baseline file: " + base.source() + " sha256 " + Sha256OfFile(base.source()) + "\n" +
-            header.description)
+            "baseline file: " +
+            base.source() + " sha256 " + Sha256OfFile(base.source()) + "\n" + header.description)
                .c_str());
   // Check cases of the total, computed by aeroid.
   std::mt19937_64 rng = VersionRng(version);
@@ -224,12 +234,11 @@ TotalDaveMlResult TotalDaveMl(const Aircraft& ac, const LoadedIncrement& inc,
     ExportShot shot{"aeroid total check " + std::to_string(k + 1), {}, {}};
     for (size_t t = 0; t < x.size(); ++t) {
       const TotalInput& in = layout.inputs[t];
-      shot.inputs.push_back({in.name.empty() ? in.var_id : in.name, in.units,
-                             in.to_si.FromSi(x[t])});
+      shot.inputs.push_back(
+          {in.name.empty() ? in.var_id : in.name, in.units, in.to_si.FromSi(x[t])});
     }
     for (int r = 0; r < 6; ++r)
-      shot.outputs.push_back({layout.output_names[r],
-                              base.output(layout.baseline_outputs[r]).units,
+      shot.outputs.push_back({layout.output_names[r], base.output(layout.baseline_outputs[r]).units,
                               base.output(layout.baseline_outputs[r]).to_si.FromSi(c[r])});
     shots.push_back(std::move(shot));
   }

@@ -28,8 +28,8 @@ namespace aeroid {
 
 // One input of the total file.
 struct TotalInput {
-  std::string var_id, name, units;  // as the file declares it
-  UnitConversion to_si;             // file units -> SI
+  std::string var_id, name, units;    // as the file declares it
+  UnitConversion to_si;               // file units -> SI
   double min_si = 0.0, max_si = 0.0;  // sampling range (SI)
   int baseline_input = -1;            // index into the baseline model's inputs, or -1
   int increment_input = -1;           // index into the increment program's inputs, or -1
@@ -42,7 +42,7 @@ struct TotalLayout {
   // total input of its own (scale 1, offset 0).
   std::vector<int> increment_source;
   std::vector<double> increment_scale, increment_offset;
-  std::array<int, 6> baseline_outputs{};  // baseline model output indices, CX..Cn
+  std::array<int, 6> baseline_outputs{};    // baseline model output indices, CX..Cn
   std::array<std::string, 6> output_names;  // standard names of the total's outputs
 };
 

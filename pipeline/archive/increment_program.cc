@@ -44,8 +44,8 @@ class Builder {
     if (Uses(V::kRHat)) Step("r_hat", RateHat(Var("r"), g.span), "nd", "r b / (2 V)");
     if (Uses(V::kVRatio))
       Step("v_ratio",
-           g.reference_speed > 0.0 ? Div(Var("airspeed"), Num(g.reference_speed)) : Num(0.0),
-           "nd", "V / V0");
+           g.reference_speed > 0.0 ? Div(Var("airspeed"), Num(g.reference_speed)) : Num(0.0), "nd",
+           "V / V0");
     if (Uses(V::kPStabHat))
       Step("p_stab_hat",
            RateHat(Add({Mul({Var("p"), Var("cos_alpha")}), Mul({Var("r"), Var("sin_alpha")})}),
@@ -84,13 +84,12 @@ class Builder {
     BodyOutput("inc_Cl", "Cl", {coef(C::kClStab, "cos_alpha"), coef(C::kCl, nullptr)},
                {coef(C::kCnStab, "sin_alpha")});
     BodyOutput("inc_Cm", "Cm", {coef(C::kCm, nullptr)}, {});
-    BodyOutput("inc_Cn", "Cn",
-               {coef(C::kClStab, "sin_alpha"), coef(C::kCnStab, "cos_alpha"),
-                coef(C::kCn, nullptr)},
-               {});
+    BodyOutput(
+        "inc_Cn", "Cn",
+        {coef(C::kClStab, "sin_alpha"), coef(C::kCnStab, "cos_alpha"), coef(C::kCn, nullptr)}, {});
     program_.output_standard_names = {
-        "aeroBodyForceCoefficientIncrement_X",  "aeroBodyForceCoefficientIncrement_Y",
-        "aeroBodyForceCoefficientIncrement_Z",  "aeroBodyMomentCoefficientIncrement_Roll",
+        "aeroBodyForceCoefficientIncrement_X",      "aeroBodyForceCoefficientIncrement_Y",
+        "aeroBodyForceCoefficientIncrement_Z",      "aeroBodyMomentCoefficientIncrement_Roll",
         "aeroBodyMomentCoefficientIncrement_Pitch", "aeroBodyMomentCoefficientIncrement_Yaw"};
     out.program = std::move(program_);
     return out;
@@ -193,12 +192,12 @@ class Builder {
       for (int k = n - 3; k >= 0; --k)
         weight = Select(Less(Var(s + "x"), Num(x[k + 1])), interval(k), std::move(weight));
       if (in.extrapolation == Extrapolation::kLinear && (slope_lo[i] != 0.0 || slope_hi[i] != 0.0))
-        weight = Add({std::move(weight),
-                      Select(Less(Var(var), Num(x.front())),
-                             Mul({Num(slope_lo[i]), Sub(Var(var), Num(x.front()))}),
-                             Select(Less(Num(x.back()), Var(var)),
-                                    Mul({Num(slope_hi[i]), Sub(Var(var), Num(x.back()))}),
-                                    Num(0.0)))});
+        weight =
+            Add({std::move(weight),
+                 Select(Less(Var(var), Num(x.front())),
+                        Mul({Num(slope_lo[i]), Sub(Var(var), Num(x.front()))}),
+                        Select(Less(Num(x.back()), Var(var)),
+                               Mul({Num(slope_hi[i]), Sub(Var(var), Num(x.back()))}), Num(0.0)))});
       const std::string name = s + "w" + std::to_string(i);
       Step(name, std::move(weight), "nd",
            what + ": natural-spline weight of knot " + std::to_string(i) + " (" +
@@ -283,14 +282,17 @@ std::vector<IncrementVariable> IncrementInputVariables(const IncrementModel& mod
       return;
     }
     used[static_cast<int>(V::kAirspeed)] = true;
-    if (v == V::kPHat || v == V::kPStabHat || v == V::kRStabHat) used[static_cast<int>(V::kP)] = true;
+    if (v == V::kPHat || v == V::kPStabHat || v == V::kRStabHat)
+      used[static_cast<int>(V::kP)] = true;
     if (v == V::kQHat) used[static_cast<int>(V::kQ)] = true;
-    if (v == V::kRHat || v == V::kPStabHat || v == V::kRStabHat) used[static_cast<int>(V::kR)] = true;
+    if (v == V::kRHat || v == V::kPStabHat || v == V::kRStabHat)
+      used[static_cast<int>(V::kR)] = true;
   };
   for (int t = 0; t < model.term_count(); ++t) {
     const IncrementTermSpec& term = model.term(t);
     for (const SplineInput& in : term.inputs) mark(in.variable);
-    for (int f = 0; f < term.multiplier.factor_count(); ++f) mark(term.multiplier.factor(f).variable);
+    for (int f = 0; f < term.multiplier.factor_count(); ++f)
+      mark(term.multiplier.factor(f).variable);
   }
   // As the aircraft binding (estimation/increment_binding.cc): alpha for the
   // axis rotation, the airspeed always, mach under a switch.
@@ -303,7 +305,8 @@ std::vector<IncrementVariable> IncrementInputVariables(const IncrementModel& mod
   return out;
 }
 
-IncrementProgram BuildIncrementProgram(const IncrementModel& model, std::span<const double> values) {
+IncrementProgram BuildIncrementProgram(const IncrementModel& model,
+                                       std::span<const double> values) {
   AEROID_CHECK(static_cast<int>(values.size()) == model.parameter_count());
   IncrementProgram p = Builder(model, values).Build();
   PruneUnusedSteps(&p.program);
@@ -328,24 +331,42 @@ std::array<double, 6> EvaluateIncrementBody(const IncrementModel& model,
 
 const char* StandardVariableName(IncrementVariable v) {
   switch (v) {
-    case V::kAlpha: return "angleOfAttack";
-    case V::kBeta: return "angleOfSideslip";
-    case V::kMach: return "mach";
-    case V::kQbar: return "dynamicPressure";
-    case V::kAirspeed: return "trueAirspeed";
-    case V::kP: return "bodyAngularRate_Roll";
-    case V::kQ: return "bodyAngularRate_Pitch";
-    case V::kR: return "bodyAngularRate_Yaw";
-    case V::kDeltaE: return "elevatorDeflection";
-    case V::kDeltaA: return "aileronDeflection";
-    case V::kDeltaR: return "rudderDeflection";
-    case V::kDeltaF: return "trailingEdgeFlapDeflection";
-    case V::kDeltaLef: return "leadingEdgeFlapDeflection";
-    case V::kDeltaSb: return "speedBrakeDeflection";
-    case V::kDeltaSp: return "spoilerDeflection";
-    case V::kDeltaSweep: return "wingSweepChange";
-    case V::kGear: return "landingGearPosition";
-    default: break;
+    case V::kAlpha:
+      return "angleOfAttack";
+    case V::kBeta:
+      return "angleOfSideslip";
+    case V::kMach:
+      return "mach";
+    case V::kQbar:
+      return "dynamicPressure";
+    case V::kAirspeed:
+      return "trueAirspeed";
+    case V::kP:
+      return "bodyAngularRate_Roll";
+    case V::kQ:
+      return "bodyAngularRate_Pitch";
+    case V::kR:
+      return "bodyAngularRate_Yaw";
+    case V::kDeltaE:
+      return "elevatorDeflection";
+    case V::kDeltaA:
+      return "aileronDeflection";
+    case V::kDeltaR:
+      return "rudderDeflection";
+    case V::kDeltaF:
+      return "trailingEdgeFlapDeflection";
+    case V::kDeltaLef:
+      return "leadingEdgeFlapDeflection";
+    case V::kDeltaSb:
+      return "speedBrakeDeflection";
+    case V::kDeltaSp:
+      return "spoilerDeflection";
+    case V::kDeltaSweep:
+      return "wingSweepChange";
+    case V::kGear:
+      return "landingGearPosition";
+    default:
+      break;
   }
   AEROID_CHECK_MSG(false, "derived variables are no program inputs");
   return "";

@@ -150,8 +150,9 @@ ModelArchive ModelArchive::Open(const std::string& folder, bool create) {
   }
   const int flags = SQLITE_OPEN_READWRITE | (create ? SQLITE_OPEN_CREATE : 0);
   if (sqlite3_open_v2(s->index.c_str(), &s->db, flags, nullptr) != SQLITE_OK)
-    throw InputError(s->index, std::string("cannot open the archive index: ") +
-                                   (s->db ? sqlite3_errmsg(s->db) : "out of memory"),
+    throw InputError(s->index,
+                     std::string("cannot open the archive index: ") +
+                         (s->db ? sqlite3_errmsg(s->db) : "out of memory"),
                      "Check the folder's permissions");
   sqlite3_busy_timeout(s->db, kArchiveBusyTimeoutMs);
   Exec(s->db, "PRAGMA foreign_keys = ON", s->index);
@@ -165,8 +166,9 @@ ModelArchive ModelArchive::Open(const std::string& folder, bool create) {
                          "Give the folder aeroid made (its index.sqlite)");
       Statement version(s->db, "SELECT value FROM meta WHERE key = 'schema_version'", s->index);
       if (!version.Step() || std::stoi(version.Text(0)) > kSchemaVersion)
-        throw InputError(s->index, "was written by a newer aeroid (archive schema version " +
-                                       (version.Text(0).empty() ? "?" : version.Text(0)) + ")",
+        throw InputError(s->index,
+                         "was written by a newer aeroid (archive schema version " +
+                             (version.Text(0).empty() ? "?" : version.Text(0)) + ")",
                          "Use that aeroid, or a new archive folder");
     } else {
       Statement put(s->db, "INSERT INTO meta(key, value) VALUES (?, ?)", s->index);
@@ -224,8 +226,12 @@ bool ModelArchive::Register(const ModelVersion& v, const std::string& artifact_b
   insert.Bind(12, v.estimates).Bind(13, v.summary).Bind(14, next).Run();
   Statement input(db, "INSERT INTO inputs VALUES (?, ?, ?, ?, ?)", where);
   for (size_t i = 0; i < v.inputs.size(); ++i)
-    input.Bind(1, v.id).Bind(2, static_cast<int>(i)).Bind(3, v.inputs[i].role)
-        .Bind(4, v.inputs[i].path).Bind(5, v.inputs[i].sha256).Run();
+    input.Bind(1, v.id)
+        .Bind(2, static_cast<int>(i))
+        .Bind(3, v.inputs[i].role)
+        .Bind(4, v.inputs[i].path)
+        .Bind(5, v.inputs[i].sha256)
+        .Run();
   Statement range(db, "INSERT INTO envelope VALUES (?, ?, ?, ?, ?)", where);
   for (const EnvelopeRange& r : v.envelope)
     range.Bind(1, v.id).Bind(2, r.variable).Bind(3, r.min).Bind(4, r.max).Bind(5, r.source).Run();
@@ -258,8 +264,10 @@ ModelVersion ReadVersion(sqlite3* db, const Statement& row, const std::string& w
                where);
   in.Bind(1, v.id);
   while (in.Step()) v.inputs.push_back({in.Text(0), in.Text(1), in.Text(2)});
-  Statement env(db, "SELECT variable, min, max, source FROM envelope WHERE version = ? "
-                    "ORDER BY variable", where);
+  Statement env(db,
+                "SELECT variable, min, max, source FROM envelope WHERE version = ? "
+                "ORDER BY variable",
+                where);
   env.Bind(1, v.id);
   while (env.Step()) v.envelope.push_back({env.Text(0), env.Double(1), env.Double(2), env.Text(3)});
   Statement m(db, "SELECT name, value FROM metrics WHERE version = ? ORDER BY name", where);
@@ -304,7 +312,8 @@ ModelVersion ModelArchive::Get(const std::string& key) const {
     tag.Bind(1, key);
     while (tag.Step()) ids.push_back(tag.Text(0));
   }
-  const bool hex = key.size() >= 4 && key.find_first_not_of("0123456789abcdef") == std::string::npos;
+  const bool hex =
+      key.size() >= 4 && key.find_first_not_of("0123456789abcdef") == std::string::npos;
   if (ids.empty() && hex) {
     Statement s(state_->db, "SELECT id FROM versions WHERE substr(id, 1, ?) = ?", state_->index);
     s.Bind(1, static_cast<int>(key.size())).Bind(2, key);

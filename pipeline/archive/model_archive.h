@@ -45,11 +45,11 @@ struct ModelVersion {
   std::string parent;  // id of the version it started from, "" = none
   std::string aircraft;
   std::string structure_name;
-  std::string created_utc;     // registration time, ISO 8601 (UTC)
-  std::string source_path;     // where the stage wrote the artifact
-  std::string tool_version;    // aeroid version that wrote the artifact
-  std::string stage;           // provenance stage ("estimate")
-  std::string options_sha256;  // of the stage's result options (name=value lines)
+  std::string created_utc;       // registration time, ISO 8601 (UTC)
+  std::string source_path;       // where the stage wrote the artifact
+  std::string tool_version;      // aeroid version that wrote the artifact
+  std::string stage;             // provenance stage ("estimate")
+  std::string options_sha256;    // of the stage's result options (name=value lines)
   std::string structure_sha256;  // of the artifact's structure text (parents are found by it)
   int parameters = 0, estimates = 0;
   std::string summary;  // the stage's brief report

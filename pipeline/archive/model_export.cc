@@ -67,8 +67,8 @@ std::string ExportSummary::BriefReport() const {
 
 LoadedIncrement LoadIncrement(const std::string& artifact_path) {
   const ModelArtifact a = ReadModelArtifact(artifact_path);
-  LoadedIncrement out{LoadModelStructureString(a.structure_toml, artifact_path + ":/structure"),
-                      {}, {}};
+  LoadedIncrement out{
+      LoadModelStructureString(a.structure_toml, artifact_path + ":/structure"), {}, {}};
   out.values.assign(a.parameter_values.data(),
                     a.parameter_values.data() + a.parameter_values.size());
   if (static_cast<int>(out.values.size()) != out.model.parameter_count())
@@ -116,7 +116,8 @@ ExportHeader VersionHeader(const ModelVersion& v, const std::string& title) {
   d += "aircraft: " + v.aircraft + "; structure: " + v.structure_name + "\n";
   d += "registered: " + v.created_utc + "; artifact: " + v.source_path + "\n";
   d += "options sha256: " + v.options_sha256 + "\n";
-  for (const VersionInput& in : v.inputs) d += in.role + " " + in.path + " sha256 " + in.sha256 + "\n";
+  for (const VersionInput& in : v.inputs)
+    d += in.role + " " + in.path + " sha256 " + in.sha256 + "\n";
   d += "Units: SI inputs; coefficients dimensionless, body axes (x forward, y right, z down).";
   h.description = d;
   return h;
@@ -132,8 +133,8 @@ ExportSummary ExportModelVersion(const ModelArchive& archive, const ModelVersion
     const ModelArtifact a = ReadModelArtifact(artifact);
     WriteTextAtomically(options.output, a.structure_toml);
     s.files.push_back(options.output);
-    s.message = "estimating from this structure records " + version.id.substr(0, 12) +
-                " as the parent";
+    s.message =
+        "estimating from this structure records " + version.id.substr(0, 12) + " as the parent";
     return s;
   }
   const LoadedIncrement inc = LoadIncrement(artifact);
@@ -141,8 +142,8 @@ ExportSummary ExportModelVersion(const ModelArchive& archive, const ModelVersion
   std::vector<ExportShot> shots;
   for (int k = 0; k < options.check_points; ++k) {
     const std::vector<double> x = EnvelopePoint(version, inc.program.variables, &rng);
-    const std::array<double, 6> c = EvaluateIncrementBody(inc.model, inc.values,
-                                                          inc.program.variables, x);
+    const std::array<double, 6> c =
+        EvaluateIncrementBody(inc.model, inc.values, inc.program.variables, x);
     ExportShot shot{"aeroid check " + std::to_string(k + 1), {}, {}};
     for (size_t i = 0; i < x.size(); ++i)
       shot.inputs.push_back({inc.program.program.inputs[i].standard_name,
@@ -159,15 +160,16 @@ ExportSummary ExportModelVersion(const ModelArchive& archive, const ModelVersion
       if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) c = '_';
     if (!IsProgramIdentifier(symbol)) symbol = "aeroid_" + symbol;
     const CExport c = IncrementC(inc.program.program, VersionHeader(version, title), symbol, shots);
-    for (const auto& [name, text] : {std::pair{c.header_name, c.header},
-                                     std::pair{c.source_name, c.source},
-                                     std::pair{c.test_name, c.test}}) {
+    for (const auto& [name, text] :
+         {std::pair{c.header_name, c.header}, std::pair{c.source_name, c.source},
+          std::pair{c.test_name, c.test}}) {
       WriteTextAtomically(Beside(options.output, name), text);
       s.files.push_back(Beside(options.output, name));
     }
     return s;
   }
-  const std::string increment_path = Beside(options.output, Stem(options.output) + "_increment.dml");
+  const std::string increment_path =
+      Beside(options.output, Stem(options.output) + "_increment.dml");
   WriteTextAtomically(increment_path,
                       IncrementDaveMl(inc.program.program, VersionHeader(version, title), shots));
   // The total model needs the aircraft's DAVE-ML baseline, as estimated with.
@@ -180,13 +182,14 @@ ExportSummary ExportModelVersion(const ModelArchive& archive, const ModelVersion
     s.termination = "increment_only";
     s.message = "aircraft config '" + aircraft + "' not found: give --aircraft for the total model";
   } else if (!recorded.empty() && Sha256OfFile(aircraft) != recorded) {
-    throw InputError(aircraft, "is not the aircraft config the model was estimated with "
-                               "(its SHA-256 differs from the recorded one)",
+    throw InputError(aircraft,
+                     "is not the aircraft config the model was estimated with "
+                     "(its SHA-256 differs from the recorded one)",
                      "Give that config with --aircraft (aeroid models show lists its hash)");
   } else {
     const Aircraft ac = LoadAircraftConfig(aircraft);
-    TotalDaveMlResult total = TotalDaveMl(ac, inc, version, VersionHeader(version, ""),
-                                          options.check_points);
+    TotalDaveMlResult total =
+        TotalDaveMl(ac, inc, version, VersionHeader(version, ""), options.check_points);
     if (total.xml.empty()) {
       s.termination = "increment_only";
       s.message = total.why_not;

@@ -44,7 +44,7 @@ struct ExportOptions {
 };
 
 struct ExportSummary {
-  std::vector<std::string> files;  // written
+  std::vector<std::string> files;         // written
   std::string termination = "completed";  // or "increment_only": no DAVE-ML baseline to add to
   std::string message;
   std::string BriefReport() const;

@@ -70,12 +70,25 @@ std::vector<EnvelopeRange> Envelope(const IncrementModel& model,
       // exercise the term (schemas/model_archive.md).
       r.source = "default";
       const std::string_view unit = VariableInfo(v).unit;
-      if (v == IncrementVariable::kAirspeed) { r.min = 50.0; r.max = 300.0; }
-      else if (v == IncrementVariable::kMach) { r.min = 0.2; r.max = 0.9; }
-      else if (v == IncrementVariable::kQbar) { r.min = 2e3; r.max = 4e4; }
-      else if (v == IncrementVariable::kGear) { r.min = 0.0; r.max = 1.0; }
-      else if (unit == "rad/s") { r.min = -0.5; r.max = 0.5; }
-      else { r.min = -0.1; r.max = 0.1; }
+      if (v == IncrementVariable::kAirspeed) {
+        r.min = 50.0;
+        r.max = 300.0;
+      } else if (v == IncrementVariable::kMach) {
+        r.min = 0.2;
+        r.max = 0.9;
+      } else if (v == IncrementVariable::kQbar) {
+        r.min = 2e3;
+        r.max = 4e4;
+      } else if (v == IncrementVariable::kGear) {
+        r.min = 0.0;
+        r.max = 1.0;
+      } else if (unit == "rad/s") {
+        r.min = -0.5;
+        r.max = 0.5;
+      } else {
+        r.min = -0.1;
+        r.max = 0.1;
+      }
     }
     out.push_back(r);
   }
@@ -93,8 +106,8 @@ std::string StructureName(const std::string& toml, const std::string& where) {
 }  // namespace
 
 std::string OptionsSha256(const std::string& artifact_path) {
-  const Provenance p = ArtifactReader(artifact_path, kModelSchema, kModelSchemaVersion, 1)
-                           .ReadProvenance();
+  const Provenance p =
+      ArtifactReader(artifact_path, kModelSchema, kModelSchemaVersion, 1).ReadProvenance();
   std::string text;
   for (const OptionField& f : p.options) text += f.name + "=" + f.value + "\n";
   return Sha256Hex(text);
@@ -158,8 +171,9 @@ VersionDiff DiffVersions(const ModelVersion& va, const std::string& a_artifact,
     c.change = c.value_b - c.value_a;
     c.combined_bound = std::hypot(std::isfinite(c.bound_a) ? c.bound_a : 0.0,
                                   std::isfinite(c.bound_b) ? c.bound_b : 0.0);
-    c.ratio = c.combined_bound > 0 ? std::abs(c.change) / c.combined_bound
-                                   : (c.change == 0 ? 0.0 : std::numeric_limits<double>::infinity());
+    c.ratio = c.combined_bound > 0
+                  ? std::abs(c.change) / c.combined_bound
+                  : (c.change == 0 ? 0.0 : std::numeric_limits<double>::infinity());
     if (c.in_a && c.in_b) {
       ++d.compared;
       d.within_one += c.ratio <= 1.0;
@@ -189,10 +203,10 @@ std::string VersionDiff::Report() const {
        "bound (a,b comb.)  change/bound\n";
   for (const ParameterChange& c : parameters) {
     o << std::left << std::setw(34) << c.name << " " << std::setw(14)
-      << (c.in_a ? std::to_string(c.value_a) : "(fixed " + std::to_string(c.value_a) + ")")
-      << " " << std::setw(14)
-      << (c.in_b ? std::to_string(c.value_b) : "(fixed " + std::to_string(c.value_b) + ")")
-      << " " << std::setw(14) << c.change << " " << std::setw(18) << c.combined_bound << " "
+      << (c.in_a ? std::to_string(c.value_a) : "(fixed " + std::to_string(c.value_a) + ")") << " "
+      << std::setw(14)
+      << (c.in_b ? std::to_string(c.value_b) : "(fixed " + std::to_string(c.value_b) + ")") << " "
+      << std::setw(14) << c.change << " " << std::setw(18) << c.combined_bound << " "
       << std::setw(8) << c.ratio << (c.in_a && c.in_b && c.ratio > 3.0 ? "  > 3 bounds" : "")
       << "\n";
   }

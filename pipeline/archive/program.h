@@ -19,11 +19,11 @@ struct ProgramExpr {
   enum class Kind {
     kNumber,
     kVariable,
-    kAdd,   // n-ary sum
-    kSub,   // a - b
-    kMul,   // n-ary product, left to right
-    kDiv,   // a / b
-    kLess,  // 1 if a < b else 0
+    kAdd,     // n-ary sum
+    kSub,     // a - b
+    kMul,     // n-ary product, left to right
+    kDiv,     // a / b
+    kLess,    // 1 if a < b else 0
     kSelect,  // args: condition, then, else (nested selects print as one piecewise)
     kMin,
     kMax,

@@ -19,8 +19,9 @@ std::string DefaultArchiveFor(const std::string& artifact_path) {
 
 std::string RegistrationSummary::BriefReport() const {
   if (termination == "disabled") return "archive: registration disabled";
-  std::string s = "archive: " + std::string(termination == "registered" ? "registered " : "already archived ") +
-                  id.substr(0, 12) + " in " + archive;
+  std::string s =
+      "archive: " + std::string(termination == "registered" ? "registered " : "already archived ") +
+      id.substr(0, 12) + " in " + archive;
   if (!parent.empty()) s += " (parent " + parent.substr(0, 12) + ")";
   return s;
 }

@@ -1,0 +1,202 @@
+// The model archive: concurrent registrations from two processes all land;
+// ids are content hashes and copies immutable; lookup by prefix and tag;
+// parents; bad archives refused; the diff of two versions.
+#include "archive/model_archive.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "archive/archive_test_model.h"
+#include "archive/model_export.h"
+#include "archive/model_version.h"
+#include "archive/registration.h"
+#include "core/error.h"
+#include "core/sha256.h"
+#include "support/test_support.h"
+
+namespace aeroid {
+namespace {
+
+ModelVersion FakeVersion(const std::string& bytes, const std::string& aircraft) {
+  ModelVersion v;
+  v.id = Sha256Hex(bytes);
+  v.aircraft = aircraft;
+  v.created_utc = "2026-12-16T00:00:00Z";
+  v.inputs = {{"maneuver", "m1.h5", Sha256Hex("m1")}, {"structure", "s.toml", Sha256Hex("s")}};
+  v.envelope = {{"alpha", -0.1, 0.3, "maneuvers"}};
+  return v;
+}
+
+std::string Bytes(int writer, int k) {
+  return "model artifact of writer " + std::to_string(writer) + " number " + std::to_string(k);
+}
+
+std::string FileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(ModelArchive, TwoProcessesRegisteringAtOnceLoseNothing) {
+  const std::string dir = testing::ScratchDir() + "/archive";
+  ModelArchive::Open(dir, true);
+  constexpr int kEach = 40;
+  std::vector<pid_t> children;
+  for (int w = 0; w < 2; ++w) {
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      int failures = 0;
+      try {
+        ModelArchive a = ModelArchive::Open(dir, true);
+        for (int k = 0; k < kEach; ++k) {
+          const std::string b = Bytes(w, k);
+          failures += !a.Register(FakeVersion(b, "writer " + std::to_string(w)), b);
+          // Both also register one shared model: exactly one of them adds it.
+          if (k == kEach / 2) a.Register(FakeVersion("shared", "both"), "shared");
+        }
+      } catch (...) {
+        _exit(2);
+      }
+      _exit(failures == 0 ? 0 : 1);
+    }
+    children.push_back(pid);
+  }
+  for (pid_t pid : children) {
+    int status = 0;
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 0);
+  }
+  const ModelArchive a = ModelArchive::Open(dir, false);
+  const std::vector<ModelVersion> all = a.List();
+  EXPECT_EQ(all.size(), 2u * kEach + 1);
+  EXPECT_EQ(a.List({"writer 0", ""}).size(), static_cast<size_t>(kEach));
+  for (int w = 0; w < 2; ++w)
+    for (int k = 0; k < kEach; ++k) {
+      const std::string b = Bytes(w, k);
+      const auto v = a.Find(Sha256Hex(b));
+      ASSERT_TRUE(v.has_value()) << w << " " << k;
+      EXPECT_EQ(v->inputs.size(), 2u);
+      EXPECT_EQ(v->envelope.size(), 1u);
+      EXPECT_EQ(FileBytes(a.ModelPath(v->id)), b);
+    }
+}
+
+TEST(ModelArchive, ThreadsWithTheirOwnConnectionsRegisterAtOnce) {
+  const std::string dir = testing::ScratchDir() + "/archive";
+  std::vector<std::thread> threads;
+  std::atomic<int> added{0};
+  for (int w = 0; w < 4; ++w)
+    threads.emplace_back([&, w] {
+      ModelArchive a = ModelArchive::Open(dir, true);
+      for (int k = 0; k < 10; ++k) added += a.Register(FakeVersion(Bytes(w, k), "t"), Bytes(w, k));
+    });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(added.load(), 40);
+  EXPECT_EQ(ModelArchive::Open(dir, false).List().size(), 40u);
+}
+
+TEST(ModelArchive, FindsVersionsByPrefixAndTagAndRefusesAmbiguity) {
+  const std::string dir = testing::ScratchDir() + "/archive";
+  ModelArchive a = ModelArchive::Open(dir, true);
+  std::vector<std::string> ids;
+  for (int k = 0; k < 40; ++k) {
+    const std::string b = Bytes(0, k);
+    ASSERT_TRUE(a.Register(FakeVersion(b, "x"), b));
+    EXPECT_FALSE(a.Register(FakeVersion(b, "x"), b));  // same bytes: same version
+    ids.push_back(Sha256Hex(b));
+  }
+  EXPECT_EQ(a.Get(ids[3].substr(0, 12)).id, ids[3]);
+  EXPECT_EQ(a.Get(ids[3]).id, ids[3]);
+  a.Tag(ids[5], "flight-release-1");
+  EXPECT_EQ(a.Get("flight-release-1").id, ids[5]);
+  EXPECT_EQ(a.List({"", "flight-release-1"}).size(), 1u);
+  EXPECT_EQ(a.Get(ids[5]).tags, std::vector<std::string>{"flight-release-1"});
+  // 40 ids share a first hex digit with others: one digit is too few.
+  EXPECT_THROW(a.Get(ids[0].substr(0, 1)), InputError);
+  EXPECT_THROW(a.Get("0000000000000"), InputError);
+  EXPECT_THROW(a.Tag(ids[1], "has blank"), InputError);
+  EXPECT_THROW(a.Tag(ids[1], "beef"), InputError);  // reads as an id
+}
+
+TEST(ModelArchive, RefusesAFolderWithoutIndexAndAnSqliteFileThatIsNoArchive) {
+  const std::string dir = testing::ScratchDir();
+  EXPECT_THROW(ModelArchive::Open(dir + "/none", false), InputError);
+  std::filesystem::create_directories(dir + "/other");
+  { ModelArchive a = ModelArchive::Open(dir + "/other", true); }
+  // Rewrite the schema name as another tool's database would have it.
+  ASSERT_EQ(std::system(("sqlite3 " + dir +
+                         "/other/index.sqlite \"UPDATE meta SET value = "
+                         "'something.else' WHERE key = 'schema'\" 2>/dev/null")
+                            .c_str()),
+            0)
+      << "sqlite3 command-line tool needed";
+  EXPECT_THROW(ModelArchive::Open(dir + "/other", false), InputError);
+  std::ofstream(dir + "/garbage/index.sqlite");
+  std::filesystem::create_directories(dir + "/garbage");
+  std::ofstream(dir + "/garbage/index.sqlite") << "not a database at all, just text";
+  EXPECT_THROW(ModelArchive::Open(dir + "/garbage", false), InputError);
+}
+
+TEST(Registration, KeepsAnImmutableCopyAndFindsTheParentByItsStructure) {
+  const std::string dir = testing::ScratchDir();
+  const IncrementModel first = testing::RichModel(1);
+  const std::string out = dir + "/model.h5";
+  testing::WriteTestArtifact(out, first, {});
+  RegistrationOptions r;  // the default archive beside the output
+  const RegistrationSummary s1 = RegisterModel(out, r);
+  EXPECT_EQ(s1.archive, dir + "/aeroid-archive");
+  EXPECT_EQ(s1.id, Sha256OfFile(out));
+  EXPECT_TRUE(s1.parent.empty());
+  EXPECT_EQ(RegisterModel(out, r).termination, "already_archived");
+  // Continue from the first version: export its structure, estimate from it.
+  ModelArchive a = ModelArchive::Open(s1.archive, false);
+  ExportOptions o;
+  o.format = "structure";
+  o.output = dir + "/start.toml";
+  ExportModelVersion(a, a.Get(s1.id), o);
+  const IncrementModel second = testing::RichModel(2);
+  testing::WriteTestArtifact(out, second, {{o.output, Sha256OfFile(o.output), "structure"}});
+  const RegistrationSummary s2 = RegisterModel(out, r);
+  EXPECT_NE(s2.id, s1.id);
+  EXPECT_EQ(s2.parent, s1.id);
+  // The output was overwritten; the first version's copy was not.
+  EXPECT_EQ(Sha256OfFile(a.ModelPath(s1.id)), s1.id);
+  EXPECT_EQ(a.Get(s2.id).parent, s1.id);
+  RegistrationOptions off;
+  off.enabled = false;
+  EXPECT_EQ(RegisterModel(out, off).termination, "disabled");
+}
+
+TEST(VersionDiff, GivesEachChangeOverTheCombinedBoundOfBothVersions) {
+  const std::string dir = testing::ScratchDir();
+  const IncrementModel m = testing::RichModel(1);
+  IncrementModel n = m;
+  std::vector<double> values = m.parameter_values();
+  values[0] += 0.5;  // bounds 0.2 |v| + 2e-4 (coloured = twice the white)
+  n.SetParameterValues(values);
+  const std::string pa = testing::WriteTestArtifact(dir + "/a.h5", m, {});
+  const std::string pb = testing::WriteTestArtifact(dir + "/b.h5", n, {});
+  const VersionDiff d = DiffVersions({}, pa, {}, pb);
+  ASSERT_EQ(d.parameters.size(), static_cast<size_t>(m.parameter_count()));
+  const double ba = 0.2 * std::abs(m.parameter_values()[0]) + 2e-4;
+  const double bb = 0.2 * std::abs(values[0]) + 2e-4;
+  EXPECT_NEAR(d.parameters[0].change, 0.5, 1e-15);
+  EXPECT_NEAR(d.parameters[0].combined_bound, std::sqrt(ba * ba + bb * bb), 1e-15);
+  EXPECT_NEAR(d.parameters[0].ratio, 0.5 / std::sqrt(ba * ba + bb * bb), 1e-12);
+  EXPECT_EQ(d.parameters[1].change, 0.0);
+  EXPECT_EQ(d.compared, m.parameter_count());
+  EXPECT_EQ(d.within_one, m.parameter_count() - (d.parameters[0].ratio > 1.0 ? 1 : 0));
+}
+
+}  // namespace
+}  // namespace aeroid
