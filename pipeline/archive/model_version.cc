@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <fstream>
 #include <iomanip>
@@ -196,32 +197,41 @@ VersionDiff DiffVersions(const ModelVersion& va, const std::string& a_artifact,
   return d;
 }
 
+namespace {
+std::string Fmt(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", v);
+  return buffer;
+}
+}  // namespace
+
 std::string VersionDiff::Report() const {
   std::ostringstream o;
-  o << std::setprecision(6);
-  o << "parameter                          a              b              change         "
-       "bound (a,b comb.)  change/bound\n";
+  o << std::left << std::setw(30) << "parameter" << std::setw(16) << "a" << std::setw(16) << "b"
+    << std::setw(14) << "change" << std::setw(14) << "bound"
+    << "change/bound\n";
+  const ParameterChange* worst = nullptr;
   for (const ParameterChange& c : parameters) {
-    o << std::left << std::setw(34) << c.name << " " << std::setw(14)
-      << (c.in_a ? std::to_string(c.value_a) : "(fixed " + std::to_string(c.value_a) + ")") << " "
-      << std::setw(14)
-      << (c.in_b ? std::to_string(c.value_b) : "(fixed " + std::to_string(c.value_b) + ")") << " "
-      << std::setw(14) << c.change << " " << std::setw(18) << c.combined_bound << " "
-      << std::setw(8) << c.ratio << (c.in_a && c.in_b && c.ratio > 3.0 ? "  > 3 bounds" : "")
-      << "\n";
+    o << std::setw(30) << c.name << std::setw(16)
+      << (c.in_a ? Fmt(c.value_a) : "(fixed " + Fmt(c.value_a) + ")") << std::setw(16)
+      << (c.in_b ? Fmt(c.value_b) : "(fixed " + Fmt(c.value_b) + ")") << std::setw(14)
+      << Fmt(c.change) << std::setw(14) << Fmt(c.combined_bound) << Fmt(c.ratio)
+      << (c.in_a && c.in_b && c.ratio > 3.0 ? "  > 3 bounds" : "") << "\n";
+    if (c.in_a && c.in_b && (!worst || c.ratio > worst->ratio)) worst = &c;
   }
   o << "estimated in both: " << compared << "; change within 1 combined bound: " << within_one
-    << ", within 2: " << within_two << ", within 3: " << within_three << "\n";
+    << ", within 2: " << within_two << ", within 3: " << within_three;
+  if (worst) o << "; largest " << worst->name << " at " << Fmt(worst->ratio) << " bounds";
+  o << "\n";
   if (metrics.empty()) {
     o << "metrics: neither version is validated (aeroid models metrics VALIDATION.h5)\n";
   } else {
-    o << "metric                                     a              b              change\n";
-    for (const MetricChange& m : metrics) {
-      o << std::left << std::setw(42) << m.name << " " << std::setw(14)
-        << (m.in_a ? std::to_string(m.value_a) : "-") << " " << std::setw(14)
-        << (m.in_b ? std::to_string(m.value_b) : "-") << " "
-        << (m.in_a && m.in_b ? std::to_string(m.value_b - m.value_a) : "-") << "\n";
-    }
+    o << std::setw(40) << "metric" << std::setw(16) << "a" << std::setw(16) << "b"
+      << "change\n";
+    for (const MetricChange& m : metrics)
+      o << std::setw(40) << m.name << std::setw(16) << (m.in_a ? Fmt(m.value_a) : "-")
+        << std::setw(16) << (m.in_b ? Fmt(m.value_b) : "-")
+        << (m.in_a && m.in_b ? Fmt(m.value_b - m.value_a) : "-") << "\n";
   }
   return o.str();
 }

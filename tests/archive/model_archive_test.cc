@@ -19,6 +19,7 @@
 #include "archive/registration.h"
 #include "core/error.h"
 #include "core/sha256.h"
+#include "io/artifact.h"
 #include "support/test_support.h"
 
 namespace aeroid {
@@ -196,6 +197,52 @@ TEST(VersionDiff, GivesEachChangeOverTheCombinedBoundOfBothVersions) {
   EXPECT_EQ(d.parameters[1].change, 0.0);
   EXPECT_EQ(d.compared, m.parameter_count());
   EXPECT_EQ(d.within_one, m.parameter_count() - (d.parameters[0].ratio > 1.0 ? 1 : 0));
+}
+
+}  // namespace
+}  // namespace aeroid
+
+namespace aeroid {
+namespace {
+
+TEST(ValidationMetrics, AttachesTheIdentifiedModelsPooledFiguresToItsVersion) {
+  const std::string dir = testing::ScratchDir();
+  const std::string model =
+      testing::WriteTestArtifact(dir + "/model.h5", testing::RichModel(4), {});
+  RegistrationOptions r;
+  const std::string id = RegisterModel(model, r).id;
+  // The layout aeroid-validate writes (schemas/validation.md), reduced to
+  // what the archive reads: groups "all" held out and training, one channel.
+  const std::string validation = dir + "/validation.h5";
+  {
+    ArtifactWriter w(validation, "aeroid.validation", 1,
+                     Provenance{"validate", {{model, Sha256OfFile(model), "model"}}, {}});
+    w.WriteStrings("/channels/names", {"alpha"});
+    w.WriteStrings("/channels/units", {"rad"});
+    w.WriteStrings("/groups/kind", {"all", "all", "type"});
+    w.WriteIntVector("/groups/held_out", {1, 0, 1}, "1");
+    w.WriteVector("/groups/model_1/alpha/rms", Eigen::Vector3d(0.002, 0.001, 0.5), "rad");
+    w.WriteVector("/groups/model_1/alpha/theil", Eigen::Vector3d(0.05, 0.04, 0.9), "1");
+    w.Commit();
+  }
+  const ValidationMetrics m = ReadValidationMetrics(validation);
+  EXPECT_EQ(m.model_sha256, id);
+  ModelArchive a = ModelArchive::Open(DefaultArchiveFor(model), false);
+  a.SetMetrics(id, m.metrics, m.validation_sha256);
+  const ModelVersion v = a.Get(id);
+  ASSERT_EQ(v.metrics.size(), 4u);  // the "type" group is not pooled over all
+  EXPECT_EQ(v.metrics[0].name, "held_out.alpha.rms");
+  EXPECT_EQ(v.metrics[0].value, 0.002);
+  EXPECT_EQ(v.metrics[3].name, "training.alpha.theil");
+  EXPECT_EQ(v.metrics[3].value, 0.04);
+  EXPECT_EQ(v.metrics_source, Sha256OfFile(validation));
+  // A validation of a model that names none is refused.
+  const std::string orphan = dir + "/orphan.h5";
+  {
+    ArtifactWriter w(orphan, "aeroid.validation", 1, Provenance{"validate", {}, {}});
+    w.Commit();
+  }
+  EXPECT_THROW(ReadValidationMetrics(orphan), InputError);
 }
 
 }  // namespace
