@@ -1,6 +1,7 @@
 // Exporting an archived model version (see model_export.h).
 #include "archive/model_export.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -74,6 +75,11 @@ LoadedIncrement LoadIncrement(const std::string& artifact_path) {
   if (static_cast<int>(out.values.size()) != out.model.parameter_count())
     throw InputError(artifact_path, "its structure and parameter values differ in size",
                      "The file is damaged; run the estimate stage again");
+  for (size_t j = 0; j < out.values.size(); ++j)
+    if (!std::isfinite(out.values[j]))
+      throw InputError(artifact_path + ":/parameters/values",
+                       "parameter '" + out.model.parameter_names()[j] + "' is not finite",
+                       "A model with NaN or Inf values cannot be exported; estimate it again");
   out.program = BuildIncrementProgram(out.model, out.values);
   return out;
 }
@@ -118,6 +124,15 @@ ExportHeader VersionHeader(const ModelVersion& v, const std::string& title) {
   d += "options sha256: " + v.options_sha256 + "\n";
   for (const VersionInput& in : v.inputs)
     d += in.role + " " + in.path + " sha256 " + in.sha256 + "\n";
+  if (v.metrics.empty()) {
+    d += "validation: none recorded\n";
+  } else {
+    d += "validation " + v.metrics_source + " (held-out maneuvers, identified model):\n";
+    for (const VersionMetric& m : v.metrics)
+      if (m.name.rfind("held_out.", 0) == 0 && m.name.size() > 6 &&
+          (m.name.ends_with(".theil") || m.name.ends_with(".improvement")))
+        d += "  " + m.name + " = " + ExactDecimal(m.value) + "\n";
+  }
   d += "Units: SI inputs; coefficients dimensionless, body axes (x forward, y right, z down).";
   h.description = d;
   return h;

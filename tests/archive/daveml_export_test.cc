@@ -177,3 +177,42 @@ TEST(DaveMlExport, RefusesAnAircraftConfigOtherThanTheOneEstimatedWith) {
 
 }  // namespace
 }  // namespace aeroid
+
+namespace aeroid {
+namespace {
+
+std::string Read(const std::string& path) { return testing::ReadFileOrEmpty(path); }
+
+TEST(ModelExport, WritesTheSameBytesEachTimeAndRefusesBadOptions) {
+  const std::string dir = testing::ScratchDir();
+  const std::string artifact =
+      testing::WriteTestArtifact(dir + "/model.h5", testing::RichModel(8), {});
+  RegistrationOptions r;
+  const std::string id = RegisterModel(artifact, r).id;
+  const ModelArchive archive = ModelArchive::Open(DefaultArchiveFor(artifact), false);
+  ExportOptions o;
+  o.output = dir + "/a.dml";
+  ExportModelVersion(archive, archive.Get(id), o);
+  const std::string first = Read(dir + "/a_increment.dml");
+  ExportModelVersion(archive, archive.Get(id), o);
+  EXPECT_EQ(Read(dir + "/a_increment.dml"), first);
+  EXPECT_NE(first.find(id), std::string::npos);  // provenance in the header
+  o.format = "fortran";
+  EXPECT_THROW(ExportModelVersion(archive, archive.Get(id), o), InputError);
+  o.format = "c";
+  o.check_points = 0;
+  EXPECT_THROW(ExportModelVersion(archive, archive.Get(id), o), InputError);
+}
+
+TEST(ModelExport, RefusesAModelWithANonFiniteValue) {
+  const std::string dir = testing::ScratchDir();
+  IncrementModel m = testing::RichModel(9);
+  std::vector<double> values = m.parameter_values();
+  values[2] = std::numeric_limits<double>::quiet_NaN();
+  m.SetParameterValues(values);
+  const std::string artifact = testing::WriteTestArtifact(dir + "/model.h5", m, {});
+  EXPECT_THROW(LoadIncrement(artifact), InputError);
+}
+
+}  // namespace
+}  // namespace aeroid
