@@ -8,6 +8,10 @@
 #include <gtest/gtest.h>
 
 #include "archive/archive_test_model.h"
+#include "archive/daveml_export.h"
+#include "model/daveml_model.h"
+#include "model/model_structure.h"
+#include "support/test_support.h"
 
 namespace aeroid {
 namespace {
@@ -78,6 +82,43 @@ TEST(IncrementProgram, LeavesOutStepsNoOutputReads) {
   const IncrementProgram p = BuildIncrementProgram(model, values);
   for (const ProgramStep& s : p.program.steps)
     EXPECT_EQ(s.description.find("beta spline"), std::string::npos) << s.name;
+}
+
+}  // namespace
+}  // namespace aeroid
+
+namespace aeroid {
+namespace {
+
+TEST(IncrementProgram, CarriesThePapersTable5ModelThroughItsDaveMlForm) {
+  IncrementModel model =
+      LoadModelStructure(testing::SourcePath("workflows/structures/f14_table5.toml"));
+  std::mt19937 values_rng(5);
+  std::vector<double> values(model.parameter_count());
+  for (double& v : values) v = std::uniform_real_distribution<double>(-0.05, 0.05)(values_rng);
+  const IncrementProgram p = BuildIncrementProgram(model, values);
+  std::mt19937_64 rng(3);
+  const DaveMlModel dml = ParseDaveMl(
+      IncrementDaveMl(p.program, ExportHeader{"F-14", "x", "2026-01-01"}, {}), "f14 export");
+  double worst = 0.0, largest = 0.0;
+  for (int k = 0; k < 1000; ++k) {
+    const std::vector<double> x = WidePoint(p.variables, &rng);
+    const std::array<double, 6> want = EvaluateIncrementBody(model, values, p.variables, x);
+    const std::vector<double> got = EvaluateProgramOutputs(p.program, x);
+    std::vector<double> in(dml.num_inputs()), out(dml.num_outputs());
+    for (size_t i = 0; i < x.size(); ++i) in[dml.InputIndex(p.program.inputs[i].name)] = x[i];
+    dml.Evaluate(in.data(), out.data());
+    for (int r = 0; r < 6; ++r) {
+      worst = std::max({worst, std::abs(got[r] - want[r]),
+                        std::abs(out[dml.OutputIndex(p.program.outputs[r])] - want[r])});
+      largest = std::max(largest, std::abs(want[r]));
+    }
+  }
+  std::cout << model.parameter_count() << " parameters, " << p.program.steps.size()
+            << " steps; worst |difference| " << worst << " over coefficients up to " << largest
+            << "\n";
+  EXPECT_LE(worst, 1e-12);
+  EXPECT_GT(largest, 1e-2);
 }
 
 }  // namespace

@@ -247,3 +247,25 @@ TEST(ValidationMetrics, AttachesTheIdentifiedModelsPooledFiguresToItsVersion) {
 
 }  // namespace
 }  // namespace aeroid
+
+namespace aeroid {
+namespace {
+
+TEST(Registration, AStageWhoseArchiveCannotBeMadeSaysSoAndReportsFailure) {
+  const std::string dir = testing::ScratchDir();
+  const std::string model =
+      testing::WriteTestArtifact(dir + "/model.h5", testing::RichModel(6), {});
+  std::ofstream(dir + "/a_file") << "x";
+  RegistrationOptions r;
+  r.archive = dir + "/a_file/archive";  // below a file: cannot be a folder
+  std::ostringstream out, err;
+  EXPECT_FALSE(RegisterStageOutput(model, r, out, err));
+  EXPECT_NE(err.str().find("the model was written but not archived"), std::string::npos);
+  EXPECT_NE(err.str().find("a_file/archive"), std::string::npos);
+  r.archive.clear();
+  EXPECT_TRUE(RegisterStageOutput(model, r, out, err));
+  EXPECT_NE(out.str().find("registered"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace aeroid
