@@ -80,7 +80,7 @@ int Run(const std::string& what, const ModelsFlags& f) {
         std::cout << "\n";
       }
       std::cout << versions.size() << " version(s) in " << archive.folder() << "\n";
-      return versions.empty() ? kExitNothingDone : kExitOk;
+      return kExitOk;
     }
     if (what == "show") {
       PrintVersion(archive.Get(f.id));

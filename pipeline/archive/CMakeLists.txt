@@ -2,7 +2,7 @@
 # version, immutable copies) and the exports to DAVE-ML and C. Depends on
 # core, io, model and estimation; stages and the commands use it.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET GLOBAL sqlite3)
 add_library(aeroid_archive
   program.cc
   increment_program.cc

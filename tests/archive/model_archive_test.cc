@@ -3,6 +3,7 @@
 // parents; bad archives refused; the diff of two versions.
 #include "archive/model_archive.h"
 
+#include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -135,14 +136,13 @@ TEST(ModelArchive, RefusesAFolderWithoutIndexAndAnSqliteFileThatIsNoArchive) {
   std::filesystem::create_directories(dir + "/other");
   { ModelArchive a = ModelArchive::Open(dir + "/other", true); }
   // Rewrite the schema name as another tool's database would have it.
-  ASSERT_EQ(std::system(("sqlite3 " + dir +
-                         "/other/index.sqlite \"UPDATE meta SET value = "
-                         "'something.else' WHERE key = 'schema'\" 2>/dev/null")
-                            .c_str()),
-            0)
-      << "sqlite3 command-line tool needed";
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir + "/other/index.sqlite").c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "UPDATE meta SET value = 'something.else' WHERE key = 'schema'",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
   EXPECT_THROW(ModelArchive::Open(dir + "/other", false), InputError);
-  std::ofstream(dir + "/garbage/index.sqlite");
   std::filesystem::create_directories(dir + "/garbage");
   std::ofstream(dir + "/garbage/index.sqlite") << "not a database at all, just text";
   EXPECT_THROW(ModelArchive::Open(dir + "/garbage", false), InputError);
