@@ -114,6 +114,13 @@ std::string OptionsSha256(const std::string& artifact_path) {
   return Sha256Hex(text);
 }
 
+std::string FindParent(const ModelVersion& version, const ModelArchive& archive) {
+  for (const VersionInput& in : version.inputs)
+    if (in.role == "structure")
+      if (auto parent = archive.FindByStructure(in.sha256)) return *parent;
+  return "";
+}
+
 ModelVersion MakeModelVersion(const std::string& artifact_path, const ModelArchive* archive) {
   const ModelArtifact a = ReadModelArtifact(artifact_path);
   ArtifactReader reader(artifact_path, kModelSchema, kModelSchemaVersion, 1);
@@ -132,11 +139,7 @@ ModelVersion MakeModelVersion(const std::string& artifact_path, const ModelArchi
   v.estimates = static_cast<int>(a.estimate_names.size());
   v.summary = a.summary;
   for (const InputRecord& in : p.inputs) v.inputs.push_back({in.role, in.path, in.sha256});
-  if (archive) {
-    for (const InputRecord& in : p.inputs)
-      if (in.role == "structure")
-        if (auto parent = archive->FindByStructure(in.sha256)) v.parent = *parent;
-  }
+  if (archive) v.parent = FindParent(v, *archive);
   const IncrementModel model = LoadModelStructureString(a.structure_toml, artifact_path);
   v.envelope = Envelope(model, v.inputs);
   return v;

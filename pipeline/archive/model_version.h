@@ -21,6 +21,9 @@ namespace aeroid {
 // from (aeroid models export ID --format structure writes it).
 ModelVersion MakeModelVersion(const std::string& artifact_path, const ModelArchive* archive);
 
+// The parent of `version` in `archive` (see MakeModelVersion), "" if none.
+std::string FindParent(const ModelVersion& version, const ModelArchive& archive);
+
 // SHA-256 of the options as "name=value" lines, in provenance order.
 std::string OptionsSha256(const std::string& artifact_path);
 

@@ -34,18 +34,20 @@ RegistrationSummary RegisterModel(const std::string& artifact_path,
     return s;
   }
   s.archive = options.archive.empty() ? DefaultArchiveFor(artifact_path) : options.archive;
-  ModelArchive archive = ModelArchive::Open(s.archive, true);
   // Hash the bytes we store, so the id and the copy agree even if the file
-  // is overwritten meanwhile.
+  // is overwritten meanwhile; read and check the artifact before making the
+  // archive, so a wrong file leaves no empty archive behind.
   std::ifstream in(artifact_path, std::ios::binary);
   if (!in)
     throw InputError(artifact_path, "cannot be read", "Give the model artifact the stage wrote");
   std::ostringstream bytes;
   bytes << in.rdbuf();
-  ModelVersion v = MakeModelVersion(artifact_path, &archive);
+  ModelVersion v = MakeModelVersion(artifact_path, nullptr);
   if (Sha256Hex(bytes.str()) != v.id)
     throw InputError(artifact_path, "changed while it was being registered",
                      "Register it again when nothing writes to it");
+  ModelArchive archive = ModelArchive::Open(s.archive, true);
+  v.parent = FindParent(v, archive);
   s.id = v.id;
   s.parent = v.parent;
   if (!archive.Register(v, bytes.str())) s.termination = "already_archived";
