@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "core/error.h"
 #include "core/sha256.h"
@@ -156,27 +157,34 @@ ModelArchive ModelArchive::Open(const std::string& folder, bool create) {
                      "Check the folder's permissions");
   sqlite3_busy_timeout(s->db, kArchiveBusyTimeoutMs);
   Exec(s->db, "PRAGMA foreign_keys = ON", s->index);
-  {
-    Transaction t(s->db, s->index);
+  // Reading needs no write lock (an archive on a read-only share lists);
+  // making one takes it, so two first registrations do not race.
+  std::optional<Transaction> t;
+  if (create) {
+    t.emplace(s->db, s->index);
     Exec(s->db, kCreate, s->index);
-    Statement get(s->db, "SELECT value FROM meta WHERE key = 'schema'", s->index);
-    if (get.Step()) {
-      if (get.Text(0) != kSchema)
-        throw InputError(s->index, "is an SQLite file but not a model archive index",
-                         "Give the folder aeroid made (its index.sqlite)");
-      Statement version(s->db, "SELECT value FROM meta WHERE key = 'schema_version'", s->index);
-      if (!version.Step() || std::stoi(version.Text(0)) > kSchemaVersion)
-        throw InputError(s->index,
-                         "was written by a newer aeroid (archive schema version " +
-                             (version.Text(0).empty() ? "?" : version.Text(0)) + ")",
-                         "Use that aeroid, or a new archive folder");
-    } else {
-      Statement put(s->db, "INSERT INTO meta(key, value) VALUES (?, ?)", s->index);
-      put.Bind(1, std::string("schema")).Bind(2, std::string(kSchema)).Run();
-      put.Bind(1, std::string("schema_version")).Bind(2, std::to_string(kSchemaVersion)).Run();
-    }
-    t.Commit();
   }
+  std::string schema, version;
+  {
+    Statement get(s->db, "SELECT key, value FROM meta", s->index);
+    while (get.Step()) (get.Text(0) == "schema" ? schema : version) = get.Text(1);
+  }
+  if (schema.empty() && create) {
+    Statement put(s->db, "INSERT INTO meta(key, value) VALUES (?, ?)", s->index);
+    put.Bind(1, std::string("schema")).Bind(2, std::string(kSchema)).Run();
+    put.Bind(1, std::string("schema_version")).Bind(2, std::to_string(kSchemaVersion)).Run();
+    schema = kSchema;
+    version = std::to_string(kSchemaVersion);
+  }
+  if (schema != kSchema)
+    throw InputError(s->index, "is an SQLite file but not a model archive index",
+                     "Give the folder aeroid made (its index.sqlite)");
+  if (version != std::to_string(kSchemaVersion))
+    throw InputError(s->index,
+                     "has archive schema version '" + version + "', this aeroid reads " +
+                         std::to_string(kSchemaVersion),
+                     "Use the aeroid that made it, or a new archive folder");
+  if (t) t->Commit();
   return ModelArchive(std::move(s));
 }
 

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -265,6 +266,28 @@ TEST(Registration, AStageWhoseArchiveCannotBeMadeSaysSoAndReportsFailure) {
   r.archive.clear();
   EXPECT_TRUE(RegisterStageOutput(model, r, out, err));
   EXPECT_NE(out.str().find("registered"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace aeroid
+
+namespace aeroid {
+namespace {
+
+TEST(ModelArchive, ListsWhileAnotherProcessHoldsTheWriteLock) {
+  const std::string dir = testing::ScratchDir() + "/archive";
+  {
+    ModelArchive a = ModelArchive::Open(dir, true);
+    a.Register(FakeVersion("one", "x"), "one");
+  }
+  sqlite3* writer = nullptr;
+  ASSERT_EQ(sqlite3_open((dir + "/index.sqlite").c_str(), &writer), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(writer, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr), SQLITE_OK);
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(ModelArchive::Open(dir, false).List().size(), 1u);  // reading takes no write lock
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+  sqlite3_exec(writer, "ROLLBACK", nullptr, nullptr, nullptr);
+  sqlite3_close(writer);
 }
 
 }  // namespace
