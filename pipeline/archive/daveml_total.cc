@@ -3,6 +3,7 @@
 
 #include <pugixml.hpp>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -51,6 +52,12 @@ void Range(const ModelVersion& v, const std::string& name, double* lo, double* h
 
 }  // namespace
 
+std::array<double, 6> StabilityFromBody(double alpha, const std::array<double, 6>& body) {
+  const double ca = std::cos(alpha), sa = std::sin(alpha);
+  return {-(body[0] * ca + body[2] * sa), body[1], body[0] * sa - body[2] * ca,
+          body[3] * ca + body[5] * sa,    body[4], body[5] * ca - body[3] * sa};
+}
+
 const DaveMlModel* BaselineDaveMl(const Aircraft& aircraft) {
   const auto* m = dynamic_cast<const DaveMlCoefficientModel*>(aircraft.baseline.model.get());
   return m ? &m->daveml() : nullptr;
@@ -64,10 +71,7 @@ TotalLayout TotalModelLayout(const Aircraft& ac, const LoadedIncrement& inc,
     *why_not = "the aircraft's baseline is not a DAVE-ML model";
     return layout;
   }
-  if (ac.baseline_axes != CoefficientAxes::kBody) {
-    *why_not = "the baseline gives stability-axis coefficients; the total export needs body axes";
-    return layout;
-  }
+  layout.stability_axes = ac.baseline_axes == CoefficientAxes::kStability;
   for (int r = 0; r < 6; ++r) {
     layout.baseline_outputs[r] = ac.baseline.outputs[r];
     const DaveMlSignal& out = base->output(ac.baseline.outputs[r]);
@@ -141,8 +145,11 @@ std::array<double, 6> TotalReference(const TotalLayout& layout, const DaveMlMode
                    layout.increment_scale[i]);
   const std::array<double, 6> c =
       EvaluateIncrementBody(inc.model, inc.values, inc.program.variables, vars);
+  AEROID_CHECK(inc.program.variables[0] == IncrementVariable::kAlpha);
+  const std::array<double, 6> add =
+      layout.stability_axes ? StabilityFromBody(vars[0], c) : c;  // vars[0] is alpha
   std::array<double, 6> out;
-  for (int r = 0; r < 6; ++r) out[r] = base_out[layout.baseline_outputs[r]] + c[r];
+  for (int r = 0; r < 6; ++r) out[r] = base_out[layout.baseline_outputs[r]] + add[r];
   return out;
 }
 
@@ -179,6 +186,22 @@ TotalDaveMlResult TotalDaveMl(const Aircraft& ac, const LoadedIncrement& inc,
   }
   program.inputs = own;
   program.steps.insert(program.steps.begin(), feeds.begin(), feeds.end());
+  // The increment in the baseline's axes: body as it is, or rotated back
+  // into stability axes (CD, CY, CL, Cl_s, Cm, Cn_s) by the same alpha.
+  std::array<std::string, 6> added = {program.outputs[0], program.outputs[1], program.outputs[2],
+                                      program.outputs[3], program.outputs[4], program.outputs[5]};
+  if (layout.stability_axes) {
+    const ProgramExpr ca = Cos(Var("alpha")), sa = Sin(Var("alpha"));
+    auto v = [&](int r) { return Var(program.outputs[r]); };
+    auto step = [&](const std::string& name, ProgramExpr e, const std::string& what) {
+      program.steps.push_back({name, std::move(e), "nd", what + ", stability axes"});
+    };
+    step("stab_CD", Sub(Num(0.0), Add({Mul({v(0), ca}), Mul({v(2), sa})})), "increment CD");
+    step("stab_CL", Sub(Mul({v(0), sa}), Mul({v(2), ca})), "increment CL");
+    step("stab_Cl", Add({Mul({v(3), ca}), Mul({v(5), sa})}), "increment rolling moment");
+    step("stab_Cn", Sub(Mul({v(5), ca}), Mul({v(3), sa})), "increment yawing moment");
+    added = {"stab_CD", program.outputs[1], "stab_CL", "stab_Cl", program.outputs[4], "stab_Cn"};
+  }
   program.outputs.clear();  // the increment is internal; the totals are the outputs
   std::ostringstream defs;
   defs << "<defs>" << ProgramVariableDefs(program, kPrefix);
@@ -189,7 +212,7 @@ TotalDaveMlResult TotalDaveMl(const Aircraft& ac, const LoadedIncrement& inc,
          << "    <description>baseline " << XmlEscape(out.var_id)
          << " plus the identified increment</description>\n"
          << "    <calculation><math xmlns=\"http://www.w3.org/1998/Math/MathML\"><apply><plus/><ci>"
-         << out.var_id << "</ci><ci>" << kPrefix << inc.program.program.outputs[r]
+         << out.var_id << "</ci><ci>" << kPrefix << added[r]
          << "</ci></apply></math></calculation>\n    <isOutput/>\n  </variableDef>\n";
   }
   defs << "</defs>";

@@ -5,7 +5,8 @@
 // unit conversion and binding scale written out), and its outputs summed:
 // each of the six baseline coefficient outputs keeps its name (and units) on
 // a new variable baseline + increment, the baseline's own one is renamed
-// "baseline_<name>" and no longer an output. Increment inputs the baseline
+// "baseline_<name>" and no longer an output. A stability-axis baseline gets
+// the increment rotated back into its axes. Increment inputs the baseline
 // lacks (e.g. mach, qbar) become inputs of their own (SI). The checkData is
 // replaced by staticShots of aeroid's evaluation of the total.
 //
@@ -42,7 +43,10 @@ struct TotalLayout {
   // total input of its own (scale 1, offset 0).
   std::vector<int> increment_source;
   std::vector<double> increment_scale, increment_offset;
-  std::array<int, 6> baseline_outputs{};    // baseline model output indices, CX..Cn
+  // The baseline's axes (aircraft config): body CX CY CZ Cl Cm Cn, or
+  // stability CD CY CL Cl_s Cm Cn_s, into which the increment is rotated back.
+  bool stability_axes = false;
+  std::array<int, 6> baseline_outputs{};    // baseline model output indices, in role order
   std::array<std::string, 6> output_names;  // standard names of the total's outputs
 };
 
@@ -68,6 +72,14 @@ std::vector<double> TotalPoint(const TotalLayout& layout, std::mt19937_64* rng);
 std::array<double, 6> TotalReference(const TotalLayout& layout, const DaveMlModel& baseline,
                                      const LoadedIncrement& increment,
                                      const std::vector<double>& inputs_si);
+
+// Body-axis coefficients (CX CY CZ Cl Cm Cn) in stability axes (CD CY CL
+// Cl_s Cm Cn_s): the inverse of increment_forces.h's rotation.
+std::array<double, 6> StabilityFromBody(double alpha, const std::array<double, 6>& body);
+
+// Body-axis coefficients (CX CY CZ Cl Cm Cn) in stability axes (CD CY CL
+// Cl_s Cm Cn_s): the inverse of increment_forces.h's rotation.
+std::array<double, 6> StabilityFromBody(double alpha, const std::array<double, 6>& body);
 
 // The aircraft's baseline DAVE-ML model, or null if it is none.
 const DaveMlModel* BaselineDaveMl(const Aircraft& aircraft);

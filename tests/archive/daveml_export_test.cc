@@ -3,6 +3,7 @@
 // artifact's coefficients to 1e-12 at 10,000 points of the flown envelope;
 // the total model (the F-16 baseline plus the increment) likewise against
 // the aircraft's own bound models.
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <random>
@@ -97,13 +98,13 @@ TEST(DaveMlExport, IncrementPassesItsOwnStaticShotsAndMatchesTheArtifactAt10000P
   EXPECT_GT(largest, 1e-2);  // the coefficients are not all zero
 }
 
-TEST(DaveMlExport, TotalModelIsTheF16BaselinePlusTheIncrementAt10000Points) {
-  AEROID_REQUIRE_SHARED_FILE(aero, "data/daveml/F16_aero.dml");
-  const std::string config = testing::SourcePath("workflows/aircraft/f16.toml");
+// Exports the total of the rich increment on `config`, checks its staticShots and
+// compares it with the aircraft's own bound models at 10,000 points.
+void CheckTotalModel(const std::string& config) {
   const Archived a = ArchiveRichModel(config);
   const ModelArchive archive = ModelArchive::Open(a.dir, false);
   ExportOptions o;
-  o.output = std::filesystem::path(a.dir).parent_path() / "f16_total.dml";
+  o.output = std::filesystem::path(a.dir).parent_path() / "total.dml";
   const ExportSummary s = ExportModelVersion(archive, a.version, o);
   ASSERT_EQ(s.termination, "completed") << s.message;
   const DaveMlModel total = LoadDaveMl(o.output);
@@ -112,14 +113,15 @@ TEST(DaveMlExport, TotalModelIsTheF16BaselinePlusTheIncrementAt10000Points) {
 
   // Independent reference: the aircraft as the stages fly it, its baseline
   // bound model plus the increment bound by WithIncrement.
-  const Aircraft f16 = LoadAircraftConfig(config);
+  const Aircraft f16 = LoadAircraftConfig(config);  // or another aircraft
   const Aircraft with = WithIncrement(f16, a.model, a.model.parameter_values());
   const CoefficientModel& base = *f16.baseline.model;
   const CoefficientModel& inc = *with.increment.model;
   const std::vector<std::string> inc_names = inc.input_names();
-  const char* names[6] = {"aeroBodyForceCoefficient_X",      "aeroBodyForceCoefficient_Y",
-                          "aeroBodyForceCoefficient_Z",      "aeroBodyMomentCoefficient_Roll",
-                          "aeroBodyMomentCoefficient_Pitch", "aeroBodyMomentCoefficient_Yaw"};
+  const DaveMlModel& base_dml = static_cast<const DaveMlCoefficientModel&>(base).daveml();
+  std::vector<std::string> names;  // the baseline's output names, now the total's
+  for (int r = 0; r < 6; ++r) names.push_back(base_dml.output(f16.baseline.outputs[r]).name);
+  const bool stability = f16.baseline_axes == CoefficientAxes::kStability;
   std::mt19937_64 rng(99);
   double worst = 0.0, largest = 0.0;
   for (int k = 0; k < 10000; ++k) {
@@ -141,8 +143,7 @@ TEST(DaveMlExport, TotalModelIsTheF16BaselinePlusTheIncrementAt10000Points) {
       if (!var.empty()) v[var] = value;
       bin[j] =
           src.kind == InputSource::Kind::kConstant ? src.offset : src.scale * value + src.offset;
-      const int t = total.InputIndex(
-          static_cast<const DaveMlCoefficientModel&>(base).daveml().input(j).var_id);
+      const int t = total.InputIndex(base_dml.input(j).var_id);
       ASSERT_GE(t, 0);
       tin[t] = bin[j];
     }
@@ -155,6 +156,12 @@ TEST(DaveMlExport, TotalModelIsTheF16BaselinePlusTheIncrementAt10000Points) {
     base.Evaluate(bin.data(), bout.data());
     inc.Evaluate(iin.data(), iout.data());
     total.Evaluate(tin.data(), tout.data());
+    // The increment is in body axes (CX CY CZ Cl Cm Cn); a stability-axis
+    // baseline (CD CY CL Cl_s Cm Cn_s) gets it rotated by alpha.
+    const double ca = std::cos(v.at("alpha")), sa = std::sin(v.at("alpha"));
+    if (stability)
+      iout = {-iout[0] * ca - iout[2] * sa, iout[1], iout[0] * sa - iout[2] * ca,
+              iout[3] * ca + iout[5] * sa,  iout[4], -iout[3] * sa + iout[5] * ca};
     for (int r = 0; r < 6; ++r) {
       const double want = bout[f16.baseline.outputs[r]] + iout[r];
       worst = std::max(worst, std::abs(tout[total.OutputIndex(names[r])] - want));
@@ -164,6 +171,15 @@ TEST(DaveMlExport, TotalModelIsTheF16BaselinePlusTheIncrementAt10000Points) {
   std::cout << "worst |difference| " << worst << " over coefficients up to " << largest << "\n";
   EXPECT_LE(worst, 1e-12);
   EXPECT_GT(largest, 1e-2);  // the coefficients are not all zero
+}
+
+TEST(DaveMlExport, TotalModelIsTheF16BaselinePlusTheIncrementAt10000Points) {
+  AEROID_REQUIRE_SHARED_FILE(aero, "data/daveml/F16_aero.dml");
+  CheckTotalModel(testing::SourcePath("workflows/aircraft/f16.toml"));
+}
+
+TEST(DaveMlExport, TotalModelOfAStabilityAxisBaselineGetsTheIncrementInItsAxes) {
+  CheckTotalModel(testing::SourcePath("workflows/aircraft/twinjet.toml"));  // CD CY CL ...
 }
 
 TEST(DaveMlExport, RefusesAnAircraftConfigOtherThanTheOneEstimatedWith) {
