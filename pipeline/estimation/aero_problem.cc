@@ -1,9 +1,11 @@
 // Arranging maneuvers for the filter and the MultiManeuverProblem around it.
 #include "estimation/aero_problem.h"
 
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "core/error.h"
 #include "core/parallel.h"
@@ -188,6 +190,16 @@ AeroProblem::AeroProblem(Aircraft aircraft, IncrementModel model, std::vector<Fi
     columns_.global_output_biases.push_back(*FindAeroOutput(o));
   for (const auto& s : config.clamped_states) settings_.clamped[*FindStateIndex(s)] = true;
   velocity_tau_s_ = config.velocity_tau_s;
+  input_noise_draws_ = std::max(0, config.input_noise_draws);
+  // Each input's noise: the median over maneuvers of its data's level.
+  input_noise_rms_.assign(aircraft_.num_inputs(), 0.0);
+  for (int u = 0; u < aircraft_.num_inputs(); ++u) {
+    std::vector<double> levels;
+    for (const FilterData& d : data_) levels.push_back(EstimateNoiseRms(d.inputs.row(u).transpose()));
+    if (levels.empty()) continue;
+    std::nth_element(levels.begin(), levels.begin() + levels.size() / 2, levels.end());
+    input_noise_rms_[u] = levels[levels.size() / 2];
+  }
   settings_.prediction =
       config.prediction == "heun"  ? FilterPrediction::kHeun
       : config.prediction == "rk4" ? FilterPrediction::kRk4
@@ -244,6 +256,27 @@ bool AeroProblem::Evaluate(int k, const Eigen::VectorXd& global, const Eigen::Ve
                        out))
     return false;
   MarkMeasured(data_[k], out);
+  return true;
+}
+
+bool AeroProblem::EvaluateWithInputNoise(int k, int draw, const Eigen::VectorXd& global,
+                                         const Eigen::VectorXd& local,
+                                         ManeuverResiduals* out) const {
+  FilterData d = data_[k];
+  std::mt19937_64 rng(0x9e3779b97f4a7c15ULL * (static_cast<uint64_t>(draw) + 1) +
+                      static_cast<uint64_t>(k));
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (int u = 0; u < d.inputs.rows(); ++u) {
+    const double rms = input_noise_rms_[u];
+    for (int i = 0; i < d.inputs.cols(); ++i) {
+      const double e = normal(rng);  // drawn for every input, so draws do not depend on levels
+      if (rms > 0.0) d.inputs(u, i) += rms * e;
+    }
+  }
+  const std::vector<double> theta = IncrementValues(global);
+  FilterValues values{theta, EngineScale(global), local, GlobalBiases(global)};
+  if (!RunSimpleFilter(aircraft_, model_, d, settings_, columns_, values, false, out)) return false;
+  MarkMeasured(d, out);
   return true;
 }
 

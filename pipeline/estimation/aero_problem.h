@@ -36,6 +36,11 @@ struct AeroProblemConfig {
   // parameters: what the kinematic calibration left (its bounds propagate
   // into the aerodynamic ones only this way).
   std::vector<std::string> instrument_biases;
+  // Draws of the measured inputs' noise whose effect on the estimates the
+  // bounds count (ParameterStatistics::covariance_input); 0 = inputs exact.
+  // The noise level of each input channel is estimated from the data
+  // (EstimateNoiseRms, median over maneuvers).
+  int input_noise_draws = 0;
   // State outputs (channel, SI value) every maneuver starts from instead of
   // its first sample's measurement; held, not estimated (FilterData).
   std::vector<std::pair<std::string, double>> initial_outputs;
@@ -90,6 +95,15 @@ class AeroProblem final : public MultiManeuverProblem {
   int num_local(int) const override { return columns_.num_local(); }
   bool Evaluate(int k, const Eigen::VectorXd& global, const Eigen::VectorXd& local,
                 bool want_jacobians, ManeuverResiduals* out) const override;
+  int num_input_noise_draws() const override { return input_noise_draws_; }
+  // Residuals with white noise of input_noise_rms() added to the inputs,
+  // seeded by (k, draw).
+  bool EvaluateWithInputNoise(int k, int draw, const Eigen::VectorXd& global,
+                              const Eigen::VectorXd& local,
+                              ManeuverResiduals* out) const override;
+  // Noise rms per aircraft input (SI), estimated from the data; 0 for an
+  // input no channel gives.
+  const std::vector<double>& input_noise_rms() const { return input_noise_rms_; }
 
   // The case's tau (s, > 0, +inf = output error) for every state, the
   // velocity states at most the config's velocity_tau_s.
@@ -128,6 +142,8 @@ class AeroProblem final : public MultiManeuverProblem {
   FilterColumns columns_;
   FilterSettings settings_;
   double velocity_tau_s_ = std::numeric_limits<double>::infinity();
+  int input_noise_draws_ = 0;
+  std::vector<double> input_noise_rms_;
 };
 
 // Fit per channel over all maneuvers at an estimate: rms of yhat - y (SI) and

@@ -102,4 +102,58 @@ Eigen::MatrixXd ColoredResidualMiddle(const Eigen::VectorXd& residuals, int chan
   return middle;
 }
 
+Eigen::MatrixXd ColoredResidualMiddleAcrossChannels(const Eigen::VectorXd& residuals, int channels,
+                                                    const std::vector<bool>& measured,
+                                                    const Eigen::MatrixXd& jacobian) {
+  const Eigen::Index rows = residuals.size();
+  const int q = static_cast<int>(jacobian.cols());
+  AEROID_CHECK(channels >= 1 && rows % channels == 0);
+  AEROID_CHECK(jacobian.rows() == rows);
+  AEROID_CHECK(measured.empty() || static_cast<Eigen::Index>(measured.size()) == rows);
+  Eigen::MatrixXd middle = Eigen::MatrixXd::Zero(q, q);
+  const int n = static_cast<int>(rows / channels);
+  if (n == 0 || q == 0) return middle;
+  const int l = ColoredFftLength(n), half = l / 2 + 1;
+  Eigen::FFT<double> fft;
+  fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
+  std::vector<double> buf(l, 0.0);
+  std::vector<std::complex<double>> spec(half), v(half);
+  // z(f, j) = sum_c A_cj(f) conj(V_c(f)) / sqrt(n_c): the residual spectrum is
+  // the rank-one periodogram V V^H across channels, so the middle matrix is
+  // sum_f mult_f / L Re(z_f z_f^H).
+  Eigen::MatrixXcd z = Eigen::MatrixXcd::Zero(half, q);
+  auto row_of = [&](int i, int c) { return static_cast<Eigen::Index>(i) * channels + c; };
+  auto is_measured = [&](Eigen::Index row) { return measured.empty() || measured[row]; };
+  for (int c = 0; c < channels; ++c) {
+    int count = 0;
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Index row = row_of(i, c);
+      const bool m = is_measured(row);
+      count += m ? 1 : 0;
+      buf[i] = m ? residuals[row] : 0.0;
+    }
+    if (count == 0) continue;
+    std::fill(buf.begin() + n, buf.end(), 0.0);
+    fft.fwd(v.data(), buf.data(), l);
+    const double scale = 1.0 / std::sqrt(static_cast<double>(count));
+    for (int j = 0; j < q; ++j) {
+      for (int i = 0; i < n; ++i) {
+        const Eigen::Index row = row_of(i, c);
+        buf[i] = is_measured(row) ? jacobian(row, j) : 0.0;
+      }
+      fft.fwd(spec.data(), buf.data(), l);
+      for (int f = 0; f < half; ++f) z(f, j) += scale * spec[f] * std::conj(v[f]);
+    }
+  }
+  Eigen::MatrixXd b(2 * half, q);
+  for (int f = 0; f < half; ++f) {
+    const double w = std::sqrt(((f == 0 || f == l / 2) ? 1.0 : 2.0) / l);
+    b.row(f) = w * z.row(f).real();
+    b.row(half + f) = w * z.row(f).imag();
+  }
+  middle.selfadjointView<Eigen::Lower>().rankUpdate(b.transpose());
+  middle.triangularView<Eigen::StrictlyUpper>() = middle.transpose();
+  return middle;
+}
+
 }  // namespace aeroid

@@ -62,6 +62,16 @@ class MultiManeuverProblem {
   // Must be thread-safe for different k (called concurrently).
   virtual bool Evaluate(int k, const Eigen::VectorXd& global, const Eigen::VectorXd& local,
                         bool want_jacobians, ManeuverResiduals* out) const = 0;
+  // Measured inputs carry noise too; a problem that knows its level gives
+  // draws of the residuals with fresh input noise added (residuals only, the
+  // same draw for the same k and `draw` every time), and the bounds then
+  // count the estimates' scatter from input noise (ComputeParameterStatistics).
+  virtual int num_input_noise_draws() const { return 0; }
+  virtual bool EvaluateWithInputNoise(int /*k*/, int /*draw*/, const Eigen::VectorXd& /*global*/,
+                                      const Eigen::VectorXd& /*local*/,
+                                      ManeuverResiduals* /*out*/) const {
+    return false;
+  }
 };
 
 struct MultiManeuverEstimate {
@@ -147,7 +157,13 @@ LmSummary SolveMultiManeuver(const MultiManeuverProblem& problem, const LmOption
 //            block the Toeplitz matrix of that channel's residual
 //            autocorrelation estimated from the residuals (colored_residuals.h).
 //            With white residuals of equal variance on every channel it
-//            equals covariance_white.
+//            equals covariance_white. When the problem gives input-noise
+//            draws (MultiManeuverProblem::num_input_noise_draws), the
+//            scatter they cause is added: covariance_input = mean over draws
+//            of d d', d = S^-1 sum_k Jt_k' (r_k(draw) - r_k), the
+//            Gauss-Newton step that draw's input noise moves the estimate by
+//            (the bounds otherwise take the inputs as exact, and at 0.02 deg
+//            of elevator noise the F-16 demo's Cm_q moved by 26 of them).
 //
 // crlb_* = sqrt(diag(covariance_*)): 0 for fixed globals, +inf for
 // unidentifiable ones. The coloured bound is the one to compare errors with
@@ -157,7 +173,9 @@ struct ParameterStatistics {
   Eigen::VectorXd crlb_white;          // per global, white residuals, scaled by s^2
   Eigen::VectorXd crlb_colored;        // per global, Morelli-Klein coloured residuals
   Eigen::MatrixXd covariance_white;    // num_global x num_global (zero rows/cols for fixed)
-  Eigen::MatrixXd covariance_colored;  // the same, coloured
+  Eigen::MatrixXd covariance_colored;  // the same, coloured (covariance_input included)
+  Eigen::VectorXd crlb_input;          // per global, the input-noise share alone (0 = none)
+  Eigen::MatrixXd covariance_input;    // num_global x num_global, zero without draws
   Eigen::MatrixXd correlation;         // of covariance_white (of S^-1: the information alone)
   int rank = 0;                        // numerical rank of the reduced information matrix
   int num_free = 0;

@@ -41,6 +41,8 @@ ParameterStatistics ComputeParameterStatistics(const MultiManeuverProblem& probl
   std::vector<bool> skip(m, false);
   std::vector<internal::ManeuverNormals> normals;
   std::vector<Eigen::MatrixXd> middle(m);
+  const int draws = problem.num_input_noise_draws();
+  std::vector<Eigen::MatrixXd> input_gradient(m);
   auto colored = [&](int k, const ManeuverResiduals& r, const internal::ManeuverNormals& n) {
     if (p == 0) return;
     Eigen::MatrixXd jt(r.residuals.size(), p);
@@ -52,6 +54,15 @@ ParameterStatistics ComputeParameterStatistics(const MultiManeuverProblem& probl
       jt.noalias() -= r.jac_local * x_free;
     }
     middle[k] = ColoredResidualMiddle(r.residuals, r.channels_per_sample, r.measured, jt);
+    // Input-noise draws: Jt' (r(draw) - r) per draw, at the same estimate.
+    if (draws > 0) {
+      input_gradient[k].setZero(p, draws);
+      ManeuverResiduals rb;
+      for (int d = 0; d < draws; ++d)
+        if (problem.EvaluateWithInputNoise(k, d, estimate.global, estimate.local[k], &rb) &&
+            rb.residuals.size() == r.residuals.size())
+          input_gradient[k].col(d).noalias() = jt.transpose() * (rb.residuals - r.residuals);
+    }
   };
   internal::EvaluateNormals(problem, estimate, skip, options.num_threads, &normals, colored);
   double cost = 0.0;
@@ -71,6 +82,8 @@ ParameterStatistics ComputeParameterStatistics(const MultiManeuverProblem& probl
   st.crlb_colored = Eigen::VectorXd::Zero(g);
   st.covariance_white = Eigen::MatrixXd::Zero(g, g);
   st.covariance_colored = Eigen::MatrixXd::Zero(g, g);
+  st.crlb_input = Eigen::VectorXd::Zero(g);
+  st.covariance_input = Eigen::MatrixXd::Zero(g, g);
   st.correlation = Eigen::MatrixXd::Zero(g, g);
   st.num_free = p;
   n_free += p;
@@ -114,6 +127,15 @@ ParameterStatistics ComputeParameterStatistics(const MultiManeuverProblem& probl
   // residuals of equal variance on every channel give the white covariance.
   const double dof = n_res > n_free ? static_cast<double>(n_res) / (n_res - n_free) : 1.0;
   Eigen::MatrixXd cov_colored = dof * s_inv * mid * s_inv;
+  Eigen::MatrixXd cov_input = Eigen::MatrixXd::Zero(p, p);
+  if (draws > 0) {
+    Eigen::MatrixXd grad = Eigen::MatrixXd::Zero(p, draws);
+    for (int k = 0; k < m; ++k)
+      if (!skip[k] && input_gradient[k].size() > 0) grad += input_gradient[k];
+    const Eigen::MatrixXd step = s_inv * grad;
+    cov_input = step * step.transpose() / draws;
+    cov_colored += cov_input;
+  }
   cov_colored = 0.5 * (cov_colored + cov_colored.transpose()).eval();
   const double inf = std::numeric_limits<double>::infinity();
   for (int a = 0; a < p; ++a) {
@@ -122,7 +144,9 @@ ParameterStatistics ComputeParameterStatistics(const MultiManeuverProblem& probl
     for (int b = 0; b < p; ++b) {
       st.covariance_white(i, free_index[b]) = st.residual_variance * s_inv(a, b);
       st.covariance_colored(i, free_index[b]) = cov_colored(a, b);
+      st.covariance_input(i, free_index[b]) = cov_input(a, b);
     }
+    st.crlb_input[i] = null_param[a] ? inf : std::sqrt(std::max(cov_input(a, a), 0.0));
     st.crlb_white[i] = null_param[a] ? inf : std::sqrt(std::max(st.covariance_white(i, i), 0.0));
     st.crlb_colored[i] =
         null_param[a] ? inf : std::sqrt(std::max(st.covariance_colored(i, i), 0.0));

@@ -65,6 +65,7 @@ AeroProblemConfig ProblemConfig(const EstimateOptions& o) {
   c.initial_states = o.initial_states;
   c.output_biases = o.output_biases;
   c.instrument_biases = o.instrument_biases;
+  c.input_noise_draws = o.input_noise_draws;
   c.clamped_states = o.clamped_states;
   c.estimate_engine_scale = o.estimate_engine_scale;
   c.prediction = o.prediction;
@@ -100,6 +101,8 @@ bool EstimateOptions::IsValid(std::string* error) const {
   if (!(engine_scale_start > 0.0 && engine_scale_start <= 1.0))
     return fail("engine_scale_start must be in (0, 1]");
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  if (input_noise_draws < 0 || input_noise_draws > 1000)
+    return fail("input_noise_draws must be in [0, 1000]");
   if (sensor_model != "instruments" && sensor_model != "cg")
     return fail("sensor_model: '" + sensor_model + "' is not instruments or cg");
   if (!air_data_delays_s.empty() && air_data_delays_s.size() != 3)
@@ -270,6 +273,10 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
                              it.iteration, it.cost, it.lambda, elapsed()));
   };
   const TauScheduleResult result = RunTauSchedule(&problem, schedule, &estimate);
+  s.input_noise_draws = options.input_noise_draws;
+  for (int u = 0; u < problem.aircraft().num_inputs(); ++u)
+    if (problem.input_noise_rms()[u] > 0.0)
+      s.input_noise.emplace_back(problem.aircraft().inputs[u], problem.input_noise_rms()[u]);
   s.converged = result.converged;
   s.schedule_message = result.message;
   if (schedule.ml_noise) {  // the weights the bounds and fits were computed with

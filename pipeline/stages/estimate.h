@@ -45,6 +45,7 @@ struct EstimateOptions {
   std::vector<std::string> initial_states;   // per-maneuver initial-state corrections
   std::vector<std::string> output_biases;    // per-maneuver output biases
   std::vector<std::string> instrument_biases;  // archive-wide instrument biases, estimated
+  int input_noise_draws = 16;  // draws of the inputs' noise counted in the bounds, 0 = exact inputs
   std::vector<std::string> clamped_states;   // states taken from the measurements
   std::vector<std::string> free_parameters;  // increment parameters to estimate, [] = structure's
   std::string structure_selection;           // structure artifact: its selection is the free set
@@ -85,6 +86,10 @@ struct EstimateOptions {
     v("initial_values", initial_values, "start values of initial_channels", "SI");
     v("initial_states", initial_states, "per-maneuver initial-state corrections", "");
     v("output_biases", output_biases, "per-maneuver output biases", "");
+    v("input_noise_draws", input_noise_draws,
+      "draws of the measured inputs' noise (level estimated from the data) whose scatter of "
+      "the estimates the coloured bounds count; 0 = inputs taken as exact",
+      "");
     v("instrument_biases", instrument_biases,
       "instrument biases shared by every maneuver, estimated beside the aerodynamic parameters "
       "(what the calibration left; channel names)",
@@ -147,6 +152,10 @@ struct EstimateSummary {
   std::vector<EstimateCase> cases;
   std::vector<EstimateParameter> parameters;  // final estimates, K_e last if estimated
   std::vector<EstimateWeight> weights;        // W_j of the fitted channels
+  // Noise rms of each measured input (SI, from the data) and the number of
+  // draws of it the coloured bounds count (0 = inputs taken as exact).
+  std::vector<std::pair<std::string, double>> input_noise;
+  int input_noise_draws = 0;
   // Output-error (tau = inf) cost over the maneuvers whose simulation did not
   // diverge, and how many did diverge (an a priori model that departs in
   // every maneuver has no cost to show, not a cost of 0).

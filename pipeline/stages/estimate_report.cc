@@ -20,9 +20,16 @@ std::string EstimateSummary::Report(bool console) const {
   s += "  weights W_j (SI):";
   for (const EstimateWeight& w : weights)
     s += fmt::format(" {} {:.3g} ({})", w.channel, w.rms, w.source);
+  if (input_noise_draws > 0) {
+    s += fmt::format("\n  input noise rms (SI, from the data; {} draws counted in the colored bounds):",
+                     input_noise_draws);
+    for (const auto& [name, rms] : input_noise) s += fmt::format(" {} {:.3g}", name, rms);
+  } else {
+    s += "\n  inputs taken as exact (input_noise_draws = 0): the bounds leave out their noise";
+  }
   s += "\n  estimates +- Cramer-Rao bounds: colored = corrected for coloured residuals "
-       "(Morelli-Klein), white = assuming white residuals, scaled by the fit's residual "
-       "variance; * = colored bound larger than the value:\n";
+       "(Morelli-Klein) and for input noise, white = assuming white residuals and exact inputs, "
+       "scaled by the fit's residual variance; * = colored bound larger than the value:\n";
   s += fmt::format("    {:<24} {:>13} {:>13} {:>13}\n", "", "value", "colored", "white");
   int held = 0;
   for (const EstimateParameter& p : parameters) {
