@@ -47,7 +47,7 @@ struct SubsetSelectionOptions {
   // in the model (true) or are left out of it (false).
   bool hold_other_equations_in_model = true;
   // Excitation share below which a candidate is not searched (rule above), [0, 1).
-  double min_excitation = 0.01;
+  double min_excitation = 1e-4;
 
   template <typename V>
   void VisitFields(V& v) {

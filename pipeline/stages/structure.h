@@ -89,8 +89,14 @@ struct StructureOptions {
   bool hold_other_equations_in_model = true;  // others' candidates in while one is searched
   // A candidate whose information (J'J diagonal at the linearisation) is below
   // this share of its term's best-excited knot's is not searched
-  // (estimation/subset_selection.h, the excitation rule), [0, 1).
-  double min_excitation = 0.01;
+  // (estimation/subset_selection.h, the excitation rule), [0, 1). 1e-4, not
+  // 1 %: a share is relative to a knot the data know very well, and on the
+  // demo archive the 25 deg knots of CL, CD and Cm had less than 1 % of the
+  // 5 deg knots' information yet the estimate put Cm.alpha[3] at 50 bounds
+  // from zero; held at zero, they biased the other knots of the natural
+  // spline (calm coverage benchmark, 5 seeds: 58.6 % -> 83.3 % of the
+  // estimates within 2 bounds). BIC then decides, as for any candidate.
+  double min_excitation = 1e-4;
   // The analyst's sizes, overruling the criterion: "CL=4", "Cm=2", ...
   std::vector<std::string> sizes;
   int num_threads = 0;  // worker threads, 0 = all cores

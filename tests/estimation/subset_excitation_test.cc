@@ -68,6 +68,7 @@ TEST(SelectSubsets, LeavesOutAndReportsTheKnotsTheDataDoNotExcite) {
   SubsetSelectionOptions options;
   options.size.num_threads = 1;
   options.size.recommend = "bic";
+  options.min_excitation = 0.01;  // the barely reached knot has less than 1 % of the others'
   const auto s = SelectSubsets(Maneuvers(p), names,
                                {CandidateGroup{"CL", {0, 1, 2, 3, 4, 5}, {0, 0, 0, 1, 1, 2}}},
                                {}, options);
