@@ -242,8 +242,15 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
   const std::vector<long> exciting = CountExcitingSamples(problem, options.num_threads);
   std::vector<int> not_excited;
   estimate.global_fixed.assign(problem.num_global(), false);
+  // A structure selection has already judged each knot on its information
+  // (the structure stage's excitation rule and criterion): the knots it chose
+  // are estimated however few samples fall between their neighbours. Holding
+  // one at its start instead biases the rest of its natural spline, whose
+  // knots all reach every sample (demo calm seed 4: Cm.alpha[3] held at 0 put
+  // Cm.alpha[2] 24 bounds off).
+  const bool by_selection = !options.structure_selection.empty();
   for (int j = 0; j < problem.num_global(); ++j) {
-    if (exciting[j] < options.min_exciting_samples) {
+    if (!by_selection && exciting[j] < options.min_exciting_samples) {
       estimate.global_fixed[j] = true;
       not_excited.push_back(j);
     }

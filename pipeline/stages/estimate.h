@@ -67,7 +67,9 @@ struct EstimateOptions {
   double function_tolerance = 1e-6;          // relative cost decrease that ends a case, (0, 1)
   // Estimates excited by fewer samples (estimation/aero_problem.h,
   // CountExcitingSamples) are held at their start value and reported as not
-  // excited, not as estimated; >= 0 (0 = estimate everything).
+  // excited, not as estimated; >= 0 (0 = estimate everything). Not applied to
+  // the parameters of a structure_selection, which the structure stage chose
+  // on their information.
   int min_exciting_samples = 20;
   int num_threads = 0;  // worker threads, 0 = all cores
 
