@@ -5,8 +5,10 @@
 #   model       DAVE-ML, atmosphere, 6-DOF dynamics, trim, splines
 #   estimation  filters, Levenberg-Marquardt, subset regression, covariance
 #   stages      the Run<Stage> functions behind the executables
+#   workflow    aeroid run: whole-archive runs over the stages, make-style
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(model)
 add_subdirectory(estimation)
 add_subdirectory(stages)
+add_subdirectory(workflow)

@@ -23,8 +23,9 @@ add_executable(aeroid
   model_trim_command.cc
   simulate_command.cc
   grade_command.cc
+  run_command.cc
 )
-target_link_libraries(aeroid PRIVATE aeroid_stages aeroid_model CLI11::CLI11)
+target_link_libraries(aeroid PRIVATE aeroid_workflow aeroid_stages aeroid_model CLI11::CLI11)
 
 # Stage executables carry the names users type (aeroid-ingest, ...).
 foreach(stage ingest kinematic estimate structure validate)

@@ -9,12 +9,15 @@
 #include "grade_command.h"
 #include "model_check_command.h"
 #include "model_trim_command.h"
+#include "run_command.h"
 #include "simulate_command.h"
+#include "core/version.h"
 #include "stages/batch.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"aeroid: identification of nonlinear aircraft aerodynamic models"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", aeroid::kAeroidVersion);
   int exit_code = aeroid::kExitOk;
 
   CLI::App* model = app.add_subcommand("model", "DAVE-ML aircraft models");
@@ -23,6 +26,7 @@ int main(int argc, char** argv) {
   aeroid::AddModelTrimCommand(*model, &exit_code);
   aeroid::AddSimulateCommand(app, &exit_code);
   aeroid::AddGradeCommand(app, &exit_code);
+  aeroid::AddRunCommand(app, &exit_code);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,93 @@
+// `aeroid run`: runs a workflow's stages in order, in process (the
+// Run<Stage> functions of pipeline/stages), and skips what is up to date by
+// content (workflow/freshness.h). Ingest runs per raw file, one unit each
+// ("ingest/<file stem>"); kinematic, structure, estimate and validate are one
+// unit each (validation is one unit because its artifact holds the totals
+// over all maneuvers and the held-out/training split, and its report spans
+// them). A unit that runs rewrites its completion record at the end, so a run
+// killed at any moment redoes exactly the unfinished units next time; stale
+// temporaries of killed writers are removed at the start.
+//   Workflow w = ReadWorkflow("workflows/demo.toml");
+//   RunOptions o;  o.force = {"structure"};          // and everything after it
+//   RunSummary s = RunWorkflow(w, o, [](const std::string& l) { std::cout << l << "\n"; });
+//   return s.ExitCode();
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "workflow/workflow.h"
+
+namespace aeroid {
+
+struct RunOptions {
+  // Say what would run and why; run nothing, write nothing.
+  bool dry_run = false;
+  // Stages rerun whatever their state, with every stage after them.
+  std::vector<std::string> force;
+  // Run this stage alone ("" = all): the stages before it must have completed.
+  std::string only;
+  // With only = "ingest": just the raw files with these stems ([] = all).
+  std::vector<std::string> maneuvers;
+  // Worker threads of every stage, 0 = all cores. Artifacts do not depend on it.
+  int num_threads = 0;
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v("dry_run", dry_run, "say what would run and why, run nothing", "");
+    v("force", force, "rerun these stages and every stage after them", "");
+    v("only", only, "run this stage alone (ingest, kinematic, structure, estimate, validate)", "");
+    v("maneuvers", maneuvers, "with only = ingest: just the raw files with these stems", "");
+    v("num_threads", num_threads, "worker threads of every stage, 0 = all cores", "");
+  }
+  bool IsValid(std::string* error) const;
+};
+
+enum class UnitAction { kUpToDate, kRan, kFailed, kSkipped, kWouldRun, kMayRun };
+const char* UnitActionName(UnitAction action);
+
+struct UnitOutcome {
+  std::string unit;  // "ingest/m0001_doublet", "kinematic", ...
+  UnitAction action = UnitAction::kUpToDate;
+  std::string reason;  // why it ran, failed, was skipped; "" when up to date
+  int failures = 0;    // items (maneuvers, files) that failed in it
+  double seconds = 0.0;
+};
+
+// How the run ended: every unit done or up to date; done, but some inputs
+// failed (a bad raw file, maneuvers a stage went on without); a stage failed
+// on bad input (its dependents skipped).
+enum class RunTermination { kDone, kSomeInputsFailed, kBadInput };
+
+struct RunSummary {
+  bool dry_run = false;
+  std::vector<UnitOutcome> units;
+  int stale_temporaries_removed = 0;
+  double seconds = 0.0;
+  RunTermination termination = RunTermination::kDone;
+  int Count(UnitAction action) const;
+  // "aeroid run: 34 units: 3 ran, 31 up to date, 0 failed, 0 skipped (12.3 s)"
+  // and, on failure, which units failed and why.
+  std::string BriefReport() const;
+  // 0 done, 1 some inputs failed, 3 bad input (batch.h's exit codes).
+  int ExitCode() const;
+};
+
+// One unit of the plan, what it reads (for --list and the Snakefile) and the
+// completion record it writes.
+struct PlannedUnit {
+  WorkflowStage stage;
+  std::string unit;    // "ingest/<stem>" or the stage name
+  std::string record;  // its completion record
+  std::vector<std::string> inputs;  // files it reads (upstream records for later stages)
+};
+std::vector<PlannedUnit> PlanWorkflow(const Workflow& workflow);
+
+// Runs (see the file comment). `log` gets one line per event, each with the
+// UTC time; the stages' own progress goes to the progress sink (stderr).
+// A bad option is an InputError.
+RunSummary RunWorkflow(const Workflow& workflow, const RunOptions& options,
+                       const std::function<void(const std::string&)>& log);
+
+}  // namespace aeroid

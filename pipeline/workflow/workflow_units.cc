@@ -1,0 +1,269 @@
+// The units of a workflow (see workflow_units.h): stage options built from
+// the workflow, the provenance each artifact must carry, and the in-process
+// Run<Stage> calls.
+#include "workflow/workflow_units.h"
+
+#include <fnmatch.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "core/error.h"
+#include "core/progress.h"
+#include "estimation/calibration.h"
+#include "estimation/model_artifact.h"
+#include "estimation/structure_artifact.h"
+#include "io/artifact_atomic.h"
+#include "io/channel_map.h"
+#include "io/maneuver_artifact.h"
+#include "io/provenance.h"
+#include "model/aircraft_config.h"
+
+namespace aeroid::internal {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kValidationSchema = "aeroid.validation";  // validate_artifact.cc
+constexpr int kValidationSchemaVersion = 1;
+
+std::string Stem(const std::string& path) { return fs::path(path).stem().string(); }
+
+// The maneuvers whose ids match the step's patterns ([] = all), in order.
+std::vector<std::string> Select(const std::vector<std::string>& maneuvers,
+                                const std::vector<std::string>& patterns, const char* stage) {
+  if (patterns.empty()) return maneuvers;
+  std::vector<std::string> out;
+  for (const std::string& m : maneuvers) {
+    const std::string id = Stem(m);
+    for (const std::string& p : patterns) {
+      if (fnmatch(p.c_str(), id.c_str(), 0) == 0) {
+        out.push_back(m);
+        break;
+      }
+    }
+  }
+  if (out.empty())
+    throw InputError(std::string("workflow [") + stage + "] maneuver_ids",
+                     "the patterns match none of the " + std::to_string(maneuvers.size()) +
+                         " ingested maneuvers",
+                     "Check the patterns against the file stems in the maneuvers folder");
+  return out;
+}
+
+std::vector<std::string> Failures(const BatchOutcome& o) {
+  std::vector<std::string> out;
+  for (const ItemFailure& f : o.failures) out.push_back(f.item + ": " + f.reason);
+  for (const ItemFailure& f : o.output_failures) out.push_back("not written: " + f.item + ": " + f.reason);
+  return out;
+}
+
+void RequireWritten(const std::string& path, const BatchOutcome& outcome, const char* stage) {
+  std::error_code ec;
+  if (outcome.output_failures.empty() && fs::is_regular_file(path, ec)) return;
+  std::string why = outcome.output_failures.empty() ? std::string("no artifact written")
+                                                    : outcome.output_failures.front().reason;
+  throw InputError(path, std::string(stage) + " did not write its artifact: " + why,
+                   "See the stage's messages above");
+}
+
+// The one-artifact check shared by the whole stages.
+std::function<std::string(const CompletionRecord&, FileHashes*)> ArtifactCheck(
+    std::string artifact, ExpectedProvenance expected) {
+  return [artifact, expected](const CompletionRecord&, FileHashes* hashes) {
+    return ProvenanceStaleReason(artifact, expected, hashes);
+  };
+}
+
+std::vector<std::string> AircraftFiles(const std::string& aircraft) {
+  std::vector<std::string> out;
+  for (const InputRecord& r : AircraftConfigInputs(aircraft)) out.push_back(r.path);
+  return out;
+}
+
+}  // namespace
+
+const Aircraft& AircraftOnce::Get() {
+  if (!aircraft_) aircraft_ = LoadAircraftConfig(path_);
+  return *aircraft_;
+}
+
+std::string RecordPath(const Workflow& w, const std::string& unit) {
+  return w.StateFolder() + "/" + unit + ".toml";
+}
+
+std::vector<Unit> IngestUnits(const Workflow& w, int num_threads) {
+  const IngestOptions& base = w.ingest.options;
+  const ChannelMap map = ReadChannelMap(base.channel_map);
+  const std::vector<std::string> files = ListIngestInputs(base, map);
+  std::vector<Unit> units;
+  std::map<std::string, std::string> first_with;
+  for (const std::string& file : files) {
+    const std::string stem = Stem(file);
+    IngestOptions o = base;
+    o.inputs = {file};
+    o.num_threads = num_threads;
+    Unit u;
+    u.stage = WorkflowStage::kIngest;
+    u.name = "ingest/" + stem;
+    u.record = RecordPath(w, u.name);
+    u.inputs = {file};
+    if (const std::string t = map.TimeFileFor(file); !t.empty()) u.inputs.push_back(t);
+    u.inputs.push_back(base.channel_map);
+    if (!base.manifest.empty()) u.inputs.push_back(base.manifest);
+    u.inputs.push_back(w.path);
+    u.options = ResultOptions(OptionFields(o));
+    const ExpectedProvenance expected{kManeuverSchema, kManeuverSchemaVersion, ""};
+    u.stale = [expected](const CompletionRecord& r, FileHashes* hashes) -> std::string {
+      if (r.outputs.empty()) return "the record lists no maneuver";
+      for (const OutputRecord& out : r.outputs)
+        if (std::string why = ProvenanceStaleReason(out.path, expected, hashes); !why.empty())
+          return why;
+      return "";
+    };
+    auto [it, inserted] = first_with.emplace(stem, file);
+    if (!inserted) {
+      const std::string other = it->second;
+      u.run = [file, other, stem]() -> UnitResult {
+        throw InputError(file, "maneuver id '" + stem + "' is already taken by " + other,
+                         "Rename one of the files");
+      };
+    } else {
+      u.run = [o]() {
+        const ProgressSink old = SetProgressSink({});  // one log line per file instead
+        IngestSummary s;
+        try {
+          s = RunIngest(o);
+        } catch (...) {
+          SetProgressSink(old);
+          throw;
+        }
+        SetProgressSink(old);
+        if (!s.outcome.ok() || s.written.empty()) {
+          const std::vector<std::string> f = Failures(s.outcome);
+          throw InputError(o.inputs.front(), f.empty() ? "no maneuver written" : f.front());
+        }
+        UnitResult r;
+        for (const IngestedManeuver& m : s.written) r.outputs.push_back(m.artifact);
+        r.report = std::to_string(s.maneuvers) + " maneuver(s), " + std::to_string(s.samples) +
+                   " samples, " + std::to_string(s.warnings) + " quality warning(s)";
+        return r;
+      };
+    }
+    units.push_back(std::move(u));
+  }
+  return units;
+}
+
+std::vector<std::string> IngestedManeuvers(const Workflow& w, const std::vector<Unit>& ingest,
+                                           std::vector<std::string>* missing) {
+  std::vector<std::string> out;
+  for (const Unit& u : ingest) {
+    const auto r = ReadCompletionRecord(u.record);
+    if (!r) {
+      missing->push_back(u.name);
+      continue;
+    }
+    for (const OutputRecord& o : r->outputs) out.push_back(o.path);
+  }
+  (void)w;
+  return out;
+}
+
+Unit StageUnit(const Workflow& w, WorkflowStage stage, const std::vector<std::string>& maneuvers,
+               const std::vector<Unit>& ingest, int num_threads, AircraftOnce* aircraft) {
+  Unit u;
+  u.stage = stage;
+  u.name = WorkflowStageName(stage);
+  u.record = RecordPath(w, u.name);
+  for (const Unit& i : ingest) u.inputs.push_back(i.record);
+  for (int s = 1; s < static_cast<int>(stage); ++s)
+    if (w.Enabled(static_cast<WorkflowStage>(s)))
+      u.inputs.push_back(RecordPath(w, WorkflowStageName(static_cast<WorkflowStage>(s))));
+  if (stage != WorkflowStage::kKinematic) {
+    for (const std::string& f : AircraftFiles(w.aircraft)) u.inputs.push_back(f);
+    if (stage != WorkflowStage::kValidate) u.inputs.push_back(w.model_structure);
+  }
+  u.inputs.push_back(w.path);
+  const std::string calibration = w.kinematic.enabled ? w.CalibrationPath() : "";
+
+  switch (stage) {
+    case WorkflowStage::kKinematic: {
+      KinematicOptions o = w.kinematic.options;
+      o.inputs = Select(maneuvers, w.kinematic.maneuver_ids, "kinematic");
+      o.num_threads = num_threads;
+      u.options = ResultOptions(OptionFields(o));
+      u.stale = ArtifactCheck(o.output, {kCalibrationSchema, kCalibrationSchemaVersion, ""});
+      u.run = [o] {
+        const KinematicSummary s = RunKinematic(o);
+        RequireWritten(o.output, s.outcome, "kinematic");
+        return UnitResult{{o.output}, {}, Failures(s.outcome), s.BriefReport()};
+      };
+      break;
+    }
+    case WorkflowStage::kStructure: {
+      StructureOptions o = w.structure.options;
+      o.maneuvers = Select(maneuvers, w.structure.maneuver_ids, "structure");
+      o.calibration = calibration;
+      o.num_threads = num_threads;
+      u.options = ResultOptions(OptionFields(o));
+      u.stale = ArtifactCheck(o.output, {kStructureSchema, kStructureSchemaVersion, w.aircraft});
+      u.run = [o, aircraft] {
+        const StructureSummary s = RunStructure(o, aircraft->Get());
+        RequireWritten(o.output, s.outcome, "structure");
+        return UnitResult{{o.output}, {}, Failures(s.outcome), s.BriefReport()};
+      };
+      break;
+    }
+    case WorkflowStage::kEstimate: {
+      EstimateOptions o = w.estimate.options;
+      o.maneuvers = Select(maneuvers, w.estimate.maneuver_ids, "estimate");
+      o.calibration = calibration;
+      o.structure_selection = w.structure.enabled ? w.StructurePath() : "";
+      o.num_threads = num_threads;
+      u.options = ResultOptions(OptionFields(o));
+      u.stale = ArtifactCheck(o.output, {kModelSchema, kModelSchemaVersion, w.aircraft});
+      u.run = [o, aircraft] {
+        const EstimateSummary s = RunEstimate(o, aircraft->Get());
+        RequireWritten(o.output, s.outcome, "estimate");
+        return UnitResult{{o.output}, {}, Failures(s.outcome), s.BriefReport()};
+      };
+      break;
+    }
+    case WorkflowStage::kValidate: {
+      ValidateOptions o = w.validate.options;
+      o.maneuvers = Select(maneuvers, w.validate.maneuver_ids, "validate");
+      o.calibration = calibration;
+      o.model = w.ModelPath();
+      o.structure = w.structure.enabled ? w.StructurePath() : "";
+      o.output = w.ValidationPath();
+      o.report = w.ReportFolder();
+      o.num_threads = num_threads;
+      // The validation artifact's provenance does not name the aircraft
+      // config; the record hashes it and its DAVE-ML files instead.
+      u.options = ResultOptions(OptionFields(o));
+      u.stale = ArtifactCheck(o.output, {kValidationSchema, kValidationSchemaVersion, ""});
+      const std::string aircraft_config = w.aircraft;
+      u.run = [o, aircraft, aircraft_config] {
+        const ValidateSummary s = RunValidate(o, aircraft->Get());
+        RequireWritten(o.output, s.outcome, "validate");
+        UnitResult r{{o.output}, {}, Failures(s.outcome), s.BriefReport()};
+        std::vector<std::string> report;
+        for (const auto& e : fs::recursive_directory_iterator(o.report))
+          if (e.is_regular_file() && !IsTemporaryArtifactName(e.path().filename().string()))
+            report.push_back(e.path().string());
+        std::sort(report.begin(), report.end());
+        r.outputs.insert(r.outputs.end(), report.begin(), report.end());
+        for (const InputRecord& in : AircraftConfigInputs(aircraft_config))
+          r.inputs.push_back({in.path, in.sha256});
+        return r;
+      };
+      break;
+    }
+    case WorkflowStage::kIngest:
+      AEROID_CHECK_MSG(false, "ingest runs per file (IngestUnits)");
+  }
+  return u;
+}
+
+}  // namespace aeroid::internal

@@ -1,0 +1,174 @@
+// `aeroid run` on a small demo workflow (workflow_test_support.h): a second
+// run does no work and leaves the bytes alone; a changed raw file reruns
+// exactly its maneuver's ingest and what depends on it; a changed baseline
+// DAVE-ML file reruns structure, estimate and validate, not ingest or the
+// kinematic stage; --dry-run, --force and --only do what they say; a unit
+// killed before it finished reruns and stale temporaries go.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "support/test_support.h"
+#include "workflow/workflow_test_support.h"
+
+namespace aeroid {
+namespace {
+namespace fs = std::filesystem;
+using testing::RunSmallWorkflow;
+
+class AeroidRun : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string why;
+    if (!testing::SmallWorkflowAvailable(&why)) GTEST_SKIP() << why;
+    dir_ = testing::ScratchDir();
+    workflow_ = testing::MakeSmallWorkflow(dir_);
+  }
+  // The units that ran, by name.
+  std::vector<std::string> Ran(const std::map<std::string, UnitAction>& actions) const {
+    std::vector<std::string> ran;
+    for (const auto& [unit, action] : actions)
+      if (action == UnitAction::kRan) ran.push_back(unit);
+    return ran;
+  }
+  std::string dir_, workflow_;
+};
+
+const char* const kM1 = "ingest/m0001_bank_to_bank_roll";
+const char* const kM2 = "ingest/m0002_swept_sine_longitudinal";
+const char* const kM3 = "ingest/m0003_swept_sine_lateral";
+
+TEST_F(AeroidRun, ASecondRunDoesNoWorkAndLeavesTheBytesAlone) {
+  RunSummary first;
+  const auto actions = RunSmallWorkflow(workflow_, {}, &first);
+  ASSERT_EQ(first.termination, RunTermination::kDone) << first.BriefReport();
+  EXPECT_EQ(actions.size(), 7u);  // 3 ingest units, kinematic, structure, estimate, validate
+  EXPECT_EQ(first.Count(UnitAction::kRan), 7) << first.BriefReport();
+  const auto bytes = testing::OutputBytes(dir_);
+  for (const char* f : {"calibration.h5", "structure.h5", "model.h5", "validation.h5",
+                        "maneuvers/m0002_swept_sine_longitudinal.h5", "report/index.html"})
+    EXPECT_TRUE(bytes.count(f)) << f;
+
+  RunSummary second;
+  RunOptions two_threads;
+  two_threads.num_threads = 2;  // thread count does not make anything stale
+  RunSmallWorkflow(workflow_, two_threads, &second);
+  EXPECT_EQ(second.Count(UnitAction::kUpToDate), 7) << second.BriefReport();
+  EXPECT_EQ(second.Count(UnitAction::kRan), 0);
+  EXPECT_EQ(second.ExitCode(), 0);
+  EXPECT_TRUE(testing::OutputBytes(dir_) == bytes) << "a run that did no work changed bytes";
+  EXPECT_TRUE(fs::exists(dir_ + "/out/run-record.toml"));
+}
+
+TEST_F(AeroidRun, AChangedRawFileRerunsItsIngestAndEverythingDownstream) {
+  RunSmallWorkflow(workflow_);
+  const auto before = testing::OutputBytes(dir_);
+  {  // a sensor value changed in the last sample of the second maneuver
+    const std::string raw = dir_ + "/archive/raw/m0002_swept_sine_longitudinal.csv";
+    std::string text = testing::ReadFileOrEmpty(raw);
+    const size_t last = text.find_last_of("0123456789");
+    ASSERT_NE(last, std::string::npos);
+    text[last] = text[last] == '1' ? '2' : '1';
+    std::ofstream(raw, std::ios::trunc) << text;
+  }
+  const auto actions = RunSmallWorkflow(workflow_);
+  EXPECT_EQ(Ran(actions), (std::vector<std::string>{"estimate", kM2, "kinematic", "structure",
+                                                    "validate"}));
+  EXPECT_EQ(actions.at(kM1), UnitAction::kUpToDate);
+  EXPECT_EQ(actions.at(kM3), UnitAction::kUpToDate);
+  const auto after = testing::OutputBytes(dir_);
+  EXPECT_TRUE(after.at("maneuvers/m0001_bank_to_bank_roll.h5") ==
+              before.at("maneuvers/m0001_bank_to_bank_roll.h5"));
+  EXPECT_FALSE(after.at("maneuvers/m0002_swept_sine_longitudinal.h5") ==
+               before.at("maneuvers/m0002_swept_sine_longitudinal.h5"));
+}
+
+TEST_F(AeroidRun, AChangedBaselineDaveMlRerunsStructureEstimateAndValidateNotIngest) {
+  RunSmallWorkflow(workflow_);
+  // A comment appended to the aerodynamic model: its content hash changes.
+  std::ofstream(dir_ + "/aircraft/F16_aero.dml", std::ios::app) << "<!-- edited -->\n";
+  const auto actions = RunSmallWorkflow(workflow_);
+  EXPECT_EQ(Ran(actions), (std::vector<std::string>{"estimate", "structure", "validate"}));
+  for (const char* u : {kM1, kM2, kM3, "kinematic"})
+    EXPECT_EQ(actions.at(u), UnitAction::kUpToDate) << u;
+}
+
+TEST_F(AeroidRun, DryRunSaysWhatWouldRunAndWhyAndWritesNothing) {
+  RunOptions dry;
+  dry.dry_run = true;
+  RunSummary s;
+  auto actions = RunSmallWorkflow(workflow_, dry, &s);
+  EXPECT_EQ(actions.at(kM1), UnitAction::kWouldRun);
+  EXPECT_EQ(s.units.front().reason, "never completed");
+  EXPECT_FALSE(fs::exists(dir_ + "/out"));
+
+  RunSmallWorkflow(workflow_);
+  dry.force = {"structure"};  // and every stage after it
+  actions = RunSmallWorkflow(workflow_, dry, &s);
+  EXPECT_EQ(actions.at("kinematic"), UnitAction::kUpToDate);
+  for (const char* u : {"structure", "estimate", "validate"})
+    EXPECT_EQ(actions.at(u), UnitAction::kWouldRun) << u;
+
+  // An estimate that never finished: whether validation reruns depends on
+  // the bytes the estimate will write.
+  fs::remove(dir_ + "/out/.aeroid-run/estimate.toml");
+  dry.force.clear();
+  actions = RunSmallWorkflow(workflow_, dry, &s);
+  EXPECT_EQ(actions.at("structure"), UnitAction::kUpToDate);
+  EXPECT_EQ(actions.at("estimate"), UnitAction::kWouldRun);
+  EXPECT_EQ(actions.at("validate"), UnitAction::kMayRun);
+  EXPECT_FALSE(fs::exists(dir_ + "/out/.aeroid-run/estimate.toml"));
+}
+
+TEST_F(AeroidRun, ForceRerunsTheStageAndEveryStageAfterItAndOnlyRunsOne) {
+  RunSmallWorkflow(workflow_);
+  const auto bytes = testing::OutputBytes(dir_);
+  RunOptions force;
+  force.force = {"structure"};
+  EXPECT_EQ(Ran(RunSmallWorkflow(workflow_, force)),
+            (std::vector<std::string>{"estimate", "structure", "validate"}));
+  EXPECT_TRUE(testing::OutputBytes(dir_) == bytes) << "a forced rerun gave other bytes";
+
+  RunOptions only;
+  only.only = "kinematic";
+  only.force = {"kinematic"};
+  EXPECT_EQ(Ran(RunSmallWorkflow(workflow_, only)), (std::vector<std::string>{"kinematic"}));
+  only.force.clear();
+  only.only = "ingest";
+  only.maneuvers = {"m0003_swept_sine_lateral"};
+  const auto actions = RunSmallWorkflow(workflow_, only);
+  EXPECT_EQ(actions.size(), 1u);
+  EXPECT_EQ(actions.at(kM3), UnitAction::kUpToDate);
+}
+
+TEST_F(AeroidRun, AUnitKilledBeforeItFinishedRerunsAndStaleTemporariesGo) {
+  RunSmallWorkflow(workflow_);
+  const auto bytes = testing::OutputBytes(dir_);
+  // What a kill -9 leaves: no completion record for the unit that was
+  // running, a half-written temporary of a process that is gone.
+  fs::remove(dir_ + "/out/.aeroid-run/kinematic.toml");
+  const std::string temp = dir_ + "/out/.calibration.h5.tmp.999999999.1";
+  std::ofstream(temp) << "half an artifact";
+  fs::last_write_time(temp, fs::file_time_type::clock::now() - std::chrono::seconds(5));
+  RunSummary s;
+  const auto actions = RunSmallWorkflow(workflow_, {}, &s);
+  // The kinematic unit reruns and writes the same bytes, so what depends on
+  // it is up to date by content.
+  EXPECT_EQ(Ran(actions), (std::vector<std::string>{"kinematic"}));
+  EXPECT_EQ(s.stale_temporaries_removed, 1);
+  EXPECT_TRUE(testing::Temporaries(dir_).empty());
+  EXPECT_TRUE(testing::OutputBytes(dir_) == bytes);
+}
+
+TEST_F(AeroidRun, AChangedOptionRerunsItsStageAndNamesTheOption) {
+  RunSmallWorkflow(workflow_);
+  std::ofstream(workflow_, std::ios::app) << "whiteness_lags = 10\n";  // into [validate]
+  RunSummary s;
+  const auto actions = RunSmallWorkflow(workflow_, {}, &s);
+  EXPECT_EQ(Ran(actions), (std::vector<std::string>{"validate"}));
+  EXPECT_EQ(s.units.back().reason, "option 'whiteness_lags' changed (20 -> 10)");
+}
+
+}  // namespace
+}  // namespace aeroid
