@@ -326,7 +326,7 @@ ValidateSummary RunValidateOnManeuvers(const ValidateOptions& options,
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!options.output.empty()) {
     WriteValidationArtifact(options.output, s,
-                            Provenance{"validate", inputs, OptionFields(options)});
+                            Provenance{"validate", inputs, ResultOptions(OptionFields(options))});
     s.artifact = options.output;
   }
   if (!options.report.empty()) {
