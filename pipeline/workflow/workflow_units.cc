@@ -32,7 +32,7 @@ std::string Stem(const std::string& path) { return fs::path(path).stem().string(
 // The maneuvers whose ids match the step's patterns ([] = all), in order.
 std::vector<std::string> Select(const std::vector<std::string>& maneuvers,
                                 const std::vector<std::string>& patterns, const char* stage) {
-  if (patterns.empty()) return maneuvers;
+  if (patterns.empty() || maneuvers.empty()) return maneuvers;  // none yet: a plan
   std::vector<std::string> out;
   for (const std::string& m : maneuvers) {
     const std::string id = Stem(m);
