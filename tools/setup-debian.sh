@@ -35,6 +35,7 @@ packages=(
   libcli11-dev libspdlog-dev libfmt-dev libtomlplusplus-dev
   libpugixml-dev libmatio-dev libsqlite3-dev libssl-dev
   chromium fonts-liberation
+  snakemake
 )
 if [[ "${1:-}" == "--bench" ]]; then
   packages+=(r-base-core r-cran-leaps)

@@ -170,5 +170,24 @@ TEST_F(AeroidRun, AChangedOptionRerunsItsStageAndNamesTheOption) {
   EXPECT_EQ(s.units.back().reason, "option 'whiteness_lags' changed (20 -> 10)");
 }
 
+TEST_F(AeroidRun, ABadRawFileFailsAloneAndEveryRunSaysSo) {
+  std::ofstream(dir_ + "/archive/raw/m0003_swept_sine_lateral.csv", std::ios::trunc)
+      << "not,a,flight\nrecord\n";
+  RunSummary s;
+  auto actions = RunSmallWorkflow(workflow_, {}, &s);
+  EXPECT_EQ(actions.at(kM3), UnitAction::kFailed);
+  for (const char* u : {kM1, kM2, "kinematic", "structure", "estimate", "validate"})
+    EXPECT_EQ(actions.at(u), UnitAction::kRan) << u;
+  EXPECT_EQ(s.termination, RunTermination::kSomeInputsFailed);
+  EXPECT_EQ(s.ExitCode(), 1);
+  EXPECT_NE(s.BriefReport().find("m0003_swept_sine_lateral.csv"), std::string::npos)
+      << s.BriefReport();
+  // The next run tries the bad file again, and nothing else.
+  actions = RunSmallWorkflow(workflow_, {}, &s);
+  EXPECT_EQ(Ran(actions), std::vector<std::string>{});
+  EXPECT_EQ(actions.at(kM3), UnitAction::kFailed);
+  EXPECT_EQ(s.ExitCode(), 1);
+}
+
 }  // namespace
 }  // namespace aeroid
