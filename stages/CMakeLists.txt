@@ -1,20 +1,25 @@
 # Thin stage executables: parse flags, build the stage's Options, call the
 # library's Run<Stage>(), print the Summary, map the outcome to an exit code.
+# Their flags, config reading and validation come from the Options' field
+# visitor (stage_cli.h).
+add_library(aeroid_stage_cli STATIC stage_cli.cc)
+target_include_directories(aeroid_stage_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(aeroid_stage_cli PUBLIC aeroid_io aeroid_core CLI11::CLI11)
 
 add_executable(aeroid_ingest aeroid_ingest.cc)
-target_link_libraries(aeroid_ingest PRIVATE aeroid_stages CLI11::CLI11)
+target_link_libraries(aeroid_ingest PRIVATE aeroid_stages aeroid_stage_cli CLI11::CLI11)
 
 add_executable(aeroid_kinematic aeroid_kinematic.cc)
-target_link_libraries(aeroid_kinematic PRIVATE aeroid_stages CLI11::CLI11)
+target_link_libraries(aeroid_kinematic PRIVATE aeroid_stages aeroid_stage_cli CLI11::CLI11)
 
 add_executable(aeroid_estimate aeroid_estimate.cc)
-target_link_libraries(aeroid_estimate PRIVATE aeroid_stages CLI11::CLI11)
+target_link_libraries(aeroid_estimate PRIVATE aeroid_stages aeroid_stage_cli CLI11::CLI11)
 
 add_executable(aeroid_structure aeroid_structure.cc)
-target_link_libraries(aeroid_structure PRIVATE aeroid_stages CLI11::CLI11)
+target_link_libraries(aeroid_structure PRIVATE aeroid_stages aeroid_stage_cli CLI11::CLI11)
 
 add_executable(aeroid_validate aeroid_validate.cc)
-target_link_libraries(aeroid_validate PRIVATE aeroid_stages CLI11::CLI11)
+target_link_libraries(aeroid_validate PRIVATE aeroid_stages aeroid_stage_cli CLI11::CLI11)
 
 # aeroid: the umbrella executable; one <name>_command.cc per subcommand.
 add_executable(aeroid

@@ -1,8 +1,9 @@
 # Tests of `aeroid run` (pipeline/workflow): the workflow file, the up-to-date
 # checks, whole runs of a small demo workflow, and the Snakefile.
 aeroid_add_test(aeroid_workflow_test
-  SOURCES run_workflow_test.cc workflow_file_test.cc freshness_test.cc workflow_test_support.cc
-  LIBS aeroid_workflow)
+  SOURCES run_workflow_test.cc workflow_file_test.cc freshness_test.cc stage_cli_test.cc
+    workflow_test_support.cc
+  LIBS aeroid_workflow aeroid_stage_cli)
 
 # Runs workflows/Snakefile with the aeroid executable built here.
 aeroid_add_test(aeroid_snakemake_test
