@@ -4,6 +4,8 @@
 # followed by one `aeroid run` to finish it; each final set of artifacts must
 # equal the reference byte for byte, with no temporary file left. Prints, per
 # trial, when the kill landed and in which unit, and what the resuming run did.
+# Every third kill is aimed at the first 3 s, where the ingest writes one
+# artifact per file; the others fall anywhere in the run.
 #   tools/workflow_kill_test.sh [WORKFLOW [N [AEROID]]]
 #   tools/workflow_kill_test.sh workflows/demo.toml 20 build/stages/aeroid
 # The workflow's raw archive must exist (workflows/demo.sh writes the demo's);
@@ -38,7 +40,11 @@ echo "reference run: $(echo "scale=1; $span / 1" | bc) s, $(wc -l < "$ref/refere
 failed=0
 for ((i = 1; i <= trials; i++)); do
   clear_outputs
-  delay=$(awk -v s="$span" -v r="$RANDOM$RANDOM" 'BEGIN { srand(r); printf "%.2f", rand() * s }')
+  # Every third kill lands in the first 3 s (the per-file ingest and its
+  # write-outs), the others anywhere in the run.
+  window=$span
+  ((i % 3 == 0)) && window=$(echo "if ($span < 3) $span else 3" | bc)
+  delay=$(echo "scale=2; $window * $((RANDOM * 32768 + RANDOM)) / 1073741824" | bc)
   "$aeroid" run "$workflow" > "$ref/killed.log" 2>&1 &
   pid=$!
   sleep "$delay"
