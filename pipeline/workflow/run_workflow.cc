@@ -314,7 +314,7 @@ RunSummary RunWorkflow(const Workflow& w, const RunOptions& o,
   }
 
   std::vector<std::string> missing;
-  const std::vector<std::string> maneuvers = internal::IngestedManeuvers(w, ingest, &missing);
+  const std::vector<std::string> maneuvers = internal::IngestedManeuvers(ingest, &missing);
   for (int s = 1; s < kNumWorkflowStages; ++s) {
     const auto stage = static_cast<WorkflowStage>(s);
     if (!w.Enabled(stage)) continue;

@@ -155,7 +155,7 @@ std::vector<Unit> IngestUnits(const Workflow& w, int num_threads) {
   return units;
 }
 
-std::vector<std::string> IngestedManeuvers(const Workflow& w, const std::vector<Unit>& ingest,
+std::vector<std::string> IngestedManeuvers(const std::vector<Unit>& ingest,
                                            std::vector<std::string>* missing) {
   std::vector<std::string> out;
   for (const Unit& u : ingest) {
@@ -166,7 +166,6 @@ std::vector<std::string> IngestedManeuvers(const Workflow& w, const std::vector<
     }
     for (const OutputRecord& o : r->outputs) out.push_back(o.path);
   }
-  (void)w;
   return out;
 }
 

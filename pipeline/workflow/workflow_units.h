@@ -53,7 +53,7 @@ std::vector<Unit> IngestUnits(const Workflow& w, int num_threads);
 
 // The maneuver artifacts the ingest units' records list, in unit order;
 // `missing` gets the units without a record.
-std::vector<std::string> IngestedManeuvers(const Workflow& w, const std::vector<Unit>& ingest,
+std::vector<std::string> IngestedManeuvers(const std::vector<Unit>& ingest,
                                            std::vector<std::string>* missing);
 
 // The unit of a whole stage (kinematic, structure, estimate, validate) over
