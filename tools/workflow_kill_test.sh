@@ -4,7 +4,7 @@
 # followed by one `aeroid run` to finish it; each final set of artifacts must
 # equal the reference byte for byte, with no temporary file left. Prints, per
 # trial, when the kill landed and in which unit, and what the resuming run did.
-# Every third kill is aimed at the first 3 s, where the ingest writes one
+# Every third kill is aimed at the first second, where the ingest writes one
 # artifact per file; the others fall anywhere in the run.
 #   tools/workflow_kill_test.sh [WORKFLOW [N [AEROID]]]
 #   tools/workflow_kill_test.sh workflows/demo.toml 20 build/stages/aeroid
@@ -40,18 +40,18 @@ echo "reference run: $(echo "scale=1; $span / 1" | bc) s, $(wc -l < "$ref/refere
 failed=0
 for ((i = 1; i <= trials; i++)); do
   clear_outputs
-  # Every third kill lands in the first 3 s (the per-file ingest and its
+  # Every third kill lands in the first second (the per-file ingest and its
   # write-outs), the others anywhere in the run.
   window=$span
-  ((i % 3 == 0)) && window=$(echo "if ($span < 3) $span else 3" | bc)
+  ((i % 3 == 0)) && window=$(echo "if ($span < 1) $span else 1" | bc)
   delay=$(echo "scale=2; $window * $((RANDOM * 32768 + RANDOM)) / 1073741824" | bc)
   "$aeroid" run "$workflow" > "$ref/killed.log" 2>&1 &
   pid=$!
   sleep "$delay"
   if kill -9 "$pid" 2>/dev/null; then landed="killed"; else landed="finished before the kill"; fi
   wait "$pid" 2>/dev/null || true
-  unit=$(grep -E '^\[..:..:..\] [a-z]+(/[^:]*)?: (running|ran)' "$ref/killed.log" | tail -1 |
-         sed -E 's/^\[[^]]*\] ([^:]*):.*/\1/')
+  unit=$({ grep -E '^\[..:..:..\] [a-z]+(/[^:]*)?: (running|ran)' "$ref/killed.log" || true; } |
+         tail -1 | sed -E 's/^\[[^]]*\] ([^:]*):.*/\1/')
   temps=$(find "$out" -name '.*.tmp.*' | wc -l)
   "$aeroid" run "$workflow" > "$ref/resume.log" 2>&1 || true
   summary=$(grep "^aeroid run:" "$ref/resume.log" | sed -n 1p)
