@@ -6,9 +6,11 @@
 #   estimation  filters, Levenberg-Marquardt, subset regression, covariance
 #   archive     model archive (SQLite index), DAVE-ML and C export
 #   stages      the Run<Stage> functions behind the executables
+#   workflow    aeroid run: whole-archive runs over the stages, make-style
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(model)
 add_subdirectory(estimation)
 add_subdirectory(archive)
 add_subdirectory(stages)
+add_subdirectory(workflow)
