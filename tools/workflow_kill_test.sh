@@ -25,7 +25,7 @@ clear_outputs() {
   rm -f "$out"/*.h5
 }
 snapshot() {  # every file the run wrote, less its bookkeeping, with its SHA-256
-  (cd "$out" && find . -type f ! -path './.aeroid-run/*' ! -name run-record.toml \
+  (cd "$out" && find . -type f ! -path './.aeroid-run/*' ! -name run-record.toml ! -path './aeroid-archive/index*' \
      ! -path './archive/*' -print0 | sort -z | xargs -0 sha256sum)
 }
 

@@ -133,7 +133,7 @@ int RemoveTemporaries(const Workflow& w, fs::file_time_type run_start) {
   int removed = 0;
   std::error_code ec;
   for (const std::string& dir : {w.output, w.ManeuverFolder(), w.ReportFolder(), w.StateFolder(),
-                                 w.StateFolder() + "/ingest"})
+                                 w.StateFolder() + "/ingest", w.output + "/aeroid-archive/models"})
     if (fs::is_directory(dir, ec)) removed += RemoveStaleTemporaries(dir, run_start);
   return removed;
 }

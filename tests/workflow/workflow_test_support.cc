@@ -90,7 +90,11 @@ std::map<std::string, std::string> OutputBytes(const std::string& dir) {
   for (const auto& e : fs::recursive_directory_iterator(root)) {
     if (!e.is_regular_file()) continue;
     const std::string rel = fs::relative(e.path(), root).string();
-    if (rel.rfind(".aeroid-run", 0) == 0 || rel == "run-record.toml") continue;
+    // The run's bookkeeping and the model archive (a registry whose index
+    // holds registration times) are not artifacts of the run.
+    if (rel.rfind(".aeroid-run", 0) == 0 || rel == "run-record.toml" ||
+        rel.rfind("aeroid-archive/index", 0) == 0)
+      continue;
     out[rel] = ReadFileOrEmpty(e.path().string());
   }
   return out;
