@@ -248,15 +248,21 @@ std::span<const double> AeroProblem::GlobalBiases(const Eigen::VectorXd& global)
   return {global.data() + columns_.first_global_bias(), static_cast<size_t>(n)};
 }
 
-bool AeroProblem::Evaluate(int k, const Eigen::VectorXd& global, const Eigen::VectorXd& local,
-                           bool want_jacobians, ManeuverResiduals* out) const {
+bool AeroProblem::RunFilter(const FilterData& d, const Eigen::VectorXd& global,
+                            const Eigen::VectorXd& local, bool want_jacobians,
+                            ManeuverResiduals* out, FilterTrace* trace) const {
   const std::vector<double> theta = IncrementValues(global);
   FilterValues values{theta, EngineScale(global), local, GlobalBiases(global)};
-  if (!RunSimpleFilter(aircraft_, model_, data_[k], settings_, columns_, values, want_jacobians,
-                       out))
+  if (!RunSimpleFilter(aircraft_, model_, d, settings_, columns_, values, want_jacobians, out,
+                       trace))
     return false;
-  MarkMeasured(data_[k], out);
+  MarkMeasured(d, out);
   return true;
+}
+
+bool AeroProblem::Evaluate(int k, const Eigen::VectorXd& global, const Eigen::VectorXd& local,
+                           bool want_jacobians, ManeuverResiduals* out) const {
+  return RunFilter(data_[k], global, local, want_jacobians, out, nullptr);
 }
 
 bool AeroProblem::EvaluateWithInputNoise(int k, int draw, const Eigen::VectorXd& global,
@@ -273,22 +279,12 @@ bool AeroProblem::EvaluateWithInputNoise(int k, int draw, const Eigen::VectorXd&
       if (rms > 0.0) d.inputs(u, i) += rms * e;
     }
   }
-  const std::vector<double> theta = IncrementValues(global);
-  FilterValues values{theta, EngineScale(global), local, GlobalBiases(global)};
-  if (!RunSimpleFilter(aircraft_, model_, d, settings_, columns_, values, false, out)) return false;
-  MarkMeasured(d, out);
-  return true;
+  return RunFilter(d, global, local, false, out, nullptr);
 }
 
 bool AeroProblem::Simulate(int k, const MultiManeuverEstimate& estimate, ManeuverResiduals* out,
                            FilterTrace* trace) const {
-  const std::vector<double> theta = IncrementValues(estimate.global);
-  FilterValues values{theta, EngineScale(estimate.global), estimate.local[k],
-                      GlobalBiases(estimate.global)};
-  if (!RunSimpleFilter(aircraft_, model_, data_[k], settings_, columns_, values, false, out, trace))
-    return false;
-  MarkMeasured(data_[k], out);
-  return true;
+  return RunFilter(data_[k], estimate.global, estimate.local[k], false, out, trace);
 }
 
 MultiManeuverEstimate AeroProblem::InitialEstimate() const {

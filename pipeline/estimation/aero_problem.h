@@ -136,6 +136,10 @@ class AeroProblem final : public MultiManeuverProblem {
   const FilterColumns& columns() const { return columns_; }
 
  private:
+  // The filter on `d` (data_[k] or a perturbed copy) at (global, local).
+  bool RunFilter(const FilterData& d, const Eigen::VectorXd& global, const Eigen::VectorXd& local,
+                 bool want_jacobians, ManeuverResiduals* out, FilterTrace* trace) const;
+
   Aircraft aircraft_;
   IncrementModel model_;
   std::vector<FilterData> data_;

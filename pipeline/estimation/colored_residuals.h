@@ -40,15 +40,6 @@ Eigen::MatrixXd ColoredResidualMiddle(const Eigen::VectorXd& residuals, int chan
                                       const std::vector<bool>& measured,
                                       const Eigen::MatrixXd& jacobian);
 
-// The same with the correlation between channels too (Morelli & Klein's
-// matrix autocorrelation R_vv(tau)): middle = sum_{c,d} J_c' T_cd J_d,
-// T_cd(i, j) = R_cd(j - i), R_cd(tau) = 1/sqrt(n_c n_d) sum_i v_c(i) v_d(i + tau).
-// Residuals that one disturbance drives in several channels at once (an
-// input's noise moves q, alpha, theta and az together) are counted as such.
-Eigen::MatrixXd ColoredResidualMiddleAcrossChannels(const Eigen::VectorXd& residuals, int channels,
-                                                    const std::vector<bool>& measured,
-                                                    const Eigen::MatrixXd& jacobian);
-
 // R_c(tau), tau = 0 .. N - 1, of one channel's residual series (zero where not
 // measured) with `count` measured samples, as above; by FFT.
 Eigen::VectorXd ResidualAutocorrelation(const Eigen::VectorXd& series, int count);

@@ -18,14 +18,24 @@
 namespace aeroid {
 namespace {
 
+// The calibration's short names of channels (b_V, k_h), and back.
+const std::map<std::string, std::string> kShortToChannel = {{"V", "airspeed"}, {"h", "altitude"}};
+
+std::string ChannelOfShortName(const std::string& s) {
+  auto it = kShortToChannel.find(s);
+  return it == kShortToChannel.end() ? s : it->second;
+}
+
+std::string ShortNameOfChannel(const std::string& channel) {
+  for (const auto& [short_name, c] : kShortToChannel)
+    if (c == channel) return short_name;
+  return channel;
+}
+
 // The truth of a calibration parameter from truth.toml ([bias],
 // [scale_factor], [sensors] air_data_delay_s).
 std::optional<double> CalibrationTruth(const toml::table& truth, const std::string& name) {
-  static const std::map<std::string, std::string> kChannel = {{"V", "airspeed"}, {"h", "altitude"}};
-  auto channel = [&](const std::string& s) {
-    auto it = kChannel.find(s);
-    return it == kChannel.end() ? s : it->second;
-  };
+  auto channel = ChannelOfShortName;
   if (name.rfind("b_", 0) == 0)
     return truth["bias"][channel(name.substr(2))].value<double>().value_or(0.0);
   if (name.rfind("k_", 0) == 0)
@@ -58,9 +68,7 @@ std::vector<GradedEstimate> GradeModelAgainstTruth(const std::string& model_arti
   if (!calibration_artifact.empty()) cal = ReadCalibrationArtifact(calibration_artifact);
   // The calibration's name of a channel's bias and scale factor (b_V, k_alpha).
   auto calibrated = [&](const std::string& prefix, const std::string& channel) {
-    static const std::map<std::string, std::string> kName = {{"airspeed", "V"}, {"altitude", "h"}};
-    const auto it = kName.find(channel);
-    const std::string name = prefix + (it == kName.end() ? channel : it->second);
+    const std::string name = prefix + ShortNameOfChannel(channel);
     const std::vector<std::string>& names = KinematicGlobalNames();
     if (!cal || std::find(names.begin(), names.end(), name) == names.end()) return 0.0;
     return cal->Value(name);

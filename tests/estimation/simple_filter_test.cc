@@ -40,7 +40,7 @@ struct Case {
   Eigen::VectorXd Residuals(const FilterSettings& settings, const Eigen::VectorXd& z) const {
     const int ng = columns.num_global();
     std::vector<double> theta(z.data(), z.data() + model.parameter_count());
-    FilterValues v{theta, z[ng - 1], z.tail(columns.num_local())};
+    FilterValues v{theta, z[ng - 1], z.tail(columns.num_local()), {}};
     ManeuverResiduals r;
     EXPECT_TRUE(RunSimpleFilter(aircraft, model, data, settings, columns, v, false, &r));
     return r.residuals;
@@ -59,7 +59,7 @@ void ExpectJacobianMatchesCentralDifferences(const FilterSettings& settings, con
   const Eigen::VectorXd z = TestPoint(c);
   const int ng = c.columns.num_global(), nl = c.columns.num_local();
   std::vector<double> theta(z.data(), z.data() + c.model.parameter_count());
-  FilterValues v{theta, z[ng - 1], z.tail(nl)};
+  FilterValues v{theta, z[ng - 1], z.tail(nl), {}};
   ManeuverResiduals r;
   ASSERT_TRUE(RunSimpleFilter(c.aircraft, c.model, c.data, settings, c.columns, v, true, &r));
   Eigen::MatrixXd analytic(r.residuals.size(), ng + nl);
@@ -101,7 +101,7 @@ TEST(SimpleFilter, Rk4PredictionInOutputErrorIsTheIntegratorsRk4Step) {
   c.columns = FilterColumns();
   std::vector<double> theta(c.model.parameter_count(), 0.0);
   theta[4] = 0.004;
-  FilterValues v{theta, 0.9, {}};
+  FilterValues v{theta, 0.9, {}, {}};
   FilterSettings s;
   s.prediction = FilterPrediction::kRk4;
   ManeuverResiduals r;
@@ -141,7 +141,7 @@ TEST(SimpleFilter, DelayedAirDataAreTheUndelayedOutputsReadTauEarlier) {
   Case c;
   c.columns = FilterColumns();
   std::vector<double> theta(c.model.parameter_count(), 0.0);
-  FilterValues v{theta, 1.0, {}};
+  FilterValues v{theta, 1.0, {}, {}};
   ManeuverResiduals r;
   FilterTrace plain, late;
   ASSERT_TRUE(
@@ -179,7 +179,7 @@ TEST(SimpleFilter, SmallTauTracksTheMeasurementsAndInfiniteTauDoesNot) {
   c.columns = FilterColumns();
   std::vector<double> theta(c.model.parameter_count(), 0.0);
   theta[4] = 0.03;  // Cm0
-  FilterValues v{theta, 1.0, {}};
+  FilterValues v{theta, 1.0, {}, {}};
   ManeuverResiduals tight, free;
   ASSERT_TRUE(RunSimpleFilter(c.aircraft, c.model, c.data, FilterSettings::Uniform(0.05), c.columns,
                               v, false, &tight));
@@ -194,7 +194,7 @@ TEST(SimpleFilter, StartsFromTheMeasuredStateAndUsesKappaExpMinusDtOverTau) {
   Case c;
   c.columns = FilterColumns();
   std::vector<double> theta(c.model.parameter_count(), 0.0);
-  FilterValues v{theta, 1.0, {}};
+  FilterValues v{theta, 1.0, {}, {}};
   ManeuverResiduals r0, r1;
   FilterTrace out_err, filt;
   ASSERT_TRUE(RunSimpleFilter(c.aircraft, c.model, c.data, FilterSettings(), c.columns, v, false,
@@ -217,7 +217,7 @@ TEST(SimpleFilter, ReportsDivergenceInsteadOfCrashing) {
   c.columns = FilterColumns();
   std::vector<double> theta(c.model.parameter_count(), 0.0);
   theta[6] = 400.0;  // Cmq of the wrong sign and huge: the pitch motion explodes
-  FilterValues v{theta, 1.0, {}};
+  FilterValues v{theta, 1.0, {}, {}};
   ManeuverResiduals r;
   EXPECT_FALSE(
       RunSimpleFilter(c.aircraft, c.model, c.data, FilterSettings(), c.columns, v, false, &r));

@@ -54,7 +54,7 @@ struct Case {
   FilterValues Values(const Eigen::VectorXd& z, std::vector<double>* theta) const {
     const int ng = columns.num_global();
     theta->assign(z.data(), z.data() + model.parameter_count());
-    return FilterValues{*theta, z[ng - 1], z.tail(columns.num_local())};
+    return FilterValues{*theta, z[ng - 1], z.tail(columns.num_local()), {}};
   }
   Eigen::VectorXd Residuals(const FilterSettings& settings, const Eigen::VectorXd& z) const {
     std::vector<double> theta;
@@ -110,7 +110,7 @@ TEST(AngularAccelerationOutputs, ModelValueIsTheEquationsOfMotionsRateOfPQR) {
   Case c(kWithAccelerations);
   c.columns = FilterColumns();
   std::vector<double> theta = testing_aero::TruthValues();
-  FilterValues v{theta, 0.85, {}};
+  FilterValues v{theta, 0.85, {}, {}};
   ManeuverResiduals r;
   FilterTrace trace;
   ASSERT_TRUE(RunSimpleFilter(c.aircraft, c.model, c.data, FilterSettings(), c.columns, v, false,
@@ -133,7 +133,7 @@ TEST(HeldInitialOutputs, StartTheFilterFromTheGivenValuesNotTheFirstSample) {
   Case c(kWithAccelerations, {{"airspeed", 101.5}, {"alpha", 0.07}, {"q", 0.0}, {"p", 0.0}});
   c.columns = FilterColumns();
   std::vector<double> theta(c.model.parameter_count(), 0.0);
-  FilterValues v{theta, 1.0, {}};
+  FilterValues v{theta, 1.0, {}, {}};
   ManeuverResiduals r;
   FilterTrace trace;
   ASSERT_TRUE(RunSimpleFilter(c.aircraft, c.model, c.data, FilterSettings(), c.columns, v, false,
