@@ -57,6 +57,9 @@ void AddModelTrimCommand(CLI::App& model_command, int* exit_code) {
                    "model-structure TOML whose initial values are the increment (e.g. a truth)");
   trim->add_option("--engine-scale", o.engine_scale,
                    "K_e of the identified aircraft (default: the model's, else the config's)");
+  trim->add_option("--truth", o.truth,
+                   "truth folder of an aeroid simulate archive: trim its truth aircraft too and "
+                   "compare");
   trim->add_option("--mach", o.mach, "Mach number");
   trim->add_option("--cas-kt", flags->cas_kt, "calibrated airspeed, kn");
   trim->add_option("--cas-mps", o.calibrated_airspeed_mps, "calibrated airspeed, m/s");

@@ -43,6 +43,12 @@ grade=()
 [ -f "$out/calibration.h5" ] && grade+=(--calibration "$out/calibration.h5")
 [ -f "$out/model.h5" ] && grade+=(--model "$out/model.h5")
 ((${#grade[@]})) && "$bin/aeroid" grade --truth "$out/archive/truth" "${grade[@]}"
+if [ -f "$out/model.h5" ]; then
+  echo
+  echo "== trim at the estimated flight condition (Mach 0.35, 8000 ft): identified model against the truth aircraft"
+  "$bin/aeroid" model trim --model "$out/model.h5" --truth "$out/archive/truth" \
+    --mach 0.35 --pressure-altitude-ft 8000 || echo "demo: the trim did not converge (see above)"
+fi
 
 echo
 echo "demo: done. Archive in $out/archive (truth in $out/archive/truth), maneuver"

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <memory>
+#include <filesystem>
 #include <optional>
 
 #include <fmt/format.h>
@@ -12,6 +13,7 @@
 #include "core/units.h"
 #include "estimation/increment_binding.h"
 #include "estimation/model_artifact.h"
+#include "io/options_toml.h"
 #include "model/aircraft_config.h"
 #include "model/model_structure.h"
 
@@ -136,6 +138,30 @@ ModelTrimSummary RunModelTrim(const ModelTrimOptions& options) {
     if (s.termination == "converged") s.termination = Termination(s.identified_trim);
   }
   s.keep_alive = increment;
+
+  if (!options.truth.empty()) {
+    // The simulator's truth: the same baseline with truth/increment.toml at
+    // its initial values and truth.toml's K_e.
+    const std::filesystem::path dir(options.truth);
+    const std::string truth_toml = (dir / "truth.toml").string();
+    const toml::table t = ParseTomlFile(truth_toml);
+    const auto k_e = t["engine_scale"].value<double>();
+    if (!k_e || !(*k_e > 0.0 && *k_e <= 1.5))
+      throw InputError(truth_toml, "no engine_scale in (0, 1.5]",
+                       "Give the truth folder of an aeroid simulate archive");
+    const std::string inc_name = t["increment"].value_or(std::string("increment.toml"));
+    auto truth_increment =
+        std::make_shared<IncrementModel>(LoadModelStructure((dir / inc_name).string()));
+    const std::vector<double>& tv = truth_increment->parameter_values();
+    s.truth = WithIncrement(s.a_priori, *truth_increment, std::span<const double>(tv.data(), tv.size()));
+    s.truth_engine_scale = *k_e;
+    s.truth.engine_scale = *k_e;
+    s.truth_trim = Trim(s.truth, s.trim);
+    s.has_truth = true;
+    s.truth_source = options.truth;
+    s.truth_keep_alive = truth_increment;
+    if (s.termination == "converged") s.termination = Termination(s.truth_trim);
+  }
   return s;
 }
 
@@ -145,38 +171,57 @@ std::string ModelTrimSummary::BriefReport() const {
     out += fmt::format("identified: {} with K_e = {:.4f}\n",
                        increment_source.empty() ? "no increment" : increment_source,
                        identified_engine_scale);
-  auto row = [&](const std::string& name, double a, double b, const char* unit) {
-    out += has_identified
-               ? fmt::format("  {:<14} {:>12.5f} {:>12.5f} {:>12.5f} {}\n", name, a, b, b - a, unit)
-               : fmt::format("  {:<14} {:>12.5f} {}\n", name, a, unit);
+  if (has_truth) out += fmt::format("truth: {} with K_e = {:.4f}\n", truth_source, truth_engine_scale);
+  auto row = [&](const std::string& name, double a, double b, double c, const char* unit) {
+    if (has_identified && has_truth)
+      out += fmt::format("  {:<14} {:>12.5f} {:>12.5f} {:>12.5f} {:>14.5f} {}\n", name, a, b, c, b - c,
+                         unit);
+    else if (has_identified || has_truth)
+      out += fmt::format("  {:<14} {:>12.5f} {:>12.5f} {:>12.5f} {}\n", name, a,
+                         has_identified ? b : c, (has_identified ? b : c) - a, unit);
+    else
+      out += fmt::format("  {:<14} {:>12.5f} {}\n", name, a, unit);
   };
-  out += has_identified ? fmt::format("  {:<14} {:>12} {:>12} {:>12}\n", "", "a priori",
-                                      "identified", "difference")
-                        : fmt::format("  {:<14} {:>12}\n", "", "a priori");
+  if (has_identified && has_truth)
+    out += fmt::format("  {:<14} {:>12} {:>12} {:>12} {:>14}\n", "", "a priori", "identified",
+                       "truth", "ident. - truth");
+  else if (has_identified || has_truth)
+    out += fmt::format("  {:<14} {:>12} {:>12} {:>12}\n", "", "a priori",
+                       has_identified ? "identified" : "truth", "difference");
+  else
+    out += fmt::format("  {:<14} {:>12}\n", "", "a priori");
   const TrimResult& a = a_priori_trim;
   const TrimResult& b = has_identified ? identified_trim : a_priori_trim;
-  row("alpha", a.alpha / kDegToRad, b.alpha / kDegToRad, "deg");
-  row("theta", a.theta / kDegToRad, b.theta / kDegToRad, "deg");
-  row("beta", a.beta / kDegToRad, b.beta / kDegToRad, "deg");
-  row("phi", a.phi / kDegToRad, b.phi / kDegToRad, "deg");
+  const TrimResult& c = has_truth ? truth_trim : a_priori_trim;
+  constexpr double d = 1.0 / kDegToRad;
+  row("alpha", a.alpha * d, b.alpha * d, c.alpha * d, "deg");
+  row("theta", a.theta * d, b.theta * d, c.theta * d, "deg");
+  row("beta", a.beta * d, b.beta * d, c.beta * d, "deg");
+  row("phi", a.phi * d, b.phi * d, c.phi * d, "deg");
   for (int i = 0; i < a_priori.num_inputs(); ++i) {
-    const std::string& c = a_priori.inputs[i];
-    const int j = has_identified ? identified.InputIndex(c) : i;
-    const bool angle = c.rfind("delta_", 0) == 0;
-    const double k = angle ? 1.0 / kDegToRad : 1.0;
-    row(c, a.inputs[i] * k, b.inputs[j] * k, angle ? "deg" : "");
+    const std::string& name = a_priori.inputs[i];
+    const int j = has_identified ? identified.InputIndex(name) : i;
+    const int l = has_truth ? truth.InputIndex(name) : i;
+    const bool angle = name.rfind("delta_", 0) == 0;
+    const double k = angle ? d : 1.0;
+    row(name, a.inputs[i] * k, b.inputs[j] * k, c.inputs[l] * k, angle ? "deg" : "");
   }
-  out += fmt::format("  {:<14} {:>12} {:>12}\n", "termination", Termination(a),
-                     has_identified ? Termination(b) : "");
-  out += has_identified ? fmt::format("  {:<14} {:>12.3g} {:>12.3g}\n", "max residual",
-                                      a.max_residual, b.max_residual)
-                        : fmt::format("  {:<14} {:>12.3g}\n", "max residual", a.max_residual);
+  std::string terms = fmt::format("  {:<14} {:>12}", "termination", Termination(a));
+  std::string residuals = fmt::format("  {:<14} {:>12.3g}", "max residual", a.max_residual);
+  for (const auto& [has, r] : {std::pair<bool, const TrimResult*>{has_identified, &b},
+                               std::pair<bool, const TrimResult*>{has_truth, &c}})
+    if (has) {
+      terms += fmt::format(" {:>12}", Termination(*r));
+      residuals += fmt::format(" {:>12.3g}", r->max_residual);
+    }
+  out += terms + "\n" + residuals + "\n";
   return out;
 }
 
 std::string ModelTrimSummary::FullReport() const {
   std::string out = BriefReport() + "\na priori:\n" + a_priori_trim.BriefReport(a_priori);
   if (has_identified) out += "\nidentified:\n" + identified_trim.BriefReport(identified);
+  if (has_truth) out += "\ntruth:\n" + truth_trim.BriefReport(truth);
   return out;
 }
 

@@ -3,7 +3,10 @@
 // the same aircraft with it, side by side. The increment comes from a model
 // artifact of the estimate stage (its identified values and K_e) or from a
 // model-structure file (its `initial` values, e.g. the simulator's truth);
-// `engine_scale` overrides K_e. The flight condition is given as users have
+// `engine_scale` overrides K_e. With `truth` (a synthetic archive's truth
+// folder, `aeroid simulate`'s <archive>/truth) the simulator's truth aircraft
+// (its increment.toml and K_e) is trimmed too, and the identified trim is
+// compared with it. The flight condition is given as users have
 // it: Mach, calibrated or true airspeed, at a pressure altitude (standard
 // day, core/standard_air_data.h) or a geometric one.
 //
@@ -29,6 +32,7 @@ struct ModelTrimOptions {
   std::string model;      // model artifact (aeroid.model) whose increment and K_e are trimmed
   std::string increment;  // or a model-structure TOML whose initial values are the increment
   double engine_scale = 0.0;  // K_e of the identified aircraft, (0, 1.5]; 0 = the model's (or 1)
+  std::string truth;  // truth folder of a synthetic archive (increment.toml, truth.toml), "" = none
   // Speed: exactly one of these > 0.
   double mach = 0.0;                     // Mach number, < 1
   double calibrated_airspeed_mps = 0.0;  // CAS, m/s (subsonic)
@@ -47,6 +51,7 @@ struct ModelTrimOptions {
     v("increment", increment, "or a model-structure file whose initial values are the increment",
       "");
     v("engine_scale", engine_scale, "K_e of the identified aircraft (0 = the model's)", "1");
+    v("truth", truth, "truth folder of a synthetic archive, trimmed too (\"\" = none)", "");
     v("mach", mach, "Mach number (one speed > 0)", "1");
     v("calibrated_airspeed_mps", calibrated_airspeed_mps, "calibrated airspeed", "m/s");
     v("true_airspeed_mps", true_airspeed_mps, "true airspeed", "m/s");
@@ -68,10 +73,16 @@ struct ModelTrimSummary {
   Aircraft a_priori, identified;
   TrimResult a_priori_trim, identified_trim;
   bool has_identified = false;
+  // The truth aircraft of a synthetic archive (options.truth), trimmed alike.
+  Aircraft truth;
+  TrimResult truth_trim;
+  bool has_truth = false;
+  double truth_engine_scale = 1.0;
+  std::string truth_source;
   std::string increment_source;  // model artifact or structure file
   double identified_engine_scale = 1.0;
   // The increment the identified aircraft references (model/WithIncrement).
-  std::shared_ptr<const IncrementModel> keep_alive;
+  std::shared_ptr<const IncrementModel> keep_alive, truth_keep_alive;
   bool ok() const { return termination == "converged"; }
   std::string BriefReport() const;  // the side-by-side table
   std::string FullReport() const;   // and each trim's own report

@@ -177,5 +177,54 @@ TEST(ModelTrim, TrimsAStructureFilesInitialValuesWithAGivenEngineScale) {
   EXPECT_NEAR(from_file.identified_trim.alpha, from_model.identified_trim.alpha, 1e-12);
 }
 
+// A synthetic archive's truth folder (as aeroid simulate writes it): the
+// truth aircraft is the baseline with increment.toml and truth.toml's K_e,
+// trimmed like the same increment given as a structure file.
+TEST(ModelTrim, TrimsAnArchivesTruthAircraftBesideTheIdentifiedModel) {
+  const std::string dir = ScratchDir();
+  const std::string aircraft = TwinJetAtCg(dir);
+  std::ofstream(dir + "/increment.toml") << kIncrement;
+  std::ofstream(dir + "/truth.toml") << "engine_scale = 0.9\nincrement = \"increment.toml\"\n";
+  ModelTrimOptions o;
+  o.model = WriteModel(dir, aircraft, 0.85, Eigen::Vector2d(0.04, -0.012));
+  o.truth = dir;
+  o.mach = 0.5;
+  o.pressure_altitude_m = 25000 * kFtToM;
+  const ModelTrimSummary s = RunModelTrim(o);
+  ASSERT_TRUE(s.ok()) << s.FullReport();
+  ASSERT_TRUE(s.has_truth && s.has_identified);
+  EXPECT_DOUBLE_EQ(s.truth.engine_scale, 0.9);
+
+  ModelTrimOptions by_file;
+  by_file.aircraft = aircraft;
+  by_file.increment = dir + "/increment.toml";
+  by_file.engine_scale = 0.9;
+  by_file.mach = o.mach;
+  by_file.pressure_altitude_m = o.pressure_altitude_m;
+  const ModelTrimSummary f = RunModelTrim(by_file);
+  EXPECT_NEAR(s.truth_trim.alpha, f.identified_trim.alpha, 1e-12);
+  EXPECT_NEAR(s.truth_trim.inputs[s.truth.InputIndex("delta_e")],
+              f.identified_trim.inputs[f.identified.InputIndex("delta_e")], 1e-12);
+  // The identified model (less lift, more nose-down) trims elsewhere.
+  EXPECT_GT(std::abs(s.identified_trim.alpha - s.truth_trim.alpha), 1e-4);
+  EXPECT_NE(s.BriefReport().find("ident. - truth"), std::string::npos);
+}
+
+TEST(ModelTrim, RefusesATruthFolderWithoutAnEngineScaleNamingItsFile) {
+  const std::string dir = ScratchDir();
+  ModelTrimOptions o;
+  o.aircraft = TwinJetAtCg(dir);
+  o.truth = dir;
+  std::ofstream(dir + "/truth.toml") << "increment = \"increment.toml\"\n";
+  o.mach = 0.5;
+  o.pressure_altitude_m = 3000.0;
+  try {
+    RunModelTrim(o);
+    FAIL() << "accepted a truth.toml without engine_scale";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("truth.toml"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace aeroid
