@@ -39,6 +39,9 @@ namespace {
 struct Grade {
   int runs = 0, covered_white = 0, covered_colored = 0, colored_runs = 0;
   double sum_ratio_white = 0.0, sum_ratio_colored = 0.0;
+  // Signed error / coloured bound: its mean says bias, its spread whether
+  // the bound is too small (1 when the bound is right and unbiased).
+  double sum_signed = 0.0, sum_signed_sq = 0.0;
   void Add(double error, double white, double colored) {
     ++runs;
     if (std::abs(error) <= 2.0 * white) ++covered_white;
@@ -47,6 +50,8 @@ struct Grade {
       ++colored_runs;
       if (std::abs(error) <= 2.0 * colored) ++covered_colored;
       sum_ratio_colored += std::abs(error) / colored;
+      sum_signed += error / colored;
+      sum_signed_sq += (error / colored) * (error / colored);
     }
   }
 };
@@ -79,27 +84,33 @@ Options ReadSection(const std::string& path, const std::string& section,
 }
 
 void Print(const char* title, const std::map<std::string, Grade>& grades) {
-  std::printf("\n%s\n%-26s %5s %14s %14s %12s %12s\n", title, "parameter", "runs", "white 2-bound",
-              "colour 2-bound", "|err|/white", "|err|/colour");
+  std::printf("\n%s\n%-26s %5s %14s %14s %12s %12s %11s %11s\n", title, "parameter", "runs",
+              "white 2-bound", "colour 2-bound", "|err|/white", "|err|/colour", "mean e/col",
+              "rms e/col");
   Grade pooled;
   for (const auto& [name, g] : grades) {
-    std::printf("%-26s %5d %13.0f%% %13s %12.2f %12s\n", name.c_str(), g.runs,
+    std::printf("%-26s %5d %13.0f%% %13s %12.2f %12s %11s %11s\n", name.c_str(), g.runs,
                 100.0 * g.covered_white / g.runs,
                 g.colored_runs ? fmt::format("{:.0f}%", 100.0 * g.covered_colored / g.colored_runs)
                                      .c_str()
                                : "-",
                 g.sum_ratio_white / g.runs,
                 g.colored_runs ? fmt::format("{:.2f}", g.sum_ratio_colored / g.colored_runs).c_str()
-                               : "-");
+                               : "-",
+                g.colored_runs ? fmt::format("{:+.2f}", g.sum_signed / g.colored_runs).c_str() : "-",
+                g.colored_runs
+                    ? fmt::format("{:.2f}", std::sqrt(g.sum_signed_sq / g.colored_runs)).c_str()
+                    : "-");
     pooled.runs += g.runs;
     pooled.covered_white += g.covered_white;
     pooled.covered_colored += g.covered_colored;
     pooled.colored_runs += g.colored_runs;
     pooled.sum_ratio_white += g.sum_ratio_white;
     pooled.sum_ratio_colored += g.sum_ratio_colored;
+    pooled.sum_signed_sq += g.sum_signed_sq;
   }
   if (pooled.runs == 0) return;
-  std::printf("%-26s %5d %13.1f%% %13s %12.2f %12s\n", "POOLED", pooled.runs,
+  std::printf("%-26s %5d %13.1f%% %13s %12.2f %12s %11s %11s\n", "POOLED", pooled.runs,
               100.0 * pooled.covered_white / pooled.runs,
               pooled.colored_runs
                   ? fmt::format("{:.1f}%", 100.0 * pooled.covered_colored / pooled.colored_runs)
@@ -108,7 +119,11 @@ void Print(const char* title, const std::map<std::string, Grade>& grades) {
               pooled.sum_ratio_white / pooled.runs,
               pooled.colored_runs
                   ? fmt::format("{:.2f}", pooled.sum_ratio_colored / pooled.colored_runs).c_str()
-                  : "-");
+                  : "-",
+              "", pooled.colored_runs
+                      ? fmt::format("{:.2f}", std::sqrt(pooled.sum_signed_sq / pooled.colored_runs))
+                            .c_str()
+                      : "-");
 }
 
 }  // namespace
@@ -132,11 +147,23 @@ int main(int argc, char** argv) {
   app.add_option("-j,--threads", threads, "worker threads, 0 = all cores");
   app.add_option("--set", sets, "override a config value: section.key=value (TOML value)");
   app.add_option("--simulate", simulate_config, "simulate config");
+  std::string csv_path;
+  app.add_option("--csv", csv_path, "write every graded estimate (seed, stage, name, value, truth, bounds) here");
   CLI11_PARSE(app, argc, argv);
   SetProgressSink({});
   fs::current_path(src);  // the workflow configs name their files from the checkout
 
   std::map<std::string, Grade> estimate_grades, calibration_grades;
+  std::ofstream csv;
+  if (!csv_path.empty()) {
+    csv.open(csv_path);
+    csv << "seed,stage,name,value,truth,bound_white,bound_colored\n";
+  }
+  const auto write_csv = [&](int seed, const char* stage, const GradedEstimate& g) {
+    if (csv.is_open())
+      csv << fmt::format("{},{},{},{:.10g},{:.10g},{:.6g},{:.6g}\n", seed, stage, g.name, g.value,
+                         g.truth, g.bound_white, g.bound_colored);
+  };
   for (int seed = first_seed; seed < first_seed + seeds; ++seed) {
     const fs::path dir = fs::path(work) / fmt::format("seed_{:03d}", seed);
     fs::remove_all(dir);
@@ -203,15 +230,19 @@ int main(int argc, char** argv) {
       const std::vector<GradedEstimate> graded = GradeModelAgainstTruth(eo.output, truth_dir, eo.calibration);
       for (const GradedEstimate& g : graded) {
         estimate_grades[g.name].Add(g.value - g.truth, g.bound_white, g.bound_colored);
+        write_csv(seed, "estimate", g);
         within3 += g.off_by() <= 3.0;
       }
-      for (const GradedEstimate& g : GradeCalibrationAgainstTruth(ko.output, truth_dir))
+      for (const GradedEstimate& g : GradeCalibrationAgainstTruth(ko.output, truth_dir)) {
         calibration_grades[g.name].Add(g.value - g.truth, g.bound_white, g.bound_colored);
+        write_csv(seed, "kinematic", g);
+      }
       const int n_graded = static_cast<int>(graded.size());
       const double k_e = graded.empty() ? 0.0 : graded.back().value;
       std::printf("seed %d: estimate %s, %d of %d estimates within 3 bounds, K_e %.4f\n", seed,
                   es.converged ? "converged" : "NOT converged", within3, n_graded, k_e);
       std::fflush(stdout);
+      if (csv.is_open()) csv.flush();
     } catch (const std::exception& e) {
       std::printf("seed %d: failed: %s\n", seed, e.what());
     }

@@ -20,21 +20,6 @@ int ColoredFftLength(int num_samples) {
   }
 }
 
-namespace {
-
-// Per frequency bin 0 .. L/2 of the half spectrum: sqrt(mult P(w) / L), mult
-// 2 for the bins that stand for a conjugate pair, 1 for 0 and L/2.
-Eigen::VectorXd BinWeights(const std::vector<std::complex<double>>& spectrum, int count, int l) {
-  const int half = l / 2 + 1;
-  Eigen::VectorXd w(half);
-  for (int f = 0; f < half; ++f) {
-    const double mult = (f == 0 || f == l / 2) ? 1.0 : 2.0;
-    w[f] = std::sqrt(mult * std::norm(spectrum[f]) / (static_cast<double>(count) * l));
-  }
-  return w;
-}
-
-}  // namespace
 
 Eigen::VectorXd ResidualAutocorrelation(const Eigen::VectorXd& series, int count) {
   const int n = static_cast<int>(series.size());
@@ -69,8 +54,10 @@ Eigen::MatrixXd ColoredResidualMiddle(const Eigen::VectorXd& residuals, int chan
   Eigen::FFT<double> fft;
   fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
   std::vector<double> buf(l, 0.0);
-  std::vector<std::complex<double>> spec(half);
-  Eigen::MatrixXd b(2 * half, q);  // weighted real and imaginary parts, per column
+  std::vector<std::complex<double>> spec(half), v_spec(half);
+  // U(w, j) = sum_c conj(J_cj(w)) V_c(w) / sqrt(n_c): the spectrum of the
+  // residuals' cross-correlation with column j, summed over channels.
+  Eigen::MatrixXcd u = Eigen::MatrixXcd::Zero(half, q);
   auto row_of = [&](int i, int c) { return static_cast<Eigen::Index>(i) * channels + c; };
   auto is_measured = [&](Eigen::Index row) { return measured.empty() || measured[row]; };
   for (int c = 0; c < channels; ++c) {
@@ -83,21 +70,26 @@ Eigen::MatrixXd ColoredResidualMiddle(const Eigen::VectorXd& residuals, int chan
     }
     if (count == 0) continue;
     std::fill(buf.begin() + n, buf.end(), 0.0);
-    fft.fwd(spec.data(), buf.data(), l);
-    const Eigen::VectorXd w = BinWeights(spec, count, l);
+    fft.fwd(v_spec.data(), buf.data(), l);
+    const double scale = 1.0 / std::sqrt(static_cast<double>(count));
     for (int j = 0; j < q; ++j) {
       for (int i = 0; i < n; ++i) {
         const Eigen::Index row = row_of(i, c);
         buf[i] = is_measured(row) ? jacobian(row, j) : 0.0;
       }
       fft.fwd(spec.data(), buf.data(), l);
-      for (int f = 0; f < half; ++f) {
-        b(f, j) = w[f] * spec[f].real();
-        b(half + f, j) = w[f] * spec[f].imag();
-      }
+      for (int f = 0; f < half; ++f) u(f, j) += std::conj(spec[f]) * v_spec[f] * scale;
     }
-    middle.selfadjointView<Eigen::Lower>().rankUpdate(b.transpose());
   }
+  // middle = 1/L sum over all L bins of Re(conj(U_j) U_k): the half spectrum,
+  // interior bins twice (they stand for a conjugate pair).
+  Eigen::MatrixXd b(2 * half, q);
+  for (int f = 0; f < half; ++f) {
+    const double w = std::sqrt(((f == 0 || f == l / 2) ? 1.0 : 2.0) / l);
+    b.row(f) = w * u.row(f).real();
+    b.row(half + f) = w * u.row(f).imag();
+  }
+  middle.selfadjointView<Eigen::Lower>().rankUpdate(b.transpose());
   middle.triangularView<Eigen::StrictlyUpper>() = middle.transpose();
   return middle;
 }

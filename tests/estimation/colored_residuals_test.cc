@@ -25,27 +25,35 @@ Eigen::VectorXd DirectAutocorrelation(const Eigen::VectorXd& v, int count) {
   return r;
 }
 
-// sum_c sum_i sum_j J(i,c)' R_c(|i-j|) J(j,c) by the direct double sum.
+// sum_c sum_d sum_i sum_j J(i,c)' R_cd(j - i) J(j,d) by the direct double
+// sum, R_cd(tau) = 1/sqrt(n_c n_d) sum_s v_c(s) v_d(s + tau) for every lag.
 Eigen::MatrixXd DirectMiddle(const Eigen::VectorXd& res, int channels,
                              const std::vector<bool>& measured, const Eigen::MatrixXd& jac) {
   const int n = static_cast<int>(res.size()) / channels, q = static_cast<int>(jac.cols());
-  Eigen::MatrixXd mid = Eigen::MatrixXd::Zero(q, q);
-  for (int c = 0; c < channels; ++c) {
-    Eigen::VectorXd v(n);
-    Eigen::MatrixXd jc(n, q);
-    int count = 0;
+  std::vector<Eigen::VectorXd> v(channels, Eigen::VectorXd::Zero(n));
+  std::vector<Eigen::MatrixXd> jc(channels, Eigen::MatrixXd::Zero(n, q));
+  std::vector<int> count(channels, 0);
+  for (int c = 0; c < channels; ++c)
     for (int i = 0; i < n; ++i) {
       const int row = i * channels + c;
-      const bool m = measured.empty() || measured[row];
-      count += m;
-      v[i] = m ? res[row] : 0.0;
-      jc.row(i) = m ? Eigen::RowVectorXd(jac.row(row)) : Eigen::RowVectorXd::Zero(q);
+      if (!(measured.empty() || measured[row])) continue;
+      ++count[c];
+      v[c][i] = res[row];
+      jc[c].row(i) = jac.row(row);
     }
-    if (count == 0) continue;
-    const Eigen::VectorXd r = DirectAutocorrelation(v, count);
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) mid += jc.row(i).transpose() * r[std::abs(i - j)] * jc.row(j);
-  }
+  Eigen::MatrixXd mid = Eigen::MatrixXd::Zero(q, q);
+  for (int c = 0; c < channels; ++c)
+    for (int d = 0; d < channels; ++d) {
+      if (count[c] == 0 || count[d] == 0) continue;
+      const double norm = std::sqrt(static_cast<double>(count[c]) * count[d]);
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          double r = 0.0;  // R_cd(j - i)
+          for (int s = 0; s < n; ++s)
+            if (s + j - i >= 0 && s + j - i < n) r += v[c][s] * v[d][s + j - i];
+          mid += jc[c].row(i).transpose() * (r / norm) * jc[d].row(j);
+        }
+    }
   return mid;
 }
 
@@ -296,6 +304,56 @@ TEST(ComputeParameterStatistics, ColoredBoundMatchesTheClosedFormCovarianceUnder
   // Two coloured bounds cover about 95 % of the errors, two white ones far fewer.
   EXPECT_GT(covered_colored, 0.88 * 2 * runs);
   EXPECT_LT(covered_white, 0.75 * 2 * runs);
+}
+
+
+// Two channels measure the same slow regressor through one common AR(1)
+// noise (as one gust moves alpha and the normal acceleration together) plus
+// a little independent noise: y_c = theta x + e + w_c. The least-squares
+// estimate's variance is that of one channel's, sum_ij x_i Sigma_ij x_j /
+// (sum x^2)^2 with Sigma the common noise's covariance: taken channel by
+// channel, as if the two noises were independent, the coloured bound would
+// be sqrt(2) too small. The cross-channel terms make it right.
+TEST(ComputeParameterStatistics, ColoredBoundCountsNoiseSharedByTwoChannels) {
+  const int n = 600;
+  const double phi = 0.85, sigma_e = 0.05, sigma_w = 0.005;
+  std::mt19937 rng(33);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  ChannelProblem problem;
+  problem.channels = 2;
+  const Eigen::VectorXd x = Ar1(n, 0.95, &rng);
+  Eigen::MatrixXd a(2 * n, 1);
+  for (int i = 0; i < n; ++i) a(2 * i, 0) = a(2 * i + 1, 0) = x[i];
+  problem.xg.push_back(a);
+  problem.xl.push_back(Eigen::MatrixXd::Zero(2 * n, 0));
+  problem.y.push_back(Eigen::VectorXd::Zero(2 * n));
+  problem.measured.push_back(std::vector<bool>(2 * n, true));
+  double quad = 0.0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      quad += x[i] * sigma_e * sigma_e * std::pow(phi, std::abs(i - j)) * x[j];
+  const double truth = (quad + 0.5 * sigma_w * sigma_w * x.squaredNorm()) /
+                       (x.squaredNorm() * x.squaredNorm());
+
+  const double theta = 0.4;
+  const int runs = 150;
+  double sum_sq_error = 0.0, mean_var = 0.0;
+  int covered = 0;
+  for (int run = 0; run < runs; ++run) {
+    const Eigen::VectorXd e = sigma_e * std::sqrt(1.0 - phi * phi) * Ar1(n, phi, &rng);
+    for (int i = 0; i < n; ++i)
+      for (int c = 0; c < 2; ++c) problem.y[0][2 * i + c] = theta * x[i] + e[i] + sigma_w * gauss(rng);
+    MultiManeuverEstimate est = ZeroEstimate(problem);
+    SolveMultiManeuver(problem, LmOptions{}, &est);
+    const ParameterStatistics st = ComputeParameterStatistics(problem, est, LmOptions{});
+    const double err = est.global[0] - theta;
+    sum_sq_error += err * err;
+    mean_var += st.crlb_colored[0] * st.crlb_colored[0] / runs;
+    covered += std::abs(err) < 2.0 * st.crlb_colored[0];
+  }
+  EXPECT_NEAR(sum_sq_error / runs / truth, 1.0, 0.3);  // the closed form is right
+  EXPECT_NEAR(mean_var / truth, 1.0, 0.2);             // and the coloured bound holds it
+  EXPECT_GT(covered, 0.88 * runs);
 }
 
 }  // namespace
