@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/parallel.h"
+#include "estimation/calibration.h"
 #include "estimation/increment_binding.h"
 #include "estimation/noise_level.h"
 
@@ -191,6 +192,7 @@ AeroProblem::AeroProblem(Aircraft aircraft, IncrementModel model, std::vector<Fi
   for (const auto& s : config.clamped_states) settings_.clamped[*FindStateIndex(s)] = true;
   velocity_tau_s_ = config.velocity_tau_s;
   input_noise_draws_ = std::max(0, config.input_noise_draws);
+  calibration_perturbations_ = config.calibration_perturbations;
   // Each input's noise: the median over maneuvers of its data's level.
   input_noise_rms_.assign(aircraft_.num_inputs(), 0.0);
   for (int u = 0; u < aircraft_.num_inputs(); ++u) {
@@ -280,6 +282,53 @@ bool AeroProblem::EvaluateWithInputNoise(int k, int draw, const Eigen::VectorXd&
     }
   }
   return RunFilter(d, global, local, false, out, nullptr);
+}
+
+bool AeroProblem::EvaluateWithDataPerturbation(int k, int j, double sign,
+                                               const Eigen::VectorXd& global,
+                                               const Eigen::VectorXd& local,
+                                               ManeuverResiduals* out) const {
+  const DataPerturbation& p = calibration_perturbations_[j];
+  FilterData d = data_[k];
+  for (int o = 0; o < kAeroOutputCount; ++o) {
+    const double gain = 1.0 + sign * (p.gain[o] - 1.0), offset = sign * p.offset[o];
+    if (gain != 1.0 || offset != 0.0) d.measured.row(o) = (gain * d.measured.row(o).array() + offset).matrix();
+  }
+  for (int a = 0; a < 3; ++a)
+    d.sensors.air_data_delay_s[a] =
+        std::max(0.0, d.sensors.air_data_delay_s[a] + sign * p.air_data_delay_s[a]);
+  // Sensor positions: only those modelled away from the CG move.
+  for (Eigen::Vector3d* r : {&d.sensors.airspeed_probe, &d.sensors.alpha_vane, &d.sensors.beta_vane})
+    if (!r->isZero()) *r += sign * p.air_data_position_m;
+  if (!d.sensors.accelerometer.isZero()) d.sensors.accelerometer += sign * p.accelerometer_position_m;
+  return RunFilter(d, global, local, false, out, nullptr);
+}
+
+DataPerturbation PerturbationOfCalibration(const Calibration& cal, const Eigen::VectorXd& delta) {
+  using namespace kin;
+  const Eigen::VectorXd& g = cal.value;
+  DataPerturbation p;
+  auto affine = [&](AeroOutput o, int bias, int scale) {
+    const double k = scale >= 0 ? g[scale] : 0.0, dk = scale >= 0 ? delta[scale] : 0.0;
+    const double db = bias >= 0 ? delta[bias] : 0.0;
+    p.gain[static_cast<int>(o)] = (1.0 + k) / (1.0 + k + dk);
+    p.offset[static_cast<int>(o)] = -db / (1.0 + k + dk);
+  };
+  // Inertial channels (the kinematic mode's inputs): ax ay az p q r, then the
+  // recorded angular accelerations (scale factors of p q r).
+  const std::array<AeroOutput, kKinInputs> in = {AeroOutput::kAx, AeroOutput::kAy, AeroOutput::kAz,
+                                                 AeroOutput::kP,  AeroOutput::kQ,  AeroOutput::kR};
+  for (int a = 0; a < kKinInputs; ++a) affine(in[a], kBiasIn + a, kScaleIn + a);
+  const std::array<AeroOutput, 3> acc = {AeroOutput::kPdot, AeroOutput::kQdot, AeroOutput::kRdot};
+  for (int a = 0; a < 3; ++a) affine(acc[a], -1, kScaleIn + 3 + a);
+  const std::array<AeroOutput, kKinOutputs> out = {
+      AeroOutput::kAirspeed, AeroOutput::kAlpha, AeroOutput::kBeta,    AeroOutput::kPhi,
+      AeroOutput::kTheta,    AeroOutput::kPsi,   AeroOutput::kAltitude};
+  for (int j = 0; j < kKinOutputs; ++j) affine(out[j], kBiasOut + j, kScaleOut + j);
+  for (int a = 0; a < 3; ++a) p.air_data_delay_s[a] = delta[kDelayOut + a];
+  p.air_data_position_m = delta.segment<3>(kAirOffset);
+  p.accelerometer_position_m = delta.segment<3>(kAccOffset);
+  return p;
 }
 
 bool AeroProblem::Simulate(int k, const MultiManeuverEstimate& estimate, ManeuverResiduals* out,

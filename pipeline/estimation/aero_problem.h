@@ -25,6 +25,27 @@
 
 namespace aeroid {
 
+struct Calibration;
+
+// A small change of the data an estimate was made from, as a change of the
+// calibration applied to them moves it (estimation/calibration.h): each
+// measured output y becomes gain * y + offset, the air-data delays and the
+// sensor positions shift.
+struct DataPerturbation {
+  std::array<double, kAeroOutputCount> gain, offset;
+  std::array<double, 3> air_data_delay_s{};         // airspeed, alpha, beta, s
+  Eigen::Vector3d air_data_position_m = Eigen::Vector3d::Zero();     // all three air-data sensors
+  Eigen::Vector3d accelerometer_position_m = Eigen::Vector3d::Zero();
+  DataPerturbation() { gain.fill(1.0), offset.fill(0.0); }
+};
+
+// The data change when the calibration `cal` (already applied: reading =
+// y (1 + k) + b) moves by `delta` (kin::kNumGlobal, SI): y -> (y (1 + k) -
+// db) / (1 + k + dk) per channel, the air-data delays by dtau, the sensor
+// offsets by their change. The delays of phi, theta, psi and altitude are
+// not modelled by the aerodynamic mode and are ignored.
+DataPerturbation PerturbationOfCalibration(const Calibration& cal, const Eigen::VectorXd& delta);
+
 struct AeroProblemConfig {
   // Fitted channels (aero_outputs.h names); those a maneuver lacks are skipped.
   std::vector<std::string> outputs = {"airspeed", "alpha", "beta", "p",     "q",   "r",       "ax",
@@ -41,6 +62,11 @@ struct AeroProblemConfig {
   // The noise level of each input channel is estimated from the data
   // (EstimateNoiseRms, median over maneuvers).
   int input_noise_draws = 0;
+  // Perturbations of the data whose effect on the estimates the bounds count
+  // (ParameterStatistics::covariance_calibration): the columns of a square
+  // root of the kinematic calibration's covariance (CalibrationCovarianceFactors,
+  // PerturbationOfCalibration); empty = the calibration taken as exact.
+  std::vector<DataPerturbation> calibration_perturbations;
   // State outputs (channel, SI value) every maneuver starts from instead of
   // its first sample's measurement; held, not estimated (FilterData).
   std::vector<std::pair<std::string, double>> initial_outputs;
@@ -101,6 +127,13 @@ class AeroProblem final : public MultiManeuverProblem {
   bool EvaluateWithInputNoise(int k, int draw, const Eigen::VectorXd& global,
                               const Eigen::VectorXd& local,
                               ManeuverResiduals* out) const override;
+  int num_data_perturbations() const override {
+    return static_cast<int>(calibration_perturbations_.size());
+  }
+  // Residuals on maneuver k's data moved by `sign` times perturbation j.
+  bool EvaluateWithDataPerturbation(int k, int j, double sign, const Eigen::VectorXd& global,
+                                    const Eigen::VectorXd& local,
+                                    ManeuverResiduals* out) const override;
   // Noise rms per aircraft input (SI), estimated from the data; 0 for an
   // input no channel gives.
   const std::vector<double>& input_noise_rms() const { return input_noise_rms_; }
@@ -148,6 +181,7 @@ class AeroProblem final : public MultiManeuverProblem {
   double velocity_tau_s_ = std::numeric_limits<double>::infinity();
   int input_noise_draws_ = 0;
   std::vector<double> input_noise_rms_;
+  std::vector<DataPerturbation> calibration_perturbations_;
 };
 
 // Fit per channel over all maneuvers at an estimate: rms of yhat - y (SI) and

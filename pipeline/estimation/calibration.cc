@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
 #include "core/error.h"
@@ -39,6 +40,35 @@ double Calibration::Value(const std::string& name) const {
 std::array<double, 3> AirDataDelays(const Calibration& cal) {
   return {std::max(0.0, cal.Value("tau_V")), std::max(0.0, cal.Value("tau_alpha")),
           std::max(0.0, cal.Value("tau_beta"))};
+}
+
+std::vector<Eigen::VectorXd> CalibrationCovarianceFactors(const Calibration& cal) {
+  std::vector<int> idx;
+  for (int i = 0; i < kin::kNumGlobal; ++i)
+    if (cal.free[i] && cal.identifiable[i] && std::isfinite(cal.crlb_colored[i]) &&
+        cal.crlb_colored[i] > 0.0)
+      idx.push_back(i);
+  std::vector<Eigen::VectorXd> out;
+  const int n = static_cast<int>(idx.size());
+  if (n == 0) return out;
+  // Eigen-decomposition of the correlation (well scaled), then scaled back.
+  Eigen::MatrixXd r(n, n);
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) {
+      const double c = cal.correlation(idx[a], idx[b]);
+      r(a, b) = a == b ? 1.0 : (std::isfinite(c) ? c : 0.0);
+    }
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(r);
+  const double top = eig.eigenvalues().maxCoeff();
+  for (int j = n - 1; j >= 0; --j) {  // largest first
+    const double lambda = eig.eigenvalues()[j];
+    if (!(lambda > 1e-12 * top)) continue;
+    Eigen::VectorXd c = Eigen::VectorXd::Zero(kin::kNumGlobal);
+    for (int a = 0; a < n; ++a)
+      c[idx[a]] = cal.crlb_colored[idx[a]] * std::sqrt(lambda) * eig.eigenvectors()(a, j);
+    out.push_back(c);
+  }
+  return out;
 }
 
 void ApplyCalibration(const Calibration& cal, Maneuver* m, const CalibrationUse& how) {

@@ -79,6 +79,15 @@ struct CalibrationUse {
 };
 void ApplyCalibration(const Calibration& calibration, Maneuver* maneuver,
                       const CalibrationUse& how = {});
+// Columns c_j (each kin::kNumGlobal long, SI) of a square root of the
+// calibration's covariance over its free, identifiable parameters,
+// sum_j c_j c_j' = diag(crlb_colored) correlation diag(crlb_colored): the
+// directions along which the estimate stage moves the calibration to count
+// its uncertainty in the aerodynamic bounds. Directions of a negligible
+// variance (below 1e-12 of the largest eigenvalue) are left out; none for
+// a calibration without bounds (a v1 file, NaN).
+std::vector<Eigen::VectorXd> CalibrationCovarianceFactors(const Calibration& calibration);
+
 // tau_V, tau_alpha, tau_beta, s, as the aerodynamic mode's delay line takes
 // them. A delay cannot be negative: an estimate below zero (on undelayed air
 // data it lands there half the time, within its bound) means no delay, and

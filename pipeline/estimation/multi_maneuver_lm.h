@@ -72,6 +72,19 @@ class MultiManeuverProblem {
                                       ManeuverResiduals* /*out*/) const {
     return false;
   }
+  // The data were corrected with estimated quantities (the kinematic
+  // stage's calibration) whose own uncertainty the estimates inherit. A
+  // problem that knows it gives directions j: the residuals with the data
+  // changed by `sign` (+1 or -1) times the j-th column of a square root of
+  // that covariance (residuals only), and the bounds then count the scatter
+  // (ComputeParameterStatistics, covariance_calibration).
+  virtual int num_data_perturbations() const { return 0; }
+  virtual bool EvaluateWithDataPerturbation(int /*k*/, int /*j*/, double /*sign*/,
+                                            const Eigen::VectorXd& /*global*/,
+                                            const Eigen::VectorXd& /*local*/,
+                                            ManeuverResiduals* /*out*/) const {
+    return false;
+  }
 };
 
 struct MultiManeuverEstimate {
@@ -164,6 +177,11 @@ LmSummary SolveMultiManeuver(const MultiManeuverProblem& problem, const LmOption
 //            Gauss-Newton step that draw's input noise moves the estimate by
 //            (the bounds otherwise take the inputs as exact, and at 0.02 deg
 //            of elevator noise the F-16 demo's Cm_q moved by 26 of them).
+//            Likewise the data perturbations (num_data_perturbations: the
+//            calibration's covariance): covariance_calibration = sum over
+//            directions j of d_j d_j', d_j = S^-1 sum_k Jt_k' (r_k(+j) -
+//            r_k(-j)) / 2, the estimate's first-order change when the
+//            calibration moves by one column of its covariance's square root.
 //
 // crlb_* = sqrt(diag(covariance_*)): 0 for fixed globals, +inf for
 // unidentifiable ones. The coloured bound is the one to compare errors with
@@ -173,9 +191,11 @@ struct ParameterStatistics {
   Eigen::VectorXd crlb_white;          // per global, white residuals, scaled by s^2
   Eigen::VectorXd crlb_colored;        // per global, Morelli-Klein coloured residuals
   Eigen::MatrixXd covariance_white;    // num_global x num_global (zero rows/cols for fixed)
-  Eigen::MatrixXd covariance_colored;  // the same, coloured (covariance_input included)
+  Eigen::MatrixXd covariance_colored;  // the same, coloured (input and calibration shares included)
   Eigen::VectorXd crlb_input;          // per global, the input-noise share alone (0 = none)
   Eigen::MatrixXd covariance_input;    // num_global x num_global, zero without draws
+  Eigen::VectorXd crlb_calibration;    // per global, the calibration's share alone (0 = none)
+  Eigen::MatrixXd covariance_calibration;  // num_global x num_global, zero without perturbations
   Eigen::MatrixXd correlation;         // of covariance_white (of S^-1: the information alone)
   int rank = 0;                        // numerical rank of the reduced information matrix
   int num_free = 0;

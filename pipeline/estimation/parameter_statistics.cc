@@ -43,6 +43,8 @@ ParameterStatistics ComputeParameterStatistics(const MultiManeuverProblem& probl
   std::vector<Eigen::MatrixXd> middle(m);
   const int draws = problem.num_input_noise_draws();
   std::vector<Eigen::MatrixXd> input_gradient(m);
+  const int perturbations = problem.num_data_perturbations();
+  std::vector<Eigen::MatrixXd> calibration_gradient(m);
   auto colored = [&](int k, const ManeuverResiduals& r, const internal::ManeuverNormals& n) {
     if (p == 0) return;
     Eigen::MatrixXd jt(r.residuals.size(), p);
@@ -62,6 +64,20 @@ ParameterStatistics ComputeParameterStatistics(const MultiManeuverProblem& probl
         if (problem.EvaluateWithInputNoise(k, d, estimate.global, estimate.local[k], &rb) &&
             rb.residuals.size() == r.residuals.size())
           input_gradient[k].col(d).noalias() = jt.transpose() * (rb.residuals - r.residuals);
+    }
+    // Data perturbations: Jt' (r(+j) - r(-j)) / 2 per direction.
+    if (perturbations > 0) {
+      calibration_gradient[k].setZero(p, perturbations);
+      ManeuverResiduals plus, minus;
+      for (int j = 0; j < perturbations; ++j)
+        if (problem.EvaluateWithDataPerturbation(k, j, +1.0, estimate.global, estimate.local[k],
+                                                 &plus) &&
+            problem.EvaluateWithDataPerturbation(k, j, -1.0, estimate.global, estimate.local[k],
+                                                 &minus) &&
+            plus.residuals.size() == r.residuals.size() &&
+            minus.residuals.size() == r.residuals.size())
+          calibration_gradient[k].col(j).noalias() =
+              0.5 * (jt.transpose() * (plus.residuals - minus.residuals));
     }
   };
   internal::EvaluateNormals(problem, estimate, skip, options.num_threads, &normals, colored);
@@ -84,6 +100,8 @@ ParameterStatistics ComputeParameterStatistics(const MultiManeuverProblem& probl
   st.covariance_colored = Eigen::MatrixXd::Zero(g, g);
   st.crlb_input = Eigen::VectorXd::Zero(g);
   st.covariance_input = Eigen::MatrixXd::Zero(g, g);
+  st.crlb_calibration = Eigen::VectorXd::Zero(g);
+  st.covariance_calibration = Eigen::MatrixXd::Zero(g, g);
   st.correlation = Eigen::MatrixXd::Zero(g, g);
   st.num_free = p;
   n_free += p;
@@ -136,6 +154,15 @@ ParameterStatistics ComputeParameterStatistics(const MultiManeuverProblem& probl
     cov_input = step * step.transpose() / draws;
     cov_colored += cov_input;
   }
+  Eigen::MatrixXd cov_calibration = Eigen::MatrixXd::Zero(p, p);
+  if (perturbations > 0) {
+    Eigen::MatrixXd grad = Eigen::MatrixXd::Zero(p, perturbations);
+    for (int k = 0; k < m; ++k)
+      if (!skip[k] && calibration_gradient[k].size() > 0) grad += calibration_gradient[k];
+    const Eigen::MatrixXd step = s_inv * grad;
+    cov_calibration = step * step.transpose();
+    cov_colored += cov_calibration;
+  }
   cov_colored = 0.5 * (cov_colored + cov_colored.transpose()).eval();
   const double inf = std::numeric_limits<double>::infinity();
   for (int a = 0; a < p; ++a) {
@@ -145,8 +172,11 @@ ParameterStatistics ComputeParameterStatistics(const MultiManeuverProblem& probl
       st.covariance_white(i, free_index[b]) = st.residual_variance * s_inv(a, b);
       st.covariance_colored(i, free_index[b]) = cov_colored(a, b);
       st.covariance_input(i, free_index[b]) = cov_input(a, b);
+      st.covariance_calibration(i, free_index[b]) = cov_calibration(a, b);
     }
     st.crlb_input[i] = null_param[a] ? inf : std::sqrt(std::max(cov_input(a, a), 0.0));
+    st.crlb_calibration[i] =
+        null_param[a] ? inf : std::sqrt(std::max(cov_calibration(a, a), 0.0));
     st.crlb_white[i] = null_param[a] ? inf : std::sqrt(std::max(st.covariance_white(i, i), 0.0));
     st.crlb_colored[i] =
         null_param[a] ? inf : std::sqrt(std::max(st.covariance_colored(i, i), 0.0));

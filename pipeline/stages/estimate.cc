@@ -152,7 +152,8 @@ EstimateSummary RunEstimate(const EstimateOptions& options, const Aircraft& airc
       from_calibration.insert(channel);
     }
   }
-  EstimateSummary s = RunEstimateOnManeuvers(run, aircraft, std::move(in.maneuvers), in.inputs);
+  EstimateSummary s = RunEstimateOnManeuvers(run, aircraft, std::move(in.maneuvers), in.inputs,
+                                             in.calibration ? &*in.calibration : nullptr);
   for (EstimateWeight& w : s.weights)
     if (from_calibration.count(w.channel)) w.source = "calibration";
   s.outcome.items += read.failures.size();
@@ -163,7 +164,8 @@ EstimateSummary RunEstimate(const EstimateOptions& options, const Aircraft& airc
 EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
                                        const Aircraft& apriori_aircraft,
                                        std::vector<Maneuver> maneuvers,
-                                       std::vector<InputRecord> inputs) {
+                                       std::vector<InputRecord> inputs,
+                                       const Calibration* calibration) {
   const auto start = std::chrono::steady_clock::now();
   std::string error;
   if (!options.IsValid(&error)) throw InputError("estimate options", error, "Fix the option");
@@ -204,7 +206,14 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
   const std::vector<InputRecord> aircraft_inputs = AircraftConfigInputs(apriori_aircraft.source);
   inputs.insert(inputs.begin(), aircraft_inputs.begin(), aircraft_inputs.end());
 
-  const AeroProblemConfig config = ProblemConfig(options);
+  AeroProblemConfig config = ProblemConfig(options);
+  // The calibration's uncertainty: the data as each direction of its
+  // covariance's square root would have left them (with sensor_model "cg"
+  // the calibration also moved the data to the CG, which this does not
+  // follow, so there it is taken as exact).
+  if (calibration && options.calibration_uncertainty && options.sensor_model == "instruments")
+    for (const Eigen::VectorXd& c : CalibrationCovarianceFactors(*calibration))
+      config.calibration_perturbations.push_back(PerturbationOfCalibration(*calibration, c));
   std::map<std::string, double> given;
   for (size_t i = 0; i < options.noise_channels.size(); ++i)
     given[options.noise_channels[i]] = options.noise_rms[i];
@@ -281,6 +290,7 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
   };
   const TauScheduleResult result = RunTauSchedule(&problem, schedule, &estimate);
   s.input_noise_draws = options.input_noise_draws;
+  s.calibration_directions = static_cast<int>(config.calibration_perturbations.size());
   for (int u = 0; u < problem.aircraft().num_inputs(); ++u)
     if (problem.input_noise_rms()[u] > 0.0)
       s.input_noise.emplace_back(problem.aircraft().inputs[u], problem.input_noise_rms()[u]);

@@ -17,6 +17,7 @@
 
 #include "core/maneuver.h"
 #include "estimation/maneuver_fit.h"
+#include "estimation/calibration.h"
 #include "estimation/tau_schedule.h"
 #include "io/provenance.h"
 #include "model/aircraft.h"
@@ -46,6 +47,10 @@ struct EstimateOptions {
   std::vector<std::string> output_biases;    // per-maneuver output biases
   std::vector<std::string> instrument_biases;  // archive-wide instrument biases, estimated
   int input_noise_draws = 16;  // draws of the inputs' noise counted in the bounds, 0 = exact inputs
+  // Count the calibration's own uncertainty (its covariance, moved along
+  // each direction of its square root) in the bounds; false = the
+  // calibration taken as exact. Only with sensor_model "instruments".
+  bool calibration_uncertainty = true;
   std::vector<std::string> clamped_states;   // states taken from the measurements
   std::vector<std::string> free_parameters;  // increment parameters to estimate, [] = structure's
   std::string structure_selection;           // structure artifact: its selection is the free set
@@ -91,6 +96,10 @@ struct EstimateOptions {
     v("input_noise_draws", input_noise_draws,
       "draws of the measured inputs' noise (level estimated from the data) whose scatter of "
       "the estimates the coloured bounds count; 0 = inputs taken as exact",
+      "");
+    v("calibration_uncertainty", calibration_uncertainty,
+      "count the calibration's uncertainty (its covariance) in the coloured bounds; false = "
+      "the calibration taken as exact",
       "");
     v("instrument_biases", instrument_biases,
       "instrument biases shared by every maneuver, estimated beside the aerodynamic parameters "
@@ -158,6 +167,9 @@ struct EstimateSummary {
   // draws of it the coloured bounds count (0 = inputs taken as exact).
   std::vector<std::pair<std::string, double>> input_noise;
   int input_noise_draws = 0;
+  // Directions of the calibration's covariance the coloured bounds count
+  // (0 = the calibration taken as exact, or none given).
+  int calibration_directions = 0;
   // Output-error (tau = inf) cost over the maneuvers whose simulation did not
   // diverge, and how many did diverge (an a priori model that departs in
   // every maneuver has no cost to show, not a cost of 0).
@@ -189,8 +201,11 @@ struct EstimateSummary {
 EstimateSummary RunEstimate(const EstimateOptions& options, const Aircraft& aircraft);
 
 // The same on maneuvers already in memory (ids must be unique).
+// `calibration`, when given, is the one already applied to the maneuvers:
+// its covariance counts in the bounds (options.calibration_uncertainty).
 EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options, const Aircraft& aircraft,
                                        std::vector<Maneuver> maneuvers,
-                                       std::vector<InputRecord> inputs = {});
+                                       std::vector<InputRecord> inputs = {},
+                                       const Calibration* calibration = nullptr);
 
 }  // namespace aeroid

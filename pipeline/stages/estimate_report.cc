@@ -27,8 +27,14 @@ std::string EstimateSummary::Report(bool console) const {
   } else {
     s += "\n  inputs taken as exact (input_noise_draws = 0): the bounds leave out their noise";
   }
+  s += calibration_directions > 0
+           ? fmt::format("\n  calibration uncertainty counted in the colored bounds ({} directions of "
+                         "its covariance)",
+                         calibration_directions)
+           : std::string("\n  calibration taken as exact (none given, calibration_uncertainty = "
+                         "false or sensor_model = cg): the bounds leave out its uncertainty");
   s += "\n  estimates +- Cramer-Rao bounds: colored = corrected for coloured residuals "
-       "(Morelli-Klein) and for input noise, white = assuming white residuals and exact inputs, "
+       "(Morelli-Klein), for input noise and for the calibration's uncertainty, white = assuming white residuals and exact inputs, "
        "scaled by the fit's residual variance; * = colored bound larger than the value:\n";
   s += fmt::format("    {:<24} {:>13} {:>13} {:>13}\n", "", "value", "colored", "white");
   int held = 0;
