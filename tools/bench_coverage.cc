@@ -241,6 +241,7 @@ int main(int argc, char** argv) {
       const double k_e = graded.empty() ? 0.0 : graded.back().value;
       std::printf("seed %d: estimate %s, %d of %d estimates within 3 bounds, K_e %.4f\n", seed,
                   es.converged ? "converged" : "NOT converged", within3, n_graded, k_e);
+      if (!es.converged) std::printf("  (%s)\n", es.schedule_message.c_str());
       std::fflush(stdout);
       if (csv.is_open()) csv.flush();
     } catch (const std::exception& e) {
