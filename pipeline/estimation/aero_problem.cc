@@ -211,6 +211,7 @@ AeroProblem::AeroProblem(Aircraft aircraft, IncrementModel model, std::vector<Fi
 void AeroProblem::SetTau(double tau_s) {
   AEROID_CHECK(tau_s > 0.0);
   settings_.tau.fill(tau_s);
+  if (std::isinf(tau_s)) return;  // output error: no feedback at all
   for (int s : {kStateU, kStateV, kStateW})
     settings_.tau[s] = std::min(tau_s, velocity_tau_s_);
 }

@@ -77,7 +77,8 @@ struct AeroProblemConfig {
   // min(case tau, velocity_tau_s), so that in turbulence the filter follows
   // the air-relative velocity the air data measure (the gusts) while the
   // rates and attitude follow the case's tau. +inf = every state the case's
-  // tau (the paper's uniform schedule).
+  // tau (the paper's uniform schedule). An output-error case (tau = +inf)
+  // feeds back nothing, whatever this says.
   double velocity_tau_s = std::numeric_limits<double>::infinity();
   // Outputs modelled at the instruments (the maneuver's sensor positions,
   // the delays below) rather than at the CG.
@@ -139,7 +140,8 @@ class AeroProblem final : public MultiManeuverProblem {
   const std::vector<double>& input_noise_rms() const { return input_noise_rms_; }
 
   // The case's tau (s, > 0, +inf = output error) for every state, the
-  // velocity states at most the config's velocity_tau_s.
+  // velocity states at most the config's velocity_tau_s (not in output
+  // error: there every state is +inf).
   void SetTau(double tau_s);
   // W_j per fitted channel (SI, > 0), the same for every maneuver; Weights()
   // reads them back (the first maneuver fitting a channel gives its value).
