@@ -11,6 +11,12 @@ target_compile_definitions(aeroid_test_support PRIVATE
   AEROID_SHARED_DIR_DEFAULT="${AEROID_SHARED_DIR}"
   AEROID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# Synthetic archives from `aeroid simulate` for the tests of every layer (a
+# test may depend on a higher layer than the code it tests; the libraries
+# keep core -> io -> model -> estimation -> stages).
+add_library(aeroid_test_simulate STATIC support/simulated_archive.cc)
+target_link_libraries(aeroid_test_simulate PUBLIC aeroid_test_support aeroid_stages)
+
 # aeroid_add_test(NAME sources... LIBS libs...)
 function(aeroid_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})

@@ -4,18 +4,18 @@ aeroid_add_test(aeroid_estimation_test
   LIBS aeroid_estimation Ceres::ceres)
 aeroid_add_test(aeroid_residual_mask_test
   SOURCES residual_mask_test.cc
-  LIBS aeroid_estimation)
+  LIBS aeroid_estimation aeroid_test_simulate)
 aeroid_add_test(aeroid_subset_test
   SOURCES qr_accumulator_test.cc subset_regression_test.cc subset_selection_test.cc subset_excitation_test.cc
           subset_test_problems.cc
   LIBS aeroid_estimation)
 aeroid_add_test(aeroid_kinematic_test
   SOURCES kinematic_model_test.cc kinematic_problem_test.cc kinematic_calibration_test.cc
-  LIBS aeroid_estimation)
+  LIBS aeroid_estimation aeroid_test_simulate)
 aeroid_add_test(aeroid_aero_test
   SOURCES simple_filter_test.cc tau_schedule_test.cc aero_sensors_test.cc textbook_outputs_test.cc
           textbook_model_test.cc instrument_bias_test.cc input_noise_bounds_test.cc
-  LIBS aeroid_estimation)
+  LIBS aeroid_estimation aeroid_test_simulate)
 aeroid_add_test(aeroid_validation_metrics_test
   SOURCES validation_metrics_test.cc
   LIBS aeroid_estimation)

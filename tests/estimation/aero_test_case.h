@@ -1,17 +1,24 @@
-// The synthetic identification case shared by the aerodynamic-mode tests: a
-// linear-baseline jet whose true aerodynamics differ from the a priori
-// baseline by a known increment (a CL(alpha) spline, CD0, Cm0, Cm_alpha,
-// Cm_q, Cl_p, Cn_beta) and whose engine delivers K_e = 0.85 of the measured
-// thrust, flown through a few multistep maneuvers.
+// The synthetic identification case shared by the aerodynamic-mode tests:
+// the twin-jet (workflows/aircraft/twinjet.toml, its DAVE-ML baseline is the
+// a priori model) whose true aerodynamics differ from that baseline by a
+// known increment (a CL(alpha) spline, CD0, Cm0, Cm_alpha, Cm_q, Cl_p,
+// Cn_beta) and whose engine delivers K_e = 0.85 of the modelled thrust. The
+// maneuvers come from `aeroid simulate` (support/simulated_archive.h): a
+// continuous aircraft integrated finely, the twin-jet archive's sensor
+// positions and noise, the demo's light turbulence, no instrument biases or
+// scale factors (these tests run no kinematic stage).
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "core/maneuver.h"
-#include "estimation/aero_synthetic.h"
 #include "estimation/increment_binding.h"
+#include "model/aircraft_config.h"
 #include "model/model_structure.h"
+#include "support/simulated_archive.h"
+#include "support/test_support.h"
 
 namespace aeroid::testing_aero {
 
@@ -21,10 +28,9 @@ inline const char* kStructureToml = R"(
 format = "aeroid-model-structure-1"
 name = "synthetic increment"
 [reference]
-wing_area = 30.0972
-span = 14.49
-chord = 1.215
-reference_speed = 110.0
+wing_area = 50.0
+span = 20.0
+chord = 2.7
 [knots]
 alpha = {values = [0, 5, 10], unit = "deg"}
 [[term]]
@@ -61,6 +67,11 @@ inline std::vector<double> TruthValues() {
   return {0.03, 0.05, 0.02, 0.006, 0.01, -0.20, -4.0, -0.10, 0.03};
 }
 
+// The a priori aircraft: the twin-jet's DAVE-ML baseline, K_e = 1.
+inline Aircraft Baseline() {
+  return LoadAircraftConfig(testing::SourcePath("workflows/aircraft/twinjet.toml"));
+}
+
 inline IncrementModel StructureWithZeros() {
   return LoadModelStructureString(kStructureToml, "synthetic increment");
 }
@@ -72,29 +83,42 @@ inline IncrementModel TruthModel() {
   return m;
 }
 
-// `count` maneuvers at different speeds, longitudinal and lateral inputs.
-inline std::vector<Maneuver> SyntheticArchive(const IncrementModel& truth, int count,
-                                              double duration_s = 20.0, double noise = 1.0,
-                                              const std::string& integrator = "rk4") {
-  Aircraft flown = WithIncrement(MakeLinearBaselineJet(), truth, truth.parameter_values());
-  flown.engine_scale = kTruthEngineScale;
-  std::vector<Maneuver> out;
-  for (int k = 0; k < count; ++k) {
-    SyntheticManeuverSpec s;
-    s.id = "m" + std::to_string(k);
-    s.airspeed_mps = 95.0 + 15.0 * (k % 4);
-    s.altitude_m = 2000.0 + 700.0 * (k % 3);
-    s.duration_s = duration_s;
-    s.elevator_rad = 0.02;
-    s.aileron_rad = 0.03;
-    s.rudder_rad = 0.03;
-    s.thrust_step = (k % 2 == 0) ? 0.3 : -0.3;
-    s.noise_scale = noise;
-    s.seed = 100 + k;
-    s.integrator = integrator;
-    out.push_back(SimulateManeuver(flown, s));
-  }
+// The simulate config of the case: the twin-jet test config
+// (testing::TwinJetSimulateConfig: 4 maneuver types, light turbulence) with
+// the truth increment `truth` (its current values), K_e = kTruthEngineScale,
+// `count` maneuvers, no biases or scale factors. The truth increment file
+// goes to `dir`.
+inline toml::table ArchiveConfig(const IncrementModel& truth, int count, const std::string& dir) {
+  toml::table c = testing::TwinJetSimulateConfig();
+  testing::SetTruthIncrement(&c, WriteModelStructureToml(truth), dir);
+  testing::SetConfig(&c, "truth", "engine_scale", toml::value<double>(kTruthEngineScale));
+  testing::SetConfig(&c, "archive", "maneuvers", toml::value<int64_t>(count));
+  testing::ClearConfig(&c, "bias");
+  testing::ClearConfig(&c, "scale_factor");
+  return c;
+}
+
+// `count` maneuvers of the case, each cut to its first `duration_s` seconds
+// (0 = whole, 30 s), flown with the truth `truth`. `edit` may change the
+// config first (calm air, ...).
+template <typename Edit>
+std::vector<Maneuver> SyntheticArchive(const IncrementModel& truth, int count, double duration_s,
+                                       Edit edit) {
+  const std::string dir = testing::FreshTemporaryFolder();
+  toml::table c = ArchiveConfig(truth, count, dir);
+  edit(&c);
+  const testing::TestArchive a = testing::SimulateTestArchive(c, dir + "/simulated");
+  std::vector<Maneuver> out = testing::LoadManeuvers(a, duration_s);
+  std::filesystem::remove_all(dir);
   return out;
+}
+inline std::vector<Maneuver> SyntheticArchive(const IncrementModel& truth, int count,
+                                              double duration_s = 0.0) {
+  return SyntheticArchive(truth, count, duration_s, [](toml::table*) {});
+}
+// The same with this case's truth (TruthModel).
+inline std::vector<Maneuver> SyntheticArchive(int count, double duration_s = 0.0) {
+  return SyntheticArchive(TruthModel(), count, duration_s);
 }
 
 }  // namespace aeroid::testing_aero

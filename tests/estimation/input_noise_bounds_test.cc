@@ -86,15 +86,16 @@ TEST(InputNoiseBounds, MatchTheErrorsInVariablesVarianceOfARegression) {
 }
 
 TEST(InputNoiseBounds, TheAerodynamicProblemFindsTheInputsNoiseLevelInTheData) {
-  std::vector<Maneuver> ms = testing_aero::SyntheticArchive(testing_aero::TruthModel(), 3, 10.0);
+  // The generator records the elevator with 0.03 deg rms noise (its other
+  // surfaces as configured): the problem must find that level in the data.
   const double rms = 0.03 * M_PI / 180.0;
-  std::mt19937_64 rng(11);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  for (Maneuver& m : ms)
-    for (double& v : m.channels["delta_e"]) v += rms * normal(rng);
+  std::vector<Maneuver> ms =
+      testing_aero::SyntheticArchive(testing_aero::TruthModel(), 3, 10.0, [&](toml::table* c) {
+        testing::SetConfig(c, "noise", "delta_e", toml::value<double>(rms));
+      });
   AeroProblemConfig config;
   config.input_noise_draws = 4;
-  const Aircraft aircraft = MakeLinearBaselineJet();
+  const Aircraft aircraft = testing_aero::Baseline();
   std::vector<FilterData> data;
   const auto w = ChannelWeights(ms, config, {});
   for (const Maneuver& m : ms) data.push_back(MakeFilterData(m, aircraft, config, w));

@@ -18,13 +18,13 @@ namespace aeroid {
 namespace {
 
 struct Case {
-  Aircraft aircraft = MakeLinearBaselineJet();
+  Aircraft aircraft = testing_aero::Baseline();
   IncrementModel model = testing_aero::StructureWithZeros();
   FilterData data;
   FilterColumns columns;
   Case() {
     const std::vector<Maneuver> ms =
-        testing_aero::SyntheticArchive(testing_aero::TruthModel(), 1, 4.0);
+        testing_aero::SyntheticArchive(1, 4.0);
     AeroProblemConfig config;
     data = MakeFilterData(ms[0], aircraft, config, ChannelWeights(ms, config, {}));
     data.sensors.alpha_vane = Eigen::Vector3d(4.0, 0.0, -0.3);
@@ -112,14 +112,16 @@ struct BiasedArchiveFit {
   std::vector<std::string> names;
 };
 
-// Six maneuvers (12 s, the test archive's own generator) whose alpha reads
-// `bias` high, estimated with `config`.
+// Six maneuvers (12 s) whose alpha vane reads `bias` high (the generator's
+// [bias] alpha), estimated with `config`.
 BiasedArchiveFit FitBiasedArchive(double bias, const AeroProblemConfig& config) {
-  std::vector<Maneuver> ms = testing_aero::SyntheticArchive(testing_aero::TruthModel(), 6, 12.0);
-  for (Maneuver& m : ms) m.channels["alpha"].array() += bias;
+  std::vector<Maneuver> ms =
+      testing_aero::SyntheticArchive(testing_aero::TruthModel(), 6, 12.0, [&](toml::table* c) {
+        testing::SetConfig(c, "bias", "alpha", toml::value<double>(bias));
+      });
   std::vector<FilterData> data;
   const std::map<std::string, double> w = ChannelWeights(ms, config, {});
-  const Aircraft aircraft = MakeLinearBaselineJet();
+  const Aircraft aircraft = testing_aero::Baseline();
   for (const Maneuver& m : ms) data.push_back(MakeFilterData(m, aircraft, config, w));
   AeroProblem problem(aircraft, testing_aero::StructureWithZeros(), std::move(data), config);
   BiasedArchiveFit fit;
@@ -132,7 +134,9 @@ BiasedArchiveFit FitBiasedArchive(double bias, const AeroProblemConfig& config) 
 }
 
 TEST(InstrumentBiases, RecoversAnAlphaVaneBiasTheCalibrationLeft) {
-  const double bias = 0.1 * M_PI / 180.0;
+  // The twin-jet archive's vane bias (0.3 deg); in light turbulence the
+  // data bound it to about 0.05 deg.
+  const double bias = 0.3 * M_PI / 180.0;
   AeroProblemConfig with;
   with.instrument_biases = {"alpha"};
   const BiasedArchiveFit freed = FitBiasedArchive(bias, with);

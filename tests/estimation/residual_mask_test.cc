@@ -19,14 +19,14 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 TEST(AeroProblem, MarksTheRowsOfMissingMeasurementsAsNotMeasured) {
-  std::vector<Maneuver> ms = testing_aero::SyntheticArchive(testing_aero::TruthModel(), 1, 5.0);
+  std::vector<Maneuver> ms = testing_aero::SyntheticArchive(1, 5.0);
   Eigen::VectorXd& q = ms[0].channels.at("q");
   Eigen::VectorXd& theta = ms[0].channels.at("theta");
   for (int i : {3, 17, 40}) q[i] = kNaN;
   for (int i : {17, 60}) theta[i] = kNaN;
   AeroProblemConfig config;
   const auto weights = ChannelWeights(ms, config, {});
-  const Aircraft ac = MakeLinearBaselineJet();
+  const Aircraft ac = testing_aero::Baseline();
   std::vector<FilterData> data = {MakeFilterData(ms[0], ac, config, weights)};
   const FilterData d = data[0];
   AeroProblem problem(ac, testing_aero::StructureWithZeros(), std::move(data), config);

@@ -21,13 +21,13 @@ namespace {
 using testing_aero::StructureWithZeros;
 
 struct Case {
-  Aircraft aircraft = MakeLinearBaselineJet();
+  Aircraft aircraft = testing_aero::Baseline();
   IncrementModel model = StructureWithZeros();
   FilterData data;
   FilterColumns columns;
   Case() {
     const std::vector<Maneuver> ms =
-        testing_aero::SyntheticArchive(testing_aero::TruthModel(), 1, 4.0);
+        testing_aero::SyntheticArchive(1, 4.0);
     AeroProblemConfig config;
     data = MakeFilterData(ms[0], aircraft, config, ChannelWeights(ms, config, {}));
     columns.increment_parameters = model.FreeParameters();
@@ -256,9 +256,9 @@ void ExpectStateJacobianMatchesTheFullOne(const Aircraft& ac, const StateVector&
   }
 }
 
-TEST(StateJacobian, EqualsTheFullJacobianOnTheJetWithItsIncrement) {
+TEST(StateJacobian, EqualsTheFullJacobianOnTheTwinJetWithItsIncrement) {
   const IncrementModel truth = testing_aero::TruthModel();
-  Aircraft ac = WithIncrement(MakeLinearBaselineJet(), truth, truth.parameter_values());
+  Aircraft ac = WithIncrement(testing_aero::Baseline(), truth, truth.parameter_values());
   ac.engine_scale = 0.85;
   ac.geometry.aero_reference_rel_cg_m = Eigen::Vector3d(0.3, 0.0, -0.1);  // exercises r x F
   StateVector x = StateVector::Zero();
@@ -269,7 +269,7 @@ TEST(StateJacobian, EqualsTheFullJacobianOnTheJetWithItsIncrement) {
   x[kStateDown] = -3000.0;
   InputVector u = ac.DefaultInputs();
   u[ac.InputIndex("delta_e")] = -0.02;
-  u[ac.InputIndex("thrust")] = 9000.0;
+  u[ac.InputIndex("power_lever")] = 0.5;
   ExpectStateJacobianMatchesTheFullOne(ac, x, u);
 }
 

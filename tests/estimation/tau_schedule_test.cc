@@ -1,5 +1,7 @@
-// The tau schedule on a synthetic archive with a known truth increment: it
-// recovers the truth within its Cramer-Rao bounds, and the identified model
+// The tau schedule on a synthetic archive with a known truth increment
+// (`aeroid simulate`: the twin-jet in light turbulence, aero_test_case.h): on
+// the default path (default prediction and tau schedule) it recovers the
+// truth within 3 of its coloured-residual bounds, and the identified model
 // fits in output error far better than the a priori one.
 #include "estimation/tau_schedule.h"
 
@@ -19,57 +21,42 @@ struct Archive {
   AeroProblemConfig config;
   std::map<std::string, double> weights;
   Archive() {
-    // Flown with the filter's own discrete model (Heun at 20 Hz): RK4 data
-    // differ from it by more than the noise on q and az, which alone moves
-    // the estimates by several bounds.
-    maneuvers = testing_aero::SyntheticArchive(testing_aero::TruthModel(), 4, 15.0, 1.0, "heun");
+    // 4 maneuvers (one of each type), their first 15 s; the prediction is
+    // AeroProblemConfig's default.
+    maneuvers = testing_aero::SyntheticArchive(4, 15.0);
     config.initial_states = {"u", "v", "w", "p", "q", "r", "phi", "theta"};
-    // The Euler prediction would bias the damping derivatives (Cm_q about -15
-    // for a truth of -4 at 20 Hz).
-    config.prediction = "heun";
     weights = ChannelWeights(maneuvers, config, {});
   }
   std::unique_ptr<AeroProblem> Problem() const {
     std::vector<FilterData> data;
-    const Aircraft ac = MakeLinearBaselineJet();
+    const Aircraft ac = testing_aero::Baseline();
     for (const Maneuver& m : maneuvers) data.push_back(MakeFilterData(m, ac, config, weights));
     return std::make_unique<AeroProblem>(ac, testing_aero::StructureWithZeros(), std::move(data),
                                          config);
   }
 };
 
-TEST(TauSchedule, RecoversTheTruthIncrementWithinItsBounds) {
+TEST(TauSchedule, RecoversTheTruthIncrementWithinThreeColouredBoundsOnTheDefaultPath) {
   Archive archive;
   auto problem = archive.Problem();
   MultiManeuverEstimate estimate = problem->InitialEstimate();
   const MultiManeuverEstimate apriori = estimate;
-  // The paper's four cases, then output error (tau = inf): the data have no
-  // process noise (no turbulence), so output error is the efficient
-  // estimator; at tau = 3 s the noisy measured states still pull the
-  // damping derivatives by several bounds.
+  // The default schedule (the paper's four cases): the data are turbulent.
   TauScheduleOptions options;
-  options.taus_s = {0.05, 0.5, 1.0, 3.0, std::numeric_limits<double>::infinity()};
   options.lm.num_threads = 2;
   const TauScheduleResult result = RunTauSchedule(problem.get(), options, &estimate);
-  ASSERT_EQ(result.cases.size(), 5u);
-  EXPECT_TRUE(result.converged);
+  ASSERT_EQ(result.cases.size(), options.taus_s.size());
+  EXPECT_TRUE(result.converged) << result.message;
 
   std::vector<double> truth = testing_aero::TruthValues();
   truth.push_back(testing_aero::kTruthEngineScale);
   const std::vector<std::string> names = problem->GlobalNames();
   for (int j = 0; j < problem->num_global(); ++j) {
     const double se = result.statistics.crlb_colored[j];
-    // Open issue: CD0 and K_e (correlation 0.97) land about 5 bounds low
-    // together (0.0052 vs 0.006, 0.834 vs 0.85) although the cost there is
-    // below the cost at the truth; until that is understood they are held to
-    // 15 % of the truth, every other parameter to 4 bounds.
-    if (names[j] == "CD.CD0" || names[j] == "K_e") {
-      EXPECT_LT(std::abs(estimate.global[j] - truth[j]), 0.15 * std::abs(truth[j])) << names[j];
-      continue;
-    }
-    EXPECT_LT(std::abs(estimate.global[j] - truth[j]), 4.0 * se + 1e-9)
-        << names[j] << " = " << estimate.global[j] << " +- " << se << ", truth " << truth[j];
     EXPECT_GT(se, 0.0) << names[j];
+    EXPECT_LT(std::abs(estimate.global[j] - truth[j]), 3.0 * se)
+        << names[j] << " = " << estimate.global[j] << " +- " << se << " (coloured), truth "
+        << truth[j] << ": off by " << std::abs(estimate.global[j] - truth[j]) / se << " bounds";
   }
   // Output error (tau = inf) of the identified model against the a priori one.
   problem->SetTau(std::numeric_limits<double>::infinity());
@@ -181,9 +168,9 @@ TEST(ExcitingSamples, CountTheSamplesInEachKnotsSupportAndFindAnUnflownKnot) {
 format = "aeroid-model-structure-1"
 name = "unflown knot"
 [reference]
-wing_area = 30.0972
-span = 14.49
-chord = 1.215
+wing_area = 50.0
+span = 20.0
+chord = 2.7
 [knots]
 alpha = {values = [0, 4, 8, 30], unit = "deg"}
 [[term]]
@@ -200,7 +187,7 @@ name = "dsb"
 multiplier = "delta_sb"
 )";
   std::vector<FilterData> data;
-  const Aircraft ac = MakeLinearBaselineJet();
+  const Aircraft ac = testing_aero::Baseline();
   for (const Maneuver& m : archive.maneuvers)
     data.push_back(MakeFilterData(m, ac, archive.config, archive.weights));
   AeroProblem problem(ac, LoadModelStructureString(structure, "unflown"), std::move(data),

@@ -27,13 +27,18 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // One synthetic maneuver fitted on the outputs `outputs`; the angular
 // accelerations are "measured" as the truth's xdot of p, q, r plus a ramp.
 struct Case {
-  Aircraft aircraft = MakeLinearBaselineJet();
+  Aircraft aircraft = testing_aero::Baseline();
   IncrementModel model = StructureWithZeros();
   FilterData data;
   FilterColumns columns;
   explicit Case(const std::vector<std::string>& outputs,
                 std::vector<std::pair<std::string, double>> initial = {}) {
-    std::vector<Maneuver> ms = testing_aero::SyntheticArchive(testing_aero::TruthModel(), 1, 3.0);
+    // Sensors at the CG: the held outputs are then the filter's first state.
+    std::vector<Maneuver> ms =
+        testing_aero::SyntheticArchive(testing_aero::TruthModel(), 1, 3.0, [](toml::table* c) {
+          for (const char* s : {"alpha_vane", "beta_vane", "airspeed_probe", "accelerometer"})
+            testing::SetConfig(c, "sensors", s, toml::array{0.0, 0.0, 0.0});
+        });
     Maneuver& m = ms[0];
     const int n = m.num_samples();
     for (const char* name : {"pdot", "qdot", "rdot"}) {
@@ -162,23 +167,25 @@ TEST(HeldInitialOutputs, RejectsAChannelThatIsNotAStateOutput) {
   EXPECT_THROW(ValidateAeroProblemConfig(config, "test"), InputError);
 }
 
-// A synthetic archive with known noise (DefaultNoiseRms per channel), fitted
-// in output error with the noise covariance estimated.
+// A synthetic archive with known noise (the twin-jet config's, below), in
+// calm air (turbulence would add process noise to the output-error
+// residuals), fitted in output error with the noise covariance estimated.
 struct MlArchive {
   std::vector<Maneuver> maneuvers =
-      testing_aero::SyntheticArchive(testing_aero::TruthModel(), 2, 10.0, 1.0, "heun");
+      testing_aero::SyntheticArchive(testing_aero::TruthModel(), 2, 10.0, [](toml::table* c) {
+        testing::SetConfig(c, "turbulence", "enabled", toml::value<bool>(false));
+      });
   AeroProblemConfig config;
   MlArchive() {
     config.outputs = {"airspeed", "alpha", "beta", "p", "q", "r", "phi", "theta", "ax", "ay", "az"};
     config.initial_states = {"u", "v", "w", "p", "q", "r", "phi", "theta"};
-    config.prediction = "heun";
   }
   std::unique_ptr<AeroProblem> Problem(double weight_scale) const {
     std::map<std::string, double> w;
     for (const std::string& name : config.outputs)
       w[name] = weight_scale * DefaultNoiseRms(*FindAeroOutput(name));
     std::vector<FilterData> data;
-    const Aircraft ac = MakeLinearBaselineJet();
+    const Aircraft ac = testing_aero::Baseline();
     for (const Maneuver& m : maneuvers) data.push_back(MakeFilterData(m, ac, config, w));
     auto p = std::make_unique<AeroProblem>(ac, StructureWithZeros(), std::move(data), config);
     p->SetTau(kInf);
@@ -200,7 +207,7 @@ TEST(MlNoise, EstimatesTheNoiseItWasGivenAndMinimisesDetR) {
   auto problem = archive.Problem(20.0);
   MultiManeuverEstimate estimate = problem->InitialEstimate();
   LmOptions lm;
-  lm.max_iterations = 40;
+  lm.max_iterations = 100;
   lm.num_threads = 1;
   MlNoiseSummary ml;
   const LmSummary s = SolveWithMlNoise(problem.get(), lm, MlNoiseOptions(), &estimate, &ml);
@@ -213,8 +220,12 @@ TEST(MlNoise, EstimatesTheNoiseItWasGivenAndMinimisesDetR) {
     EXPECT_NEAR(w.at(c.channel), c.rms, 1e-3 * c.rms) << c.channel;
   // ... and close to the noise the data were made with, on the channels the
   // model fits down to the noise (2 maneuvers x 201 samples: +-10 %).
-  for (const char* name : {"alpha", "beta", "q", "theta", "az"})
-    EXPECT_NEAR(w.at(name) / DefaultNoiseRms(*FindAeroOutput(name)), 1.0, 0.15) << name;
+  // The [noise] of testing::TwinJetSimulateConfig, SI.
+  const double deg = M_PI / 180.0;
+  const std::map<std::string, double> noise = {
+      {"alpha", 0.05 * deg}, {"beta", 0.05 * deg}, {"q", 0.05 * deg}, {"theta", 0.05 * deg},
+      {"az", 0.03}};
+  for (const auto& [name, rms] : noise) EXPECT_NEAR(w.at(name) / rms, 1.0, 0.15) << name;
   // The estimate minimises ln det R: every parameter moved by a fifth of its
   // bound either way raises it (an independent check of the optimum: det R
   // is computed from the simulation, not from the weighted cost).
