@@ -1,60 +1,96 @@
-// The calibration: applied to a synthetic maneuver with known sensor errors it
-// gives back the analytic truth at the CG; the artifact round-trips and
-// conforms to schemas/calibration.schema.toml.
+// The calibration: applied to a simulated maneuver with known sensor errors
+// it gives back what perfect instruments at the CG read in the same flight
+// (`aeroid simulate`, same seed); the artifact round-trips and conforms to
+// schemas/calibration.schema.toml.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "core/error.h"
 #include "estimation/calibration.h"
-#include "estimation/kinematic_synthetic.h"
+#include "estimation/kinematic_test_case.h"
 #include "io/schema_check.h"
 #include "support/test_support.h"
 
 namespace aeroid {
 namespace {
 
-SyntheticKinematicOptions ErrorsWithoutNoise() {
-  SyntheticKinematicOptions o;
-  o.duration = 20.0;
-  o.output_noise.fill(0.0);
-  o.input_noise.fill(0.0);
-  const std::vector<std::pair<const char*, double>> e = {
-      {"b_q", 0.002},     {"k_q", 0.02},     {"b_V", 1.2},       {"k_V", -0.01},
-      {"b_alpha", 0.012}, {"k_alpha", 0.05}, {"b_beta", -0.006}, {"tau_alpha", 0.06},
-      {"b_theta", 0.004}, {"b_h", 30.0},     {"dx_air", 0.5}};
-  for (const auto& [n, v] : e) o.errors[FindKinematicGlobal(n)] = v;
-  return o;
+struct Worst {
+  double alpha = 0, beta = 0, airspeed = 0, theta = 0, altitude = 0;
+  bool sensors_left = true;
+};
+
+// 20 s of three-axis doublets in calm air without noise, recorded with
+// these errors by the twin-jet's sensors away from the CG, air data `delay`
+// late; the true calibration applied; the worst difference from what
+// perfect instruments at the CG read in the same flight.
+Worst ApplyTheTrueErrors(double delay) {
+  toml::table c = testing_kin::Config(1);
+  testing::ClearConfig(&c, "noise");
+  testing::SetConfig(&c, "turbulence", "enabled", toml::value<bool>(false));
+  testing::SetConfig(&c, "sensors", "air_data_delay", toml::value<double>(delay));
+  const std::vector<std::tuple<const char*, const char*, const char*, double>> e = {
+      {"b_q", "bias", "q", 0.002},          {"k_q", "scale_factor", "q", 0.02},
+      {"b_V", "bias", "airspeed", 1.2},     {"k_V", "scale_factor", "airspeed", -0.01},
+      {"b_alpha", "bias", "alpha", 0.012},  {"k_alpha", "scale_factor", "alpha", 0.05},
+      {"b_beta", "bias", "beta", -0.006},   {"b_theta", "bias", "theta", 0.004},
+      {"b_h", "bias", "altitude", 30.0}};
+  Calibration cal;
+  cal.value = Eigen::VectorXd::Zero(kin::kNumGlobal);
+  for (const auto& [name, section, channel, v] : e) {
+    testing::SetConfig(&c, section, channel, toml::value<double>(v));
+    cal.value[FindKinematicGlobal(name)] = v;
+  }
+  for (const char* tau : {"tau_V", "tau_alpha", "tau_beta"})
+    cal.value[FindKinematicGlobal(tau)] = delay;
+  Maneuver m = testing_kin::Maneuvers(c, 20.0)[0];
+  // The air-data sensors sit 0.5 m further aft than the maneuver says.
+  for (const char* s : {"alpha_vane", "beta_vane", "airspeed_probe"})
+    m.sensors[s].position_body.x() -= 0.5;
+  cal.value[FindKinematicGlobal("dx_air")] = 0.5;
+  ApplyCalibration(cal, &m);
+  const Maneuver perfect =
+      testing_kin::Maneuvers(testing_kin::PerfectInstruments(testing_kin::Config(1)), 20.0)[0];
+  Worst w;
+  EXPECT_EQ(perfect.num_samples(), m.num_samples());
+  // Skip the last samples: the delay correction holds the final value there.
+  for (int i = 0; i < std::min(m.num_samples(), perfect.num_samples()) - 3; ++i) {
+    w.alpha = std::max(w.alpha, std::abs(m.at("alpha")[i] - perfect.at("alpha")[i]));
+    w.beta = std::max(w.beta, std::abs(m.at("beta")[i] - perfect.at("beta")[i]));
+    w.airspeed = std::max(w.airspeed, std::abs(m.at("airspeed")[i] - perfect.at("airspeed")[i]));
+    w.theta = std::max(w.theta, std::abs(m.at("theta")[i] - perfect.at("theta")[i]));
+    w.altitude = std::max(w.altitude, std::abs(m.at("altitude")[i] - perfect.at("altitude")[i]));
+  }
+  w.sensors_left = m.sensors.count("alpha_vane") || m.sensors.count("accelerometer");
+  EXPECT_THROW(ApplyCalibration(cal, &m), InputError);  // applied twice
+  return w;
 }
 
-TEST(Calibration, ApplyingTheTrueErrorsGivesTheAnalyticAirDataAtTheCg) {
-  const SyntheticKinematicOptions o = ErrorsWithoutNoise();
-  Maneuver m = SyntheticKinematicManeuver(o);
-  Calibration cal;
-  cal.value = o.errors;
-  ApplyCalibration(cal, &m);
-  const auto truth = SyntheticKinematicStates(o);
-  double worst_alpha = 0, worst_beta = 0, worst_v = 0, worst_theta = 0, worst_h = 0;
-  // Skip the last samples: the delay correction holds the final value there.
-  for (int i = 0; i < m.num_samples() - 3; ++i) {
-    const AirAngles<double> at_cg =
-        AirAnglesFromVelocity(Eigen::Vector3d(truth.row(i).head<3>().transpose()));
-    worst_alpha = std::max(worst_alpha, std::abs(m.at("alpha")[i] - at_cg.alpha));
-    worst_beta = std::max(worst_beta, std::abs(m.at("beta")[i] - at_cg.beta));
-    worst_v = std::max(worst_v, std::abs(m.at("airspeed")[i] - at_cg.airspeed));
-    worst_theta = std::max(worst_theta, std::abs(m.at("theta")[i] - truth(i, 4)));
-    worst_h = std::max(worst_h, std::abs(m.at("altitude")[i] - truth(i, 6)));
-  }
-  // Linear interpolation of the 0.06 s alpha delay at 25 Hz leaves ~1e-5 rad,
-  // which the CG solve passes on to airspeed and sideslip, much reduced.
-  EXPECT_LT(worst_alpha, 5e-5);
-  EXPECT_LT(worst_beta, 1e-7);
-  EXPECT_LT(worst_v, 1e-4);
-  EXPECT_LT(worst_theta, 1e-12);
-  EXPECT_LT(worst_h, 1e-9);
-  EXPECT_EQ(m.sensors.count("alpha_vane"), 0u);
-  EXPECT_EQ(m.sensors.count("accelerometer"), 0u);
-  EXPECT_THROW(ApplyCalibration(cal, &m), InputError);
+TEST(Calibration, ApplyingTheTrueErrorsGivesTheAirDataOfPerfectInstrumentsAtTheCg) {
+  const Worst w = ApplyTheTrueErrors(0.0);
+  // What is left is the CSV files' rounding (1e-6 deg, 1e-4 kn, 0.01 ft).
+  EXPECT_LT(w.alpha, 1e-7);
+  EXPECT_LT(w.beta, 1e-7);
+  EXPECT_LT(w.airspeed, 1e-4);
+  EXPECT_LT(w.theta, 1e-7);
+  EXPECT_LT(w.altitude, 5e-3);
+  EXPECT_FALSE(w.sensors_left);
+}
+
+TEST(Calibration, UndoesAnAirDataDelayToWellBelowTheNoise) {
+  // 0.06 s = 1.2 samples at 20 Hz, read back by interpolation between the
+  // samples of a doublet maneuver: measured 1.4e-4 rad in alpha (0.008 deg,
+  // a sixth of the archive's 0.05 deg noise), 7.5e-5 rad in beta, 7.8e-4
+  // m/s in airspeed; without the delay these are 1e-8 (the test above).
+  const Worst w = ApplyTheTrueErrors(0.06);
+  const double deg = M_PI / 180.0;
+  EXPECT_LT(w.alpha, 0.25 * 0.05 * deg);
+  EXPECT_LT(w.beta, 0.25 * 0.05 * deg);
+  EXPECT_LT(w.airspeed, 0.25 * 0.25);
+  EXPECT_LT(w.theta, 1e-7);
+  EXPECT_LT(w.altitude, 5e-3);
 }
 
 TEST(Calibration, ArtifactRoundTripsAndConformsToItsSchema) {

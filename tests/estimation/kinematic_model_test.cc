@@ -1,6 +1,6 @@
 // The kinematic model's state and output Jacobians against central
-// differences, and the model plus filter against an analytic synthetic
-// trajectory (independent of the model's own integration).
+// differences, and the model plus filter against the true states of a
+// flight from `aeroid simulate` (independent of the model's own integration).
 #include "estimation/kinematic_model.h"
 
 #include <gtest/gtest.h>
@@ -8,15 +8,13 @@
 #include "core/numeric_diff.h"
 #include "estimation/extended_kalman_filter.h"
 #include "estimation/kinematic_data.h"
-#include "estimation/kinematic_synthetic.h"
+#include "estimation/kinematic_test_case.h"
 
 namespace aeroid {
 namespace {
 
 KinematicData SomeData() {
-  SyntheticKinematicOptions o;
-  o.duration = 4.0;
-  return KinematicDataFromManeuver(SyntheticKinematicManeuver(o),
+  return KinematicDataFromManeuver(testing_kin::Maneuvers(testing_kin::Config(1), 4.0)[0],
                                    {"airspeed", "alpha", "beta", "phi", "theta", "psi", "altitude"},
                                    false);
 }
@@ -88,37 +86,49 @@ TEST(KinematicModel, GustOutputJacobianMatchesCentralDifferences) {
   EXPECT_LT((y - y2).head<3>().cwiseAbs().maxCoeff(), 1e-12);
 }
 
-TEST(KinematicModel, FilterReproducesAnAnalyticTrajectoryWithTrueSensorErrors) {
-  SyntheticKinematicOptions o;
-  o.duration = 30.0;
-  o.output_noise.fill(0.0);
-  o.input_noise.fill(0.0);
-  o.errors[kin::kBiasIn + 2] = 0.1;     // b_az
-  o.errors[kin::kScaleOut + 1] = 0.05;  // k_alpha
-  o.errors[kin::kBiasOut + 1] = 0.01;   // b_alpha
-  o.errors[kin::kDelayOut + 0] = 0.03;  // tau_V
-  o.wind_ned = Eigen::Vector3d(6.0, -4.0, 0.0);
-  const Maneuver m = SyntheticKinematicManeuver(o);
+TEST(KinematicModel, FilterReproducesASimulatedFlightWithTrueSensorErrors) {
+  // A 30 s three-axis-doublet maneuver in calm air, noise-free, with sensor
+  // errors and the twin-jet's sensor positions; the filter is given the true
+  // errors and the true initial state (the same flight with perfect
+  // instruments: same seed, same trajectory).
+  toml::table c = testing_kin::Config(1);
+  testing::ClearConfig(&c, "noise");
+  testing::SetConfig(&c, "turbulence", "enabled", toml::value<bool>(false));
+  testing::SetConfig(&c, "bias", "az", toml::value<double>(0.1));
+  testing::SetConfig(&c, "bias", "alpha", toml::value<double>(0.01));
+  testing::SetConfig(&c, "scale_factor", "alpha", toml::value<double>(0.05));
+  testing::SetConfig(&c, "sensors", "air_data_delay", toml::value<double>(0.03));
+  Eigen::VectorXd errors = Eigen::VectorXd::Zero(kin::kNumGlobal);
+  errors[FindKinematicGlobal("b_az")] = 0.1;
+  errors[FindKinematicGlobal("b_alpha")] = 0.01;
+  errors[FindKinematicGlobal("k_alpha")] = 0.05;
+  for (const char* tau : {"tau_V", "tau_alpha", "tau_beta"}) errors[FindKinematicGlobal(tau)] = 0.03;
+  const Maneuver m = testing_kin::Maneuvers(c, 0.0)[0];
   const KinematicData d = KinematicDataFromManeuver(
       m, {"airspeed", "alpha", "beta", "phi", "theta", "psi", "altitude"}, false);
-  const auto truth = SyntheticKinematicStates(o);
+  const auto truth = testing_kin::TrueKinematicStates(
+      testing_kin::Maneuvers(testing_kin::PerfectInstruments(c), 0.0)[0]);
+  ASSERT_EQ(truth.rows(), d.n);
   Eigen::VectorXd l(kin::kNumLocal);
-  l << truth.row(0).transpose(), o.wind_ned;
+  l << truth.row(0).transpose(), Eigen::Vector3d::Zero();
   KinematicNoise noise;
   noise.output_rms = {0.1, 0.001, 0.001, 0.001, 0.001, 0.001, 0.5};
   noise.input_rms = {0.02, 0.02, 0.02, 0.0005, 0.0005, 0.0005};
   noise.initial_sigma = {0.1, 0.1, 0.1, 1e-3, 1e-3, 1e-3, 0.1};
   KinematicFilterOutput<double> out;
-  ASSERT_TRUE(RunKinematicFilter(d, o.errors.data(), l.data(), noise, true, &out));
-  // Innovations far below the noise levels the filter assumes: the model, the
-  // Heun discretisation and the sensor equations agree with the analytic truth.
-  // (angular accelerations here come from differentiated rates: 2nd order.)
+  ASSERT_TRUE(RunKinematicFilter(d, errors.data(), l.data(), noise, true, &out));
+  // Innovations well below the noise levels the filter assumes: the model,
+  // its Heun discretisation at 20 Hz, the delay line and the sensor
+  // equations agree with the simulated flight. (The angular accelerations
+  // come from differentiated rates: 2nd order.) Measured at seed 1: 0.0032
+  // m/s, 3.7e-4 rad (alpha), 1.9e-4 rad (beta), 0.010 m; theta within
+  // 1.4e-4 rad of the truth.
   const auto inn = out.innovation;
-  EXPECT_LT(inn.col(0).cwiseAbs().maxCoeff(), 0.02);  // m/s
-  EXPECT_LT(inn.col(1).cwiseAbs().maxCoeff(), 2e-4);  // rad
-  EXPECT_LT(inn.col(2).cwiseAbs().maxCoeff(), 2e-4);  // rad
-  EXPECT_LT(inn.col(6).cwiseAbs().maxCoeff(), 0.05);  // m
-  EXPECT_LT((out.state - truth).cwiseAbs().col(4).maxCoeff(), 1e-4);
+  EXPECT_LT(inn.col(0).cwiseAbs().maxCoeff(), 0.02);  // m/s (filter: 0.1)
+  EXPECT_LT(inn.col(1).cwiseAbs().maxCoeff(), 5e-4);  // rad (filter: 1e-3)
+  EXPECT_LT(inn.col(2).cwiseAbs().maxCoeff(), 5e-4);  // rad
+  EXPECT_LT(inn.col(6).cwiseAbs().maxCoeff(), 0.05);  // m (filter: 0.5)
+  EXPECT_LT((out.state - truth).cwiseAbs().col(4).maxCoeff(), 2e-4);
 }
 
 TEST(KinematicFilter, SparseCovariancePropagationEqualsTheDenseFormula) {

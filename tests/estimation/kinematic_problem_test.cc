@@ -8,7 +8,7 @@
 
 #include "core/numeric_diff.h"
 #include "estimation/kinematic_data.h"
-#include "estimation/kinematic_synthetic.h"
+#include "estimation/kinematic_test_case.h"
 
 namespace aeroid {
 namespace {
@@ -25,12 +25,11 @@ KinematicNoise TestNoise() {
 }
 
 void ExpectJetJacobiansMatchCentralDifferences(const KinematicNoise& noise) {
-  SyntheticKinematicOptions o;
-  o.duration = 6.0;
-  o.errors[kin::kBiasIn + 2] = 0.1;
-  o.errors[kin::kDelayOut + 1] = 0.05;
+  toml::table c = testing_kin::Config(1);
+  testing::SetConfig(&c, "bias", "az", toml::value<double>(0.1));
+  testing::SetConfig(&c, "sensors", "air_data_delay", toml::value<double>(0.05));
   std::vector<KinematicData> data = {
-      KinematicDataFromManeuver(SyntheticKinematicManeuver(o), kAllOutputs, false)};
+      KinematicDataFromManeuver(testing_kin::Maneuvers(c, 6.0)[0], kAllOutputs, false)};
   KinematicLayout layout;
   layout.global = Eigen::VectorXd::Zero(kin::kNumGlobal);
   for (const char* name : {"b_ax", "b_az", "k_az", "b_q", "k_p", "b_V", "k_alpha", "b_alpha",
@@ -95,10 +94,8 @@ TEST(KinematicProblem, JetJacobiansMatchCentralDifferencesWithGustStates) {
 }
 
 TEST(KinematicProblem, ReportsDivergenceInsteadOfReturningGarbage) {
-  SyntheticKinematicOptions o;
-  o.duration = 4.0;
-  std::vector<KinematicData> data = {
-      KinematicDataFromManeuver(SyntheticKinematicManeuver(o), kAllOutputs, false)};
+  std::vector<KinematicData> data = {KinematicDataFromManeuver(
+      testing_kin::Maneuvers(testing_kin::Config(1), 4.0)[0], kAllOutputs, false)};
   KinematicLayout layout;
   layout.global = Eigen::VectorXd::Zero(kin::kNumGlobal);
   layout.free_global = {FindKinematicGlobal("b_ax")};

@@ -11,7 +11,7 @@
 #include "estimation/aero_test_case.h"
 #include "estimation/kinematic_data.h"
 #include "estimation/kinematic_problem.h"
-#include "estimation/kinematic_synthetic.h"
+#include "estimation/kinematic_test_case.h"
 
 namespace aeroid {
 namespace {
@@ -54,10 +54,9 @@ TEST(AeroProblem, MarksTheRowsOfMissingMeasurementsAsNotMeasured) {
 }
 
 TEST(KinematicProblem, MarksTheRowsOfMissingMeasurementsAsNotMeasured) {
-  SyntheticKinematicOptions o;
-  o.duration = 4.0;
-  std::vector<KinematicData> data = {KinematicDataFromManeuver(
-      SyntheticKinematicManeuver(o), {"airspeed", "alpha", "beta", "theta"}, false)};
+  std::vector<KinematicData> data = {
+      KinematicDataFromManeuver(testing_kin::Maneuvers(testing_kin::Config(1), 4.0)[0],
+                                {"airspeed", "alpha", "beta", "theta"}, false)};
   const int alpha = 1;  // kinematic output index
   for (int i : {5, 9}) data[0].outputs(i, alpha) = kNaN;
   KinematicLayout layout;
