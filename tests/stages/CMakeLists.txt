@@ -3,13 +3,13 @@ aeroid_add_test(aeroid_ingest_stage_test
   LIBS aeroid_stages)
 aeroid_add_test(aeroid_kinematic_stage_test
   SOURCES kinematic_test.cc kinematic_real_data_test.cc
-  LIBS aeroid_stages)
+  LIBS aeroid_stages aeroid_test_simulate)
 aeroid_add_test(aeroid_estimate_stage_test
   SOURCES estimate_test.cc textbook_cases_test.cc
-  LIBS aeroid_stages)
+  LIBS aeroid_stages aeroid_test_simulate)
 aeroid_add_test(aeroid_structure_stage_test
   SOURCES structure_test.cc
-  LIBS aeroid_stages)
+  LIBS aeroid_stages aeroid_test_simulate)
 aeroid_add_test(aeroid_simulate_test
   SOURCES simulate_test.cc synthetic_air_data_test.cc
   LIBS aeroid_stages)
@@ -21,10 +21,10 @@ aeroid_add_test(aeroid_new_aircraft_test
   LIBS aeroid_stages)
 aeroid_add_test(aeroid_validate_stage_test
   SOURCES validate_test.cc
-  LIBS aeroid_stages)
+  LIBS aeroid_stages aeroid_test_simulate)
 aeroid_add_test(aeroid_reproducible_test
   SOURCES reproducible_test.cc
   LIBS aeroid_stages)
 aeroid_add_test(aeroid_stage_faults_test
   SOURCES stage_faults_test.cc
-  LIBS aeroid_stages)
+  LIBS aeroid_stages aeroid_test_simulate)

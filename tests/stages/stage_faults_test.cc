@@ -19,7 +19,7 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "estimation/aero_test_case.h"
-#include "estimation/kinematic_synthetic.h"
+#include "estimation/kinematic_test_case.h"
 #include "io/artifact.h"
 #include "io/artifact_atomic.h"
 #include "stages/estimate.h"
@@ -173,7 +173,7 @@ TEST(IngestFaults, RemovesTheTemporariesOfKilledWritersAndKeepsThoseOfLiveOnes) 
                                                        "m102.h5"}));
 }
 
-// Estimate options on the small synthetic jet of tests/estimation.
+// Estimate options on the synthetic twin-jet case of tests/estimation.
 struct JetCase {
   std::string dir;
   EstimateOptions options;
@@ -189,14 +189,13 @@ JetCase MakeJetCase() {
   c.options.taus_s = {0.05, 0.5};
   c.options.initial_states = {"u", "w", "q", "theta"};
   c.options.output_biases = {"alpha"};
-  c.options.prediction = "heun";
   c.options.max_iterations = 3;
   c.options.num_threads = 2;
   return c;
 }
 
 std::vector<Maneuver> Jet() {
-  return testing_aero::SyntheticArchive(testing_aero::TruthModel(), 2, 10.0, 1.0, "heun");
+  return testing_aero::SyntheticArchive(2, 10.0);
 }
 
 // Progress lines of the stage run by `fn`.
@@ -227,7 +226,7 @@ TEST(StageOutputs, EstimateRefusesAnUnwritableOutputBeforeItWorks) {
     c.options.output = out;
     std::vector<std::string> lines;
     try {
-      lines = LinesOf([&] { RunEstimateOnManeuvers(c.options, MakeLinearBaselineJet(), Jet()); });
+      lines = LinesOf([&] { RunEstimateOnManeuvers(c.options, testing_aero::Baseline(), Jet()); });
       ADD_FAILURE() << out << " was accepted";
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find(out), std::string::npos) << e.what();
@@ -238,9 +237,7 @@ TEST(StageOutputs, EstimateRefusesAnUnwritableOutputBeforeItWorks) {
 
 TEST(StageOutputs, KinematicRefusesAnUnwritableOutputBeforeItWorks) {
   const std::string dir = testing::ScratchDir();
-  SyntheticKinematicOptions so;
-  so.duration = 10.0;
-  const std::vector<Maneuver> archive = {SyntheticKinematicManeuver(so)};
+  const std::vector<Maneuver> archive = testing_kin::Maneuvers(testing_kin::Config(1), 10.0);
   for (const std::string& out : UnwritableOutputs(dir)) {
     KinematicOptions o;
     o.noise_cycles = 0;
@@ -267,7 +264,7 @@ TEST(StageOutputs, EstimateKeepsItsResultInTheSummaryWhenTheArtifactCannotBeWrit
     fs::remove_all(c.dir + "/out");
     std::ofstream(c.dir + "/out") << "not a folder";
   });
-  const EstimateSummary s = RunEstimateOnManeuvers(c.options, MakeLinearBaselineJet(), Jet());
+  const EstimateSummary s = RunEstimateOnManeuvers(c.options, testing_aero::Baseline(), Jet());
   SetProgressSink(old);
   ASSERT_TRUE(sabotaged);
   EXPECT_EQ(s.maneuvers, 2);
@@ -288,7 +285,7 @@ TEST(StageProgress, EstimateShowsEachTauCaseAndEachIteration) {
   JetCase c = MakeJetCase();
   EstimateSummary s;
   const std::vector<std::string> lines =
-      LinesOf([&] { s = RunEstimateOnManeuvers(c.options, MakeLinearBaselineJet(), Jet()); });
+      LinesOf([&] { s = RunEstimateOnManeuvers(c.options, testing_aero::Baseline(), Jet()); });
   int cases = 0, iterations = 0;
   for (const std::string& l : lines) {
     cases += l.find("estimate: tau case") == 0;
