@@ -37,14 +37,13 @@ TEST(Estimate, WritesAModelArtifactThatFollowsItsSchemaAndReadsBack) {
   options.taus_s = {0.05, 0.5};
   options.initial_states = {"u", "w", "q", "theta"};
   options.output_biases = {"alpha"};
-  options.prediction = "heun";
   options.num_threads = 2;
   std::string error;
   ASSERT_TRUE(options.IsValid(&error)) << error;
   std::vector<Maneuver> archive =
-      testing_aero::SyntheticArchive(testing_aero::TruthModel(), 2, 10.0, 1.0, "heun");
+      testing_aero::SyntheticArchive(2, 10.0);
   const EstimateSummary s =
-      RunEstimateOnManeuvers(options, MakeLinearBaselineJet(), std::move(archive));
+      RunEstimateOnManeuvers(options, testing_aero::Baseline(), std::move(archive));
   EXPECT_EQ(s.maneuvers, 2);
   ASSERT_EQ(s.cases.size(), 2u);
   EXPECT_LT(s.output_error_cost_identified, 0.2 * s.output_error_cost_apriori);
@@ -119,12 +118,11 @@ TEST(Estimate, WeighsChannelsByTheCalibrationsNoiseLevelsUnlessGiven) {
   options.structure = structure;
   options.taus_s = {0.05};
   options.max_iterations = 2;
-  options.prediction = "heun";
   options.num_threads = 2;
   options.noise_channels = {"alpha"};
   options.noise_rms = {0.002};
   const std::vector<Maneuver> archive =
-      testing_aero::SyntheticArchive(testing_aero::TruthModel(), 2, 6.0, 1.0, "heun");
+      testing_aero::SyntheticArchive(2, 6.0);
   for (const Maneuver& m : archive) {
     const std::string path = dir + "/" + m.info.id + ".h5";
     WriteManeuverArtifact(path, m, Provenance{"test", {}, {}});
@@ -135,7 +133,7 @@ TEST(Estimate, WeighsChannelsByTheCalibrationsNoiseLevelsUnlessGiven) {
   cal.input_noise = {0.031, 0.032, 0.033, 0.0007, 0.0008, 0.0009};
   options.calibration = dir + "/calibration.h5";
   WriteCalibrationArtifact(options.calibration, cal, Provenance{"test", {}, {}});
-  const EstimateSummary s = RunEstimate(options, MakeLinearBaselineJet());
+  const EstimateSummary s = RunEstimate(options, testing_aero::Baseline());
   std::map<std::string, EstimateWeight> w;
   for (const EstimateWeight& e : s.weights) w[e.channel] = e;
   ASSERT_EQ(w.size(), options.outputs.size());
@@ -169,12 +167,11 @@ TEST(Estimate, ReportsAnAprioriModelThatDivergesInsteadOfACostOfZero) {
   EstimateOptions options;
   options.structure = structure;
   options.taus_s = {0.05};
-  options.prediction = "heun";
   options.num_threads = 2;
   std::vector<Maneuver> archive =
-      testing_aero::SyntheticArchive(testing_aero::TruthModel(), 2, 10.0, 1.0, "heun");
+      testing_aero::SyntheticArchive(2, 10.0);
   const EstimateSummary s =
-      RunEstimateOnManeuvers(options, MakeLinearBaselineJet(), std::move(archive));
+      RunEstimateOnManeuvers(options, testing_aero::Baseline(), std::move(archive));
   EXPECT_EQ(s.output_error_diverged_apriori, 2);
   EXPECT_EQ(s.output_error_diverged_identified, 0);
   EXPECT_GT(s.output_error_cost_identified, 0.0);
@@ -193,12 +190,11 @@ TEST(Estimate, HoldsAKnotTheManeuversNeverReachAndSaysSo) {
   options.structure = structure;
   options.output = dir + "/model.h5";
   options.taus_s = {0.05};
-  options.prediction = "heun";
   options.num_threads = 2;
   std::vector<Maneuver> archive =
-      testing_aero::SyntheticArchive(testing_aero::TruthModel(), 2, 10.0, 1.0, "heun");
+      testing_aero::SyntheticArchive(2, 10.0);
   const EstimateSummary s =
-      RunEstimateOnManeuvers(options, MakeLinearBaselineJet(), std::move(archive));
+      RunEstimateOnManeuvers(options, testing_aero::Baseline(), std::move(archive));
   int held = -1;
   for (size_t j = 0; j < s.parameters.size(); ++j) {
     const EstimateParameter& p = s.parameters[j];

@@ -56,8 +56,15 @@ const Fixture& SharedFixture() {
     std::filesystem::create_directories(f.dir);
     const std::string structure = f.dir + "/structure.toml";
     std::ofstream(structure) << testing_aero::kStructureToml;
+    // Four three-axis-doublet maneuvers (30 s, each at its own flight
+    // condition), so that the held-out ones excite what the training ones
+    // identify. (With the first 8 s of the four test-archive types, the
+    // identified model was worse than the a priori one in q on the held-out
+    // bank-to-bank roll, calm or not: 0.0121 against 0.0120 rad/s rms.)
     std::vector<Maneuver> archive =
-        testing_aero::SyntheticArchive(testing_aero::TruthModel(), 4, 8.0, 1.0, "heun");
+        testing_aero::SyntheticArchive(testing_aero::TruthModel(), 4, 0.0, [](toml::table* c) {
+          testing::SetConfig(c, "archive", "types", toml::array{"three_axis_doublets"});
+        });
     for (size_t k = 0; k < archive.size(); ++k) {
       Maneuver& m = archive[k];
       m.info.maneuver_type = k % 2 == 0 ? "doublet" : "3211";
@@ -75,9 +82,8 @@ const Fixture& SharedFixture() {
     e.output = f.model = f.dir + "/model.h5";
     e.taus_s = {0.05, 0.5};
     e.max_iterations = 8;
-    e.prediction = "heun";
     e.num_threads = 2;
-    RunEstimate(e, MakeLinearBaselineJet());
+    RunEstimate(e, testing_aero::Baseline());
     return f;
   }();
   return f;
@@ -95,7 +101,7 @@ ValidateOptions BaseOptions(const Fixture& f, const std::string& out) {
 TEST(Validate, HoldsOutTheManeuversTheEstimateDidNotUseAndBeatsTheAprioriModelOnThem) {
   const Fixture& f = SharedFixture();
   const std::string out = testing::ScratchDir();
-  const ValidateSummary s = RunValidate(BaseOptions(f, out), MakeLinearBaselineJet());
+  const ValidateSummary s = RunValidate(BaseOptions(f, out), testing_aero::Baseline());
   EXPECT_EQ(s.termination, ValidateTermination::kCompleted);
   ASSERT_EQ(s.maneuvers.size(), 4u);
   EXPECT_FALSE(s.maneuvers[0].held_out);
@@ -139,7 +145,7 @@ TEST(Validate, HoldsOutTheManeuversTheEstimateDidNotUseAndBeatsTheAprioriModelOn
 TEST(Validate, StoresMetricsThatMatchItsStoredTimeHistories) {
   const Fixture& f = SharedFixture();
   const std::string out = testing::ScratchDir();
-  const ValidateSummary s = RunValidate(BaseOptions(f, out), MakeLinearBaselineJet());
+  const ValidateSummary s = RunValidate(BaseOptions(f, out), testing_aero::Baseline());
   ArtifactReader r(s.artifact, "aeroid.validation", 1);
   const auto channels = r.ReadStrings("/channels/names");
   const auto units = r.ReadStrings("/channels/units");
@@ -167,7 +173,7 @@ TEST(Validate, WritesTheSameBytesWhateverTheThreadCount) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
     ValidateOptions o = BaseOptions(f, out);
     o.num_threads = 0;
-    runs.push_back(RunValidate(o, MakeLinearBaselineJet()));
+    runs.push_back(RunValidate(o, testing_aero::Baseline()));
     bytes.push_back(ReadText(o.output));
   }
   ASSERT_FALSE(bytes[0].empty());
@@ -194,7 +200,7 @@ TEST(Validate, LetsABadManeuverFailAloneAndNamesIt) {
   WriteManeuverArtifact(no_air_data, m, Provenance{"test", {}, {}});
   o.maneuvers.insert(o.maneuvers.begin() + 1, broken);
   o.maneuvers.push_back(no_air_data);
-  const ValidateSummary s = RunValidate(o, MakeLinearBaselineJet());
+  const ValidateSummary s = RunValidate(o, testing_aero::Baseline());
   EXPECT_EQ(s.termination, ValidateTermination::kSomeFailed);
   EXPECT_EQ(s.maneuvers.size(), 4u);
   EXPECT_EQ(s.outcome.items, 6);
@@ -204,7 +210,7 @@ TEST(Validate, LetsABadManeuverFailAloneAndNamesIt) {
   EXPECT_NE(s.BriefReport().find("no_air_data"), std::string::npos);
   // Nothing usable at all is an InputError, not an empty artifact.
   o.maneuvers = {broken};
-  EXPECT_THROW(RunValidate(o, MakeLinearBaselineJet()), InputError);
+  EXPECT_THROW(RunValidate(o, testing_aero::Baseline()), InputError);
 }
 
 TEST(Validate, RejectsBadOptionsWithAMessage) {
@@ -239,7 +245,7 @@ TEST(ValidateReport, OpensOfflineInHeadlessChromiumWithEveryPlotDrawnAndNoScript
   const std::string out = testing::ScratchDir();
   ValidateOptions o = BaseOptions(f, out);
   o.report = out + "/report";
-  const ValidateSummary s = RunValidate(o, MakeLinearBaselineJet());
+  const ValidateSummary s = RunValidate(o, testing_aero::Baseline());
   const std::string html = ReadText(o.report + "/index.html");
   ASSERT_FALSE(html.empty());
   ASSERT_TRUE(std::filesystem::exists(o.report + "/plotly.min.js"));
