@@ -17,9 +17,11 @@ target_compile_definitions(bench_dynamics PRIVATE AEROID_SOURCE_DIR="${PROJECT_S
 
 add_executable(bench_kinematic bench_kinematic.cc)
 target_link_libraries(bench_kinematic PRIVATE aeroid_stages CLI11::CLI11)
+target_compile_definitions(bench_kinematic PRIVATE AEROID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(bench_estimate bench_estimate.cc)
-target_link_libraries(bench_estimate PRIVATE aeroid_estimation CLI11::CLI11)
+target_link_libraries(bench_estimate PRIVATE aeroid_stages CLI11::CLI11)
+target_compile_definitions(bench_estimate PRIVATE AEROID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(bench_ingest bench_ingest.cc)
 target_link_libraries(bench_ingest PRIVATE aeroid_stages CLI11::CLI11)

@@ -1,27 +1,36 @@
 // Benchmark of the aerodynamic-mode estimation at the paper's scale: 90
-// increment parameters over 90,000 samples (50 maneuvers of 90 s at 20 Hz;
-// the paper's run took about 40 h for its whole schedule). Prints the time of
+// increment parameters over 90,000 samples (150 maneuvers of 30 s at 20 Hz
+// from `aeroid simulate`: the twin-jet archive of workflows/simulate/
+// twinjet.toml with a random 90-parameter truth increment, simulated and
+// ingested into --work; the paper's run took about 40 h for its whole
+// schedule). Prints the time of
 // one residual + Jacobian evaluation of the archive (with each maneuver's
 // normal-equation block, as the LM forms it) and of the whole four-case tau
 // schedule, on 1 and 2 threads, and the peak memory (getrusage).
 // With --bounds it also times ComputeParameterStatistics (one evaluation with
 // Jacobians and normals, plus the white and the coloured Cramer-Rao bounds);
 // --no-schedule skips the schedules.
-//   bench_estimate [--maneuvers 50] [--duration 90] [--iterations 6] [--bounds] [--no-schedule]
+//   bench_estimate [--maneuvers 150] [--iterations 6] [--bounds] [--no-schedule] [--work DIR]
 #include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <random>
 
 #include <CLI/CLI.hpp>
 
 #include "core/parallel.h"
-#include "estimation/aero_synthetic.h"
 #include "estimation/increment_binding.h"
 #include "estimation/tau_schedule.h"
+#include "io/maneuver_artifact.h"
+#include "io/options_toml.h"
+#include "model/aircraft_config.h"
 #include "model/model_structure.h"
+#include "stages/ingest.h"
+#include "stages/simulate.h"
 
 using namespace aeroid;
 
@@ -32,12 +41,12 @@ const char* kStructure = R"(
 format = "aeroid-model-structure-1"
 name = "bench 90"
 [reference]
-wing_area = 30.0972
-span = 14.49
-chord = 1.215
+wing_area = 50.0
+span = 20.0
+chord = 2.7
 [knots]
 alpha = {values = [-2, 1, 4, 7, 10], unit = "deg"}
-mach = {values = [0.25, 0.3, 0.35, 0.4, 0.45]}
+mach = {values = [0.35, 0.41, 0.47, 0.53, 0.6]}
 [[term]]
 coefficient = "CL"
 name = "alpha_mach"
@@ -95,11 +104,14 @@ double PeakRssMb() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int maneuvers = 50, iterations = 6;
-  double duration = 90.0;
+  namespace fs = std::filesystem;
+  int maneuvers = 150, iterations = 6;
+  std::string work = "/tmp/aeroid-bench-estimate";
+  const std::string config_path =
+      std::string(AEROID_SOURCE_DIR) + "/workflows/simulate/twinjet.toml";
   CLI::App app("aerodynamic-mode estimation benchmark");
-  app.add_option("--maneuvers", maneuvers, "maneuvers in the archive");
-  app.add_option("--duration", duration, "seconds per maneuver (20 Hz)");
+  app.add_option("--maneuvers", maneuvers, "maneuvers in the archive (30 s each, 20 Hz)");
+  app.add_option("--work", work, "work folder (archive and maneuver artifacts)");
   app.add_option("--iterations", iterations, "LM iterations per tau case at most");
   bool bounds = false, no_schedule = false;
   app.add_flag("--bounds", bounds, "also time the Cramer-Rao bounds (white and coloured)");
@@ -116,27 +128,40 @@ int main(int argc, char** argv) {
     theta[j] = scale * normal(rng);
   }
   truth.SetParameterValues(theta);
-  const Aircraft apriori = MakeLinearBaselineJet();
-  Aircraft flown = WithIncrement(apriori, truth, truth.parameter_values());
-  flown.engine_scale = 0.9;
-
+  // The twin-jet archive's config with this truth, K_e 0.9 and count.
   auto t0 = std::chrono::steady_clock::now();
-  std::vector<Maneuver> archive(maneuvers);
-  ParallelFor(maneuvers, 2, [&](int k) {
-    SyntheticManeuverSpec s;
-    s.id = "m" + std::to_string(k);
-    s.airspeed_mps = 95.0 + 10.0 * (k % 5);
-    s.altitude_m = 1500.0 + 500.0 * (k % 4);
-    s.duration_s = duration;
-    s.aileron_rad = 0.03;
-    s.rudder_rad = 0.03;
-    s.thrust_step = (k % 2 == 0) ? 0.2 : -0.2;
-    s.seed = 1000 + k;
-    archive[k] = SimulateManeuver(flown, s);
-  });
+  fs::remove_all(work);
+  fs::create_directories(work);
+  std::ofstream(work + "/truth_increment.toml") << WriteModelStructureToml(truth);
+  toml::table sim = ParseTomlFile(config_path);
+  const fs::path sim_dir = fs::path(config_path).parent_path();
+  const std::string aircraft_path =
+      (sim_dir / *sim["truth"]["aircraft"].value<std::string>()).lexically_normal().string();
+  sim["truth"].as_table()->insert_or_assign("aircraft", aircraft_path);
+  sim["truth"].as_table()->insert_or_assign("increment", work + "/truth_increment.toml");
+  sim["truth"].as_table()->insert_or_assign("engine_scale", 0.9);
+  std::ofstream(work + "/simulate.toml") << sim << "\n";
+  SimulateOptions so;
+  so.config = work + "/simulate.toml";
+  so.output = work + "/archive";
+  so.maneuvers = maneuvers;
+  so.num_threads = 2;
+  RunSimulate(so);
+  IngestOptions io;
+  io.inputs = {work + "/archive/raw"};
+  io.channel_map = work + "/archive/channel_map.toml";
+  io.manifest = work + "/archive/manifest.csv";
+  io.output = work + "/maneuvers";
+  io.num_threads = 2;
+  std::vector<Maneuver> archive;
+  for (const IngestedManeuver& m : RunIngest(io).written)
+    archive.push_back(ReadManeuverArtifact(m.artifact));
+  maneuvers = static_cast<int>(archive.size());
+  const Aircraft apriori = LoadAircraftConfig(aircraft_path);
   long samples = 0;
   for (const Maneuver& m : archive) samples += m.num_samples();
-  std::printf("archive: %d maneuvers, %ld samples, %d parameters (simulated in %.1f s)\n",
+  std::printf(
+      "archive: %d maneuvers, %ld samples, %d parameters (aeroid simulate + ingest in %.1f s)\n",
               maneuvers, samples, truth.parameter_count(), Seconds(t0));
 
   AeroProblemConfig config;

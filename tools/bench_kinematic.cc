@@ -1,23 +1,30 @@
-// Benchmark of the kinematic stage: synthetic maneuvers (default 1,000 of
-// 60 s at 25 Hz, with known sensor errors), maneuvers per second on 1 and 2
+// Benchmark of the kinematic stage: synthetic maneuvers from `aeroid
+// simulate` (default 1,000 of the twin-jet archive, workflows/simulate/
+// twinjet.toml: 30 s at 25 Hz, with its sensor errors; simulated and
+// ingested into --work), maneuvers per second on 1 and 2
 // threads for (a) one evaluation of every maneuver's weighted innovations and
 // exact Jet Jacobians (the unit of work of each Levenberg-Marquardt
 // iteration) and (b) the whole stage (LM fits, statistics; noise updates as
 // --noise-cycles says), and whether both thread counts give identical numbers.
 // --gusts runs the filter with its three gust (turbulence) states.
-//   bench_kinematic --maneuvers 1000 --duration 60 --rate 25 --iterations 3 [--gusts]
+//   bench_kinematic --maneuvers 1000 --rate 25 --iterations 3 [--gusts] [--work DIR]
 #include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 
 #include "core/parallel.h"
 #include "core/progress.h"
 #include "estimation/kinematic_data.h"
 #include "estimation/kinematic_noise.h"
 #include "estimation/kinematic_problem.h"
-#include "estimation/kinematic_synthetic.h"
+#include "io/maneuver_artifact.h"
+#include "io/options_toml.h"
+#include "stages/ingest.h"
 #include "stages/kinematic.h"
+#include "stages/simulate.h"
 
 namespace {
 double Seconds(std::chrono::steady_clock::time_point t0) {
@@ -27,34 +34,53 @@ double Seconds(std::chrono::steady_clock::time_point t0) {
 
 int main(int argc, char** argv) {
   using namespace aeroid;
+  namespace fs = std::filesystem;
   int count = 1000, iterations = 3, noise_cycles = 0;
-  double duration = 60.0, rate = 25.0;
+  double rate = 25.0;
   bool gusts = false;
+  std::string work = "/tmp/aeroid-bench-kinematic";
+  const std::string config_path = std::string(AEROID_SOURCE_DIR) + "/workflows/simulate/twinjet.toml";
   CLI::App app{"kinematic stage benchmark"};
   app.add_option("--maneuvers", count, "synthetic maneuvers");
-  app.add_option("--duration", duration, "s per maneuver");
   app.add_option("--rate", rate, "Hz");
+  app.add_option("--work", work, "work folder (archive and maneuver artifacts)");
   app.add_option("--iterations", iterations, "LM iterations of the whole-stage run");
   app.add_option("--noise-cycles", noise_cycles, "noise updates of the whole-stage run");
   app.add_flag("--gusts", gusts, "filter with gust states");
   CLI11_PARSE(app, argc, argv);
   SetProgressSink({});
 
-  const std::vector<std::pair<const char*, double>> errors = {
-      {"b_ax", 0.08}, {"b_az", 0.12}, {"b_q", -0.0015}, {"b_alpha", 0.012}, {"k_alpha", 0.06}};
+  // The twin-jet archive's config with this count and rate, its paths absolute.
   auto t0 = std::chrono::steady_clock::now();
-  std::vector<Maneuver> maneuvers(count);
-  ParallelFor(count, 2, [&](int k) {
-    SyntheticKinematicOptions o;
-    o.seed = k + 1;
-    o.duration = duration;
-    o.sample_rate = rate;
-    o.airspeed = 70.0 + (k % 10) * 10.0;
-    for (const auto& [n, v] : errors) o.errors[FindKinematicGlobal(n)] = v;
-    maneuvers[k] = SyntheticKinematicManeuver(o);
-  });
-  std::printf("generated %d maneuvers of %.0f s at %.0f Hz (%d samples each) in %.1f s\n", count,
-              duration, rate, maneuvers[0].num_samples(), Seconds(t0));
+  toml::table sim = ParseTomlFile(config_path);
+  const fs::path sim_dir = fs::path(config_path).parent_path();
+  for (const char* k : {"aircraft", "increment"})
+    if (auto p = sim["truth"][k].value<std::string>())
+      sim["truth"].as_table()->insert_or_assign(k, (sim_dir / *p).lexically_normal().string());
+  sim["archive"].as_table()->insert_or_assign("output_rate_hz", rate);
+  fs::remove_all(work);
+  fs::create_directories(work);
+  std::ofstream(work + "/simulate.toml") << sim << "\n";
+  SimulateOptions so;
+  so.config = work + "/simulate.toml";
+  so.output = work + "/archive";
+  so.maneuvers = count;
+  so.num_threads = 2;
+  RunSimulate(so);
+  IngestOptions io;
+  io.inputs = {work + "/archive/raw"};
+  io.channel_map = work + "/archive/channel_map.toml";
+  io.manifest = work + "/archive/manifest.csv";
+  io.output = work + "/maneuvers";
+  io.num_threads = 2;
+  const IngestSummary ingested = RunIngest(io);
+  std::vector<Maneuver> maneuvers;
+  for (const IngestedManeuver& m : ingested.written)
+    maneuvers.push_back(ReadManeuverArtifact(m.artifact));
+  count = static_cast<int>(maneuvers.size());
+  std::printf("simulated and ingested %d maneuvers (aeroid simulate, %s) at %.0f Hz (%d samples "
+              "each) in %.1f s\n",
+              count, config_path.c_str(), rate, maneuvers[0].num_samples(), Seconds(t0));
 
   KinematicOptions options;
   options.noise_cycles = noise_cycles;

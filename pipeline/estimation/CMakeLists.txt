@@ -15,7 +15,6 @@ add_library(aeroid_estimation
   kinematic_data.cc
   kinematic_model.cc
   kinematic_problem.cc
-  kinematic_synthetic.cc
   kinematic_noise.cc
   calibration.cc
   calibration_artifact.cc
@@ -25,7 +24,6 @@ add_library(aeroid_estimation
   simple_filter.cc
   aero_problem.cc
   maneuver_fit.cc
-  aero_synthetic.cc
   ml_noise.cc
   tau_schedule.cc
   model_artifact.cc
