@@ -28,3 +28,6 @@ aeroid_add_test(aeroid_reproducible_test
 aeroid_add_test(aeroid_stage_faults_test
   SOURCES stage_faults_test.cc
   LIBS aeroid_stages aeroid_test_simulate)
+aeroid_add_test(aeroid_ablation_test
+  SOURCES ablation_test.cc
+  LIBS aeroid_stages aeroid_test_simulate)
