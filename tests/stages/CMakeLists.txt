@@ -31,3 +31,6 @@ aeroid_add_test(aeroid_stage_faults_test
 aeroid_add_test(aeroid_ablation_test
   SOURCES ablation_test.cc
   LIBS aeroid_stages aeroid_test_simulate)
+aeroid_add_test(aeroid_truth_recovery_test
+  SOURCES truth_recovery_test.cc
+  LIBS aeroid_stages aeroid_test_simulate)
