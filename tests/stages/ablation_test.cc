@@ -127,7 +127,7 @@ TEST(Ablation, IdealArchiveSensorsAtTheCgNoInstrumentErrorsCalm) {
 // flown neighbours through the cubic spline, and their bounds do not count
 // it: CL.alpha[2] 0.0640 +- 0.0014 for 0.07 (4.3 bounds), CD.alpha[2]
 // 0.00894 +- 0.00034 for 0.012 (9.0), Cm.alpha[2] -0.01351 +- 0.000048 for
-// -0.015 (30.7); measured at c3b8049's estimator. Run with
+// -0.015 (30.7); measured at e312ff3's estimator. Run with
 // --gtest_also_run_disabled_tests.
 TEST(Ablation, DISABLED_AnUnflownKnotHeldAtZeroDoesNotBiasItsFlownNeighbours) {
   AEROID_REQUIRE_DEMO_AIRCRAFT();

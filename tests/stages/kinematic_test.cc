@@ -101,7 +101,7 @@ void ExpectRecoveredWithinThreeColouredBounds(const KinematicOptions& o, double 
 }
 
 // Disabled: fails on the default path (KinematicOptions as they default,
-// no gust states) in the demo's light turbulence. Measured (c3b8049's
+// no gust states) in the demo's light turbulence. Measured (e312ff3's
 // estimator): b_alpha at seed 1 is 0.0155 +- 0.00099 (coloured) for a
 // truth of 0.012, 3.6 bounds off; and the bounds are not informative:
 // b_V +- 1.55 (seed 1) and 0.88 (seed 11) m/s for a 1.5 m/s bias, b_az +-

@@ -101,7 +101,7 @@ TEST(DefaultPathRecovery, KinematicStageRecoversTheInstrumentErrorsWithinThreeCo
   ExpectWithinThreeColouredBounds(r.calibration);
 }
 
-// Disabled: fails. Measured at c3b8049's estimator (8 maneuvers, seed 1):
+// Disabled: fails. Measured at e312ff3's estimator (8 maneuvers, seed 1):
 // 2 of 11 estimates within 3 coloured bounds; CL.alpha[1] 0.0013 +- 0.0017
 // for 0.04 (22 bounds), Cn_stab.beta -0.0182 +- 0.00028 for -0.015 (11),
 // CL.alpha[0] 9.4, CL.alpha[2] 8.5, Cm.alpha[0..2] 7.6, 8.3, 8.2, Cm.q
@@ -119,7 +119,7 @@ TEST(DefaultPathRecovery, DISABLED_EstimateStageRecoversTheIncrementAndKeWithinT
 
 // The same archive with the kinematic stage's gust states (the demo
 // workflow's choice, workflows/kinematic/f16_demo.toml), estimate as it
-// defaults. Disabled: fails. Measured at c3b8049's estimator: every
+// defaults. Disabled: fails. Measured at e312ff3's estimator: every
 // calibration parameter within 1.4 coloured bounds (k_alpha 0.0436 +-
 // 0.0076), 10 of 11 estimates within 3, but CL.alpha[1] 0.0445 +- 0.00085
 // for 0.04 (5.3 bounds). Run with --gtest_also_run_disabled_tests.
