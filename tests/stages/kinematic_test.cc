@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
 
 #include <gtest/gtest.h>
@@ -18,8 +17,6 @@
 #include "core/progress.h"
 #include "estimation/kinematic_test_case.h"
 #include "io/options_toml.h"
-#include "stages/ingest.h"
-#include "stages/simulate.h"
 #include "support/test_support.h"
 
 namespace aeroid {
@@ -243,51 +240,25 @@ TEST_F(KinematicStage, RecoversFlowAngleErrorsInTurbulenceWithGustStates) {
   // the CG: the path users run (simulate -> ingest -> kinematic with the
   // demo's workflow config). Without gust states k_alpha came out 0.033 for
   // 0.04 on the demo archive.
-  if (!std::ifstream(testing::SharedPath("data/daveml/F16_aero.dml")).good())
+  if (!testing::DemoAircraftPresent())
     GTEST_SKIP() << "shared data absent: the F-16 DAVE-ML model (set AEROID_SHARED)";
-  const std::string dir = testing::ScratchDir();
   // The demo's config with the maneuvers that move alpha and beta most (the
-  // scale factors need the excursions); paths made absolute for the copy.
-  std::string text =
-      testing::ReadFileOrEmpty(testing::SourcePath("workflows/simulate/f16_demo.toml"));
-  auto replace = [&](const std::string& from, const std::string& to) {
-    const size_t at = text.find(from);
-    ASSERT_NE(at, std::string::npos) << from;
-    text.replace(at, from.size(), to);
-  };
-  replace("\"../aircraft/f16.toml\"",
-          "\"" + testing::SourcePath("workflows/aircraft/f16.toml") + "\"");
-  replace("\"f16_truth_increment.toml\"",
-          "\"" + testing::SourcePath("workflows/simulate/f16_truth_increment.toml") + "\"");
-  replace("[archive]\n",
-          "[archive]\ntypes = [\"large_amplitude_longitudinal\", \"pull_to_max_nz\", "
-          "\"wind_up_turn\", \"swept_sine_longitudinal\", \"three_axis_doublets\", "
-          "\"swept_sine_directional\", \"steady_heading_sideslip\", "
-          "\"bank_to_bank_roll_rudder\"]\n");
-  {
-    std::ofstream out(dir + "/simulate.toml");
-    out << text;
-  }
-  SimulateOptions so;
-  so.config = dir + "/simulate.toml";
-  so.output = dir + "/archive";
-  so.maneuvers = 8;
-  so.seed = 5;
-  so.num_threads = 2;
-  ASSERT_TRUE(RunSimulate(so).outcome.ok());
-  IngestOptions io;
-  io.inputs = {dir + "/archive/raw"};
-  io.channel_map = dir + "/archive/channel_map.toml";
-  io.manifest = dir + "/archive/manifest.csv";
-  io.output = dir + "/maneuvers";
-  io.num_threads = 2;
-  const IngestSummary is = RunIngest(io);
-  ASSERT_EQ(is.outcome.succeeded, 8);
+  // scale factors need the excursions).
+  toml::table c = testing::DemoSimulateConfig();
+  testing::SetConfig(&c, "archive", "types",
+                     toml::array{"large_amplitude_longitudinal", "pull_to_max_nz", "wind_up_turn",
+                                 "swept_sine_longitudinal", "three_axis_doublets",
+                                 "swept_sine_directional", "steady_heading_sideslip",
+                                 "bank_to_bank_roll_rudder"});
+  testing::SetConfig(&c, "archive", "maneuvers", toml::value<int64_t>(8));
+  testing::SetConfig(&c, "archive", "seed", toml::value<int64_t>(5));
+  const testing::TestArchive archive = testing::SimulateTestArchive(c, testing::ScratchDir());
+  ASSERT_EQ(archive.maneuvers.size(), 8u);
   const std::string path = testing::SourcePath("workflows/kinematic/f16_demo.toml");
   KinematicOptions o;
   ReadOptionsToml(*ParseTomlFile(path)["kinematic"].as_table(), path + " [kinematic]", &o);
   ASSERT_TRUE(o.gust_states) << "the demo workflow should use the gust states";
-  for (const auto& w : is.written) o.inputs.push_back(w.artifact);
+  o.inputs = archive.maneuvers;
   o.num_threads = 2;
   o.noise_cycles = 1;
   const KinematicSummary s = RunKinematic(o);
