@@ -125,10 +125,10 @@ TEST(Ablation, IdealArchiveSensorsAtTheCgNoInstrumentErrorsCalm) {
 // flight condition; none reaches the 25 deg knot, which the estimate stage
 // holds at its start, zero, as not excited). The held knot's error moves its
 // flown neighbours through the cubic spline, and their bounds do not count
-// it: CL.alpha[2] 0.0640 +- 0.0014 for 0.07 (4.3 bounds), CD.alpha[2]
-// 0.00894 +- 0.00034 for 0.012 (9.0), Cm.alpha[2] -0.01351 +- 0.000048 for
-// -0.015 (30.7); measured at e312ff3's estimator. Run with
-// --gtest_also_run_disabled_tests.
+// it. Measured at b1d778e: CL.alpha[2] 0.0640 +- 0.0015 for 0.07 (3.9
+// bounds), CD.alpha[2] 0.00894 +- 0.00031 for 0.012 (9.7), Cm.alpha[2]
+// -0.01351 +- 0.000054 for -0.015 (27.3); at e312ff3 4.3, 9.0 and 30.7. Run
+// with --gtest_also_run_disabled_tests.
 TEST(Ablation, DISABLED_AnUnflownKnotHeldAtZeroDoesNotBiasItsFlownNeighbours) {
   AEROID_REQUIRE_DEMO_AIRCRAFT();
   ExpectTruthWithinThreeColouredBounds(Step::kIdeal, {}, 5);

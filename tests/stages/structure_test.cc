@@ -165,7 +165,7 @@ TEST(Structure, WritesASelectionThatFollowsItsSchemaReadsBackAndFeedsTheEstimate
 // selection misses CD.CD0 (truth 0.006) and adds a spurious Cl_stab.Clb;
 // linearised at the estimate below (3 iterations at tau = 0.05 s on another
 // 2 x 10 s) the cost is 2.1e6 against 2.9e4 after the stage's own fit, and
-// the selection loses the CL, CD and Cm0 terms. Measured at e312ff3's
+// the selection loses the CL, CD and Cm0 terms. Measured at e312ff3's and b1d778e's
 // estimator; run with --gtest_also_run_disabled_tests.
 TEST(Structure, DISABLED_RecoversWhichTermsOfASyntheticIncrementArePresent) {
   Case c = MakeCase();
@@ -241,7 +241,7 @@ TEST(Structure, DISABLED_RecoversWhichTermsOfASyntheticIncrementArePresent) {
 // BIC, the stage's default, recovers the truth whatever the archive's size.
 // Disabled: on the twin-jet archive (light turbulence, sensors off the CG,
 // seed 1) it adds a spurious Cl_stab.Clb at 3, 6 and 8 maneuvers, and at 3
-// also a spurious CY.CYb and misses CD.CD0 (measured at e312ff3's
+// also a spurious CY.CYb and misses CD.CD0 (measured at e312ff3's and b1d778e's
 // estimator). Run with --gtest_also_run_disabled_tests.
 TEST(Structure, DISABLED_BicRecoversTheTrueTermsFromThreeSixAndEightManeuvers) {
   for (int count : {3, 6, 8}) {

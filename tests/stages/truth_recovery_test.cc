@@ -6,8 +6,9 @@
 // EstimateOptions as they default on the truth's terms, all starting at
 // zero (no structure stage). The calibration's free instrument parameters
 // and every estimate must lie within 3 of their coloured bounds of the
-// archive's truth (stages/truth_grading.h). Today the calibration does, the
-// estimate does not (its tests are DISABLED_, with the measured misses).
+// archive's truth (stages/truth_grading.h). Today the calibration does; the
+// estimate does with the kinematic stage's gust states, not on the default
+// path (a DISABLED_ test, with the measured misses).
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -101,15 +102,14 @@ TEST(DefaultPathRecovery, KinematicStageRecoversTheInstrumentErrorsWithinThreeCo
   ExpectWithinThreeColouredBounds(r.calibration);
 }
 
-// Disabled: fails. Measured at e312ff3's estimator (8 maneuvers, seed 1):
-// 2 of 11 estimates within 3 coloured bounds; CL.alpha[1] 0.0013 +- 0.0017
-// for 0.04 (22 bounds), Cn_stab.beta -0.0182 +- 0.00028 for -0.015 (11),
-// CL.alpha[0] 9.4, CL.alpha[2] 8.5, Cm.alpha[0..2] 7.6, 8.3, 8.2, Cm.q
-// -5.80 +- 0.26 for -4 (7.0), CD.zero 4.1; K_e 0.74 +- 0.07 for 0.95 (2.9).
-// The calibration it ran on covers its truth (the test above) but with wide
-// bounds: k_alpha 0.005 +- 0.018 for 0.05, b_V -5.2 +- 2.1 m/s for 0; the
-// estimate's bounds do not count the calibration's errors. Run with
-// --gtest_also_run_disabled_tests.
+// Disabled: fails. Measured at b1d778e (main's estimator with the
+// calibration's uncertainty in the coloured bounds; 8 maneuvers, seed 1): 9
+// of 11 estimates within 3 coloured bounds, CL.alpha[0] 0.060 +- 0.0175 for
+// 0 (3.4 bounds) and Cm.alpha[0] -0.0053 +- 0.0015 for 0 (3.6); 2 of 11
+// within 2. (At e312ff3, before that: 2 of 11 within 3, CL.alpha[1] 22
+// bounds off.) The calibration it ran on covers its truth (the test above)
+// with wide bounds: k_alpha 0.005 +- 0.018 for 0.05, b_V -5.2 +- 2.1 m/s
+// for 0. Run with --gtest_also_run_disabled_tests.
 TEST(DefaultPathRecovery, DISABLED_EstimateStageRecoversTheIncrementAndKeWithinThreeColouredBounds) {
   const DefaultPathRun& r = TwinJetDefaultPath(true);
   EXPECT_TRUE(r.estimate.converged) << r.estimate.BriefReport();
@@ -119,11 +119,11 @@ TEST(DefaultPathRecovery, DISABLED_EstimateStageRecoversTheIncrementAndKeWithinT
 
 // The same archive with the kinematic stage's gust states (the demo
 // workflow's choice, workflows/kinematic/f16_demo.toml), estimate as it
-// defaults. Disabled: fails. Measured at e312ff3's estimator: every
-// calibration parameter within 1.4 coloured bounds (k_alpha 0.0436 +-
-// 0.0076), 10 of 11 estimates within 3, but CL.alpha[1] 0.0445 +- 0.00085
-// for 0.04 (5.3 bounds). Run with --gtest_also_run_disabled_tests.
-TEST(GustStateRecovery, DISABLED_EstimateStageRecoversTheIncrementAndKeWithinThreeColouredBounds) {
+// defaults: every calibration parameter and every estimate within 3
+// coloured bounds (measured at b1d778e: all within 2; at e312ff3, before
+// the calibration's uncertainty was in the bounds, CL.alpha[1] missed by
+// 5.3).
+TEST(GustStateRecovery, EstimateStageRecoversTheIncrementAndKeWithinThreeColouredBounds) {
   const DefaultPathRun& r = TwinJetWithGustStates();
   ExpectWithinThreeColouredBounds(r.calibration);
   EXPECT_TRUE(r.estimate.converged) << r.estimate.BriefReport();
