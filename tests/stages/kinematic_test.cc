@@ -98,12 +98,12 @@ void ExpectRecoveredWithinThreeColouredBounds(const KinematicOptions& o, double 
 }
 
 // Disabled: fails on the default path (KinematicOptions as they default,
-// no gust states) in the demo's light turbulence. Measured (e312ff3's
-// estimator): b_alpha at seed 1 is 0.0155 +- 0.00099 (coloured) for a
-// truth of 0.012, 3.6 bounds off; and the bounds are not informative:
-// b_V +- 1.55 (seed 1) and 0.88 (seed 11) m/s for a 1.5 m/s bias, b_az +-
-// 0.058 / 0.046 for 0.12, b_ay +- 0.020 / 0.018 for -0.05, k_alpha +- 0.019
-// / 0.020 for 0.06. Run with --gtest_also_run_disabled_tests.
+// no gust states) in the demo's light turbulence. Measured at b1d778e:
+// b_alpha at seed 1 is 0.0155 +- 0.0011 (coloured) for a truth of 0.012,
+// 3.2 bounds off (3.6 at e312ff3); and the bounds are not informative: b_V
+// +- 1.71 (seed 1) and 0.94 (seed 11) m/s for a 1.5 m/s bias, b_ay +-
+// 0.021 / 0.019 for -0.05, k_alpha +- 0.021 / 0.023 for 0.06, b_beta +-
+// 0.0025 for -0.008 (seed 1). Run with --gtest_also_run_disabled_tests.
 TEST_F(KinematicStage, DISABLED_RecoversKnownSensorErrorsWithinThreeColouredBoundsInLightTurbulence) {
   ExpectRecoveredWithinThreeColouredBounds(FastOptions(), 0.3, {});
 }
@@ -111,8 +111,9 @@ TEST_F(KinematicStage, DISABLED_RecoversKnownSensorErrorsWithinThreeColouredBoun
 TEST_F(KinematicStage, RecoversKnownSensorErrorsInLightTurbulenceWithGustStates) {
   // The demo workflow's choice (workflows/kinematic/f16_demo.toml). Every
   // error is covered; the airspeed bias is not resolved by 2 min of
-  // turbulent data (b_V +- 1.47 and 0.65 m/s for 1.5 m/s, measured), and
-  // b_beta's bound is 0.0028 rad at seed 1 for a 0.008 rad bias.
+  // turbulent data (b_V +- 1.47 and 0.65 m/s for 1.5 m/s, measured at
+  // e312ff3), and b_beta's bound was 0.0028 rad at seed 1 for a 0.008 rad
+  // bias.
   KinematicOptions o = FastOptions();
   o.gust_states = true;
   ExpectRecoveredWithinThreeColouredBounds(o, 0.5, {"b_V"});
