@@ -16,6 +16,7 @@ option(AEROID_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(AEROID_SANITIZE_THREAD "Build with ThreadSanitizer (not with AEROID_SANITIZE)" OFF)
 option(AEROID_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(AEROID_BUILD_BENCHMARKS "Build the benchmark executables in tools/" ON)
+option(AEROID_FUZZ "Build the libFuzzer targets of fuzz/ (clang; tools/fuzz.sh)" OFF)
 set(AEROID_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "Folder with reference/ and data/ (the real flight data and DAVE-ML files)")
 
@@ -40,6 +41,16 @@ if(AEROID_SANITIZE_THREAD)
   endif()
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
+endif()
+
+if(AEROID_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "AEROID_FUZZ needs clang: CC=clang CXX=clang++ cmake -DAEROID_FUZZ=ON ...")
+  endif()
+  # -Wno-unknown-warning-option: clang does not know GCC's -Wno-restrict above.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined -Wno-unknown-warning-option)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -73,3 +84,5 @@ if(AEROID_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+# Fuzz targets of the readers: libFuzzer with AEROID_FUZZ, else corpus replays in the tests.
+add_subdirectory(fuzz)
