@@ -83,6 +83,26 @@ const char* ClassName(H5T_class_t c) {
   }
 }
 
+// The number of values of a dataset or attribute comes from the file, so a
+// damaged or crafted header may declare far more than the file stores (a
+// 7 KB file saying 10^12 doubles). Checked against the bytes HDF5 stores for
+// the object before anything is allocated: uncompressed data is stored whole,
+// and deflate packs at most ~1032:1 (kMaxPacking allows for chunk overhead).
+constexpr double kMaxPacking = 1100.0;
+
+void CheckStored(const State& s, const std::string& object, const std::string& what,
+                 hsize_t count, size_t element_size, hsize_t stored_bytes, double max_packing) {
+  hsize_t need = 0;
+  if (count == 0) return;
+  if (__builtin_mul_overflow(count, static_cast<hsize_t>(element_size), &need) ||
+      static_cast<double>(need) > static_cast<double>(stored_bytes) * max_packing)
+    Problem(s, object,
+            what + " declares " + std::to_string(count) + " values of " +
+                std::to_string(element_size) + " bytes but the file stores " +
+                std::to_string(stored_bytes) + " bytes of it",
+            "The artifact is damaged; re-run the stage that wrote it");
+}
+
 // Checks the stored type class of a dataset or attribute.
 void CheckClass(const State& s, const std::string& where_object, const std::string& what,
                 hid_t type, std::initializer_list<H5T_class_t> allowed, const char* expected) {
@@ -110,6 +130,8 @@ std::string ReadStringAttr(const State& s, hid_t attribute, const std::string& o
   CheckClass(s, object, what, type.get(), {H5T_STRING}, "text");
   if (H5Sget_simple_extent_npoints(space.get()) != 1)
     Problem(s, object, what + " is not a single text");
+  if (H5Tis_variable_str(type.get()) == 0)
+    CheckStored(s, object, what, 1, H5Tget_size(type.get()), H5Aget_storage_size(attribute), 1.0);
   std::vector<std::string> out;
   if (!hdf5::ReadFixedStrings(type.get(), 1, &out,
                               [&](hid_t mem, void* buf) { return H5Aread(attribute, mem, buf); }))
@@ -145,7 +167,11 @@ std::vector<hsize_t> ReadNumeric(const State& s, const std::string& dataset,
             "dataset " + dataset + " has " + ShapeText(dims) + " but rank " + std::to_string(rank) +
                 " was expected");
   hsize_t count = 1;
-  for (hsize_t d : dims) count *= d;
+  for (hsize_t d : dims)
+    if (__builtin_mul_overflow(count, d, &count))
+      Problem(s, dataset, "dataset " + dataset + " has an impossible " + ShapeText(dims));
+  CheckStored(s, dataset, "dataset " + dataset, count, H5Tget_size(type.get()),
+              H5Dget_storage_size(ds.get()), kMaxPacking);
   out->resize(count);
   if (count > 0 && H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out->data()) < 0)
     Problem(s, dataset, "cannot read " + dataset + hdf5::ReasonSuffix());
@@ -290,6 +316,9 @@ std::vector<std::string> ReadTextDataset(const State& s, const std::string& data
         "dataset " + dataset + " has " + ShapeText(dims) +
             (rank == 0 ? " but a single text was expected" : " but a list of texts was expected"));
   const size_t n = rank == 0 ? 1 : dims[0];
+  if (H5Tis_variable_str(type.get()) == 0)
+    CheckStored(s, dataset, "dataset " + dataset, n, H5Tget_size(type.get()),
+                H5Dget_storage_size(ds.get()), kMaxPacking);
   std::vector<std::string> out;
   if (!hdf5::ReadFixedStrings(type.get(), n, &out, [&](hid_t mem, void* buf) {
         return H5Dread(ds.get(), mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
@@ -332,6 +361,9 @@ std::vector<T> ReadNumericAttr(const State& s, const std::string& object, const 
     Problem(s, object,
             what + " has " + ShapeText(dims) + (single ? " but one value" : " but a list") +
                 " was expected");
+  if (n > 0)
+    CheckStored(s, object, what, static_cast<hsize_t>(n), H5Tget_size(type.get()),
+                H5Aget_storage_size(a.get()), 1.0);
   std::vector<T> out(n > 0 ? n : 0);
   if (n > 0 && H5Aread(a.get(), mem_type, out.data()) < 0)
     Problem(s, object, "cannot read " + what + hdf5::ReasonSuffix());

@@ -64,14 +64,15 @@ inline bool ParseNumber(const char*& p, const char* end, double* v) {
   if (s < end && *s == '+') ++s;
   auto r = std::from_chars(s, end, *v, std::chars_format::general);
   if (r.ec == std::errc::result_out_of_range) {
-    // from_chars refuses subnormal / overflowing text; keep the sign and magnitude class.
-    double sign = (*s == '-') ? -1.0 : 1.0;
-    const char* e = s;
-    while (e < end && !IsSpace(*e) && *e != ',' && *e != ';') ++e;
-    std::string tmp(s, e);
+    // from_chars refuses subnormal / overflowing text; keep the sign and
+    // magnitude class. r.ptr is past the number it matched: only that part
+    // goes to strtod, so "1e400x" stops before the 'x' (the caller then sees
+    // text where a number ended) instead of the whole field becoming +Inf.
+    const double sign = (*s == '-') ? -1.0 : 1.0;
+    const std::string tmp(s, r.ptr);
     *v = std::strtod(tmp.c_str(), nullptr);
     if (*v == 0.0 && sign < 0) *v = -0.0;
-    p = e;
+    p = r.ptr;
     return true;
   }
   if (r.ec != std::errc()) return false;
@@ -310,10 +311,14 @@ RawMatrix ParseDelimited(std::string_view text, const std::string& where,
   }
 
   // 3. The data rows.
+  // Reserved for the rows the line count promises, but never more values than
+  // the text has bytes (each field takes at least one, its delimiter or
+  // newline): blank lines after a wide row once made this rows x columns.
   const size_t est_rows =
       static_cast<size_t>(std::count(first.begin, text.data() + text.size(), '\n')) + 1;
   std::vector<double> rowmajor;
-  rowmajor.reserve(est_rows * ncols);
+  rowmajor.reserve(std::min(est_rows * static_cast<size_t>(ncols),
+                            static_cast<size_t>(text.data() + text.size() - first.begin) + 1));
   m.row_lines.reserve(est_rows);
   {
     LineCursor cur(std::string_view(first.begin, text.data() + text.size() - first.begin));

@@ -4,6 +4,7 @@ aeroid_add_test(aeroid_io_test
 aeroid_add_test(aeroid_artifact_test
   SOURCES artifact_test.cc artifact_read_errors_test.cc artifact_kill_test.cc
     artifact_foreign_test.cc maneuver_artifact_test.cc schema_check_test.cc
+    reader_fuzz_findings_test.cc
   LIBS aeroid_io hdf5::hdf5)
 aeroid_add_test(aeroid_ingest_io_test
   SOURCES delimited_reader_test.cc mat_reader_test.cc channel_map_test.cc derived_channels_test.cc
