@@ -33,7 +33,7 @@ packages=(
   libsuitesparse-dev libceres-dev libgoogle-glog-dev libgflags-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libspdlog-dev libfmt-dev libtomlplusplus-dev
-  libpugixml-dev libmatio-dev libsqlite3-dev libssl-dev
+  libpugixml-dev libmatio-dev zlib1g-dev libsqlite3-dev libssl-dev
   chromium fonts-liberation
   snakemake
 )

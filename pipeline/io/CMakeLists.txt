@@ -23,5 +23,6 @@ add_library(aeroid_io
   resample.cc
   schema_check.cc
 )
+find_package(ZLIB REQUIRED)  # the .mat reader inflates compressed variables to check them
 target_link_libraries(aeroid_io PUBLIC aeroid_core tomlplusplus::tomlplusplus
-  PRIVATE hdf5::hdf5 PkgConfig::MATIO)
+  PRIVATE hdf5::hdf5 PkgConfig::MATIO ZLIB::ZLIB)

@@ -2,6 +2,7 @@
 #include "io/mat_reader.h"
 
 #include <matio.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -40,9 +41,129 @@ uint32_t Swap32(uint32_t v) {
 // matio reads a variable cut short by the end of the file as zeros and says
 // nothing, so the element sizes are checked against the file size here. v5:
 // after the 128-byte header, top-level data elements (8-byte tag: type, byte
-// count), each of which must end within the file. v4: per variable a 20-byte
+// count), each of which must end within the file, and each numeric variable's
+// data must hold the values its dimensions declare (CheckV5Matrix). v4: per variable a 20-byte
 // header (type MOPT, rows, columns, imaginary flag, name length), the name and
 // the data. v7.3 files are HDF5, which checks its own end of file on opening.
+// Byte size of a v5 data type (miINT8 = 1 ... miUINT64 = 13); 0 if not numeric.
+uint64_t V5TypeSize(uint32_t type) {
+  switch (type) {
+    case 1: case 2: return 1;            // miINT8, miUINT8
+    case 3: case 4: return 2;            // miINT16, miUINT16
+    case 5: case 6: case 7: return 4;    // miINT32, miUINT32, miSINGLE
+    case 9: case 12: case 13: return 8;  // miDOUBLE, miINT64, miUINT64
+    default: return 0;
+  }
+}
+
+// One sub-element of a v5 miMATRIX: type, byte count and where its data is.
+struct V5Element {
+  uint32_t type = 0;
+  uint64_t bytes = 0;
+  uint64_t data = 0;  // offset of the data in the buffer
+  uint64_t end = 0;   // offset after the element (padded to 8 bytes)
+};
+
+// Reads the sub-element at `pos` of `buf`; false if it does not fit.
+bool ReadV5Element(const std::string& buf, uint64_t pos, bool swap, V5Element* e) {
+  if (pos + 8 > buf.size()) return false;
+  uint32_t tag[2];
+  std::memcpy(tag, buf.data() + pos, sizeof tag);
+  if (swap) tag[0] = Swap32(tag[0]), tag[1] = Swap32(tag[1]);
+  if ((tag[0] >> 16) != 0) {  // small element: type and size in 4 bytes, data in the next 4
+    e->type = tag[0] & 0xffffu;
+    e->bytes = tag[0] >> 16;
+    e->data = pos + 4;
+    e->end = pos + 8;
+    return e->bytes <= 4;
+  }
+  e->type = tag[0];
+  e->bytes = tag[1];
+  e->data = pos + 8;
+  e->end = pos + 8 + (e->bytes + 7) / 8 * 8;
+  return e->data + e->bytes <= buf.size();
+}
+
+// A miMATRIX element's content (`buf`, after its tag: array flags,
+// dimensions, name, then the data of a numeric class) is checked against
+// itself: matio allocates the values the dimensions declare and reads that
+// many, so a data element holding fewer would fill the rest with the bytes
+// after it (the next variable's header) or garbage, and say nothing.
+void CheckV5Matrix(const std::string& path, const std::string& buf, bool swap, uint64_t at) {
+  const std::string where = "the variable at byte " + std::to_string(at);
+  V5Element flags, dims, name;
+  if (!ReadV5Element(buf, 0, swap, &flags) || flags.bytes < 8 ||
+      !ReadV5Element(buf, flags.end, swap, &dims) || !ReadV5Element(buf, dims.end, swap, &name))
+    Truncated(path, where + " has a damaged header");
+  uint32_t flag_word;
+  std::memcpy(&flag_word, buf.data() + flags.data, 4);
+  if (swap) flag_word = Swap32(flag_word);
+  const uint32_t class_type = flag_word & 0xffu;
+  const bool complex = (flag_word & 0x0800u) != 0;
+  if (class_type < 6 || class_type > 15) return;  // not numeric (char, cell, struct, sparse, ...)
+  if (dims.type != 5 || dims.bytes % 4 != 0 || dims.bytes == 0)
+    Truncated(path, where + " has damaged dimensions");
+  uint64_t count = 1;
+  std::string shape;
+  for (uint64_t i = 0; i < dims.bytes / 4; ++i) {
+    uint32_t d;
+    std::memcpy(&d, buf.data() + dims.data + 4 * i, 4);
+    if (swap) d = Swap32(d);
+    if (static_cast<int32_t>(d) < 0 || __builtin_mul_overflow(count, uint64_t{d}, &count))
+      Truncated(path, where + " has impossible dimensions");
+    shape += (shape.empty() ? "" : "x") + std::to_string(d);
+  }
+  uint64_t pos = name.end;
+  for (int part = 0; part < (complex ? 2 : 1); ++part) {
+    V5Element data;
+    if (!ReadV5Element(buf, pos, swap, &data))
+      Truncated(path, where + " (" + shape + ") has its data cut short");
+    const uint64_t size = V5TypeSize(data.type);
+    uint64_t need = 0;
+    if (size == 0 || __builtin_mul_overflow(count, size, &need) || need != data.bytes)
+      Truncated(path, where + " declares " + shape + " values" +
+                          (size ? " (" + std::to_string(need) + " bytes)" : "") +
+                          " but its data element holds " + std::to_string(data.bytes) +
+                          " bytes of type " + std::to_string(data.type));
+    pos = data.end;
+  }
+}
+
+// The content of a miCOMPRESSED element, inflated; InputError if the stream
+// is damaged. zlib packs at most ~1032:1, which bounds the memory.
+std::string Inflate(const std::string& path, const std::string& packed, uint64_t at) {
+  z_stream z{};
+  if (inflateInit(&z) != Z_OK) throw std::bad_alloc();
+  std::string out;
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(packed.data()));
+  z.avail_in = static_cast<uInt>(packed.size());
+  int rc = Z_OK;
+  char chunk[16384];
+  while (rc == Z_OK) {
+    z.next_out = reinterpret_cast<Bytef*>(chunk);
+    z.avail_out = sizeof chunk;
+    rc = inflate(&z, Z_NO_FLUSH);
+    out.append(chunk, sizeof chunk - z.avail_out);
+    if (rc == Z_BUF_ERROR && z.avail_in == 0) break;  // the stream ends early
+  }
+  inflateEnd(&z);
+  if (rc != Z_STREAM_END)
+    Truncated(path, "the compressed variable at byte " + std::to_string(at) +
+                        " does not inflate (zlib: " + (z.msg ? z.msg : "stream cut short") + ")");
+  return out;
+}
+
+// A miCOMPRESSED element holds one miMATRIX element.
+void CheckV5Compressed(const std::string& path, const std::string& packed, bool swap,
+                       uint64_t at) {
+  const std::string inner = Inflate(path, packed, at);
+  V5Element matrix;
+  if (!ReadV5Element(inner, 0, swap, &matrix) || matrix.data != 8)
+    Truncated(path, "the compressed variable at byte " + std::to_string(at) +
+                        " holds a damaged or cut-short element");
+  if (matrix.type == 14) CheckV5Matrix(path, inner.substr(8, matrix.bytes), swap, at);
+}
+
 void CheckV5Complete(const std::string& path, std::ifstream& in, uint64_t size) {
   char header[128];
   if (size < 128 || !in.read(header, 128)) Truncated(path, "shorter than the 128-byte header");
@@ -67,6 +188,15 @@ void CheckV5Complete(const std::string& path, std::ifstream& in, uint64_t size) 
                           std::to_string(length) + " bytes but the file has " +
                           std::to_string(size - pos) + " left (file size " +
                           std::to_string(size) + " bytes)");
+    if ((tag[0] == 14 || tag[0] == 15) && length > 8) {  // miMATRIX, miCOMPRESSED
+      std::string content(tag[1], '\0');
+      if (!in.read(content.data(), static_cast<std::streamsize>(content.size())))
+        Truncated(path, "cannot read the variable at byte " + std::to_string(pos));
+      if (tag[0] == 14)
+        CheckV5Matrix(path, content, swap, pos);
+      else
+        CheckV5Compressed(path, content, swap, pos);
+    }
     pos += length;
   }
 }

@@ -6,13 +6,18 @@
 
 #include <gtest/gtest.h>
 
+#include <zlib.h>
+
 #include <cmath>
+#include <cstring>
+#include <fstream>
 #include <functional>
 #include <string>
 
 #include "core/error.h"
 #include "io/artifact.h"
 #include "io/delimited_reader.h"
+#include "io/mat_reader.h"
 #include "support/test_support.h"
 
 namespace aeroid {
@@ -79,6 +84,85 @@ TEST(ArtifactReaderFuzzFindings, RefusesADatasetDeclaringFarMoreValuesThanTheFil
   EXPECT_NE(names.find("declares 1000000000000 values"), std::string::npos) << names;
   // The real data still reads.
   EXPECT_EQ(r.ReadVector("/angles", "rad").size(), 2);
+}
+
+// A MATLAB v5 file written byte by byte: the 128-byte header, then elements.
+std::string V5Element(uint32_t type, const std::string& payload) {
+  std::string e(8, '\0');
+  const uint32_t tag[2] = {type, static_cast<uint32_t>(payload.size())};
+  std::memcpy(e.data(), tag, 8);
+  e += payload;
+  e.resize(e.size() + (8 - payload.size() % 8) % 8, '\0');
+  return e;
+}
+std::string V5Doubles(const std::string& name, int32_t rows, int32_t cols,
+                      const std::vector<double>& values) {
+  const uint32_t flags[2] = {6, 0};  // mxDOUBLE_CLASS
+  const int32_t dims[2] = {rows, cols};
+  return V5Element(14, V5Element(6, std::string(reinterpret_cast<const char*>(flags), 8)) +
+                           V5Element(5, std::string(reinterpret_cast<const char*>(dims), 8)) +
+                           V5Element(1, name) +
+                           V5Element(9, std::string(reinterpret_cast<const char*>(values.data()),
+                                                    8 * values.size())));
+}
+std::string V5Header() {
+  std::string h = "MATLAB 5.0 MAT-file, written by aeroid's tests";
+  h.resize(124, ' ');
+  h += std::string("\x00\x01IM", 4);
+  return h;
+}
+std::string Compressed(const std::string& element) {
+  uLongf n = compressBound(element.size());
+  std::string packed(n, '\0');
+  EXPECT_EQ(compress(reinterpret_cast<Bytef*>(packed.data()), &n,
+                     reinterpret_cast<const Bytef*>(element.data()), element.size()),
+            Z_OK);
+  packed.resize(n);
+  std::string e(8, '\0');
+  const uint32_t tag[2] = {15, static_cast<uint32_t>(n)};  // miCOMPRESSED, not padded
+  std::memcpy(e.data(), tag, 8);
+  return e + packed;
+}
+std::string WriteBytes(const std::string& dir, const std::string& name, const std::string& bytes) {
+  const std::string path = dir + "/" + name;
+  std::ofstream(path, std::ios::binary) << bytes;
+  return path;
+}
+
+TEST(MatReaderFuzzFindings, RefusesAVariableWhoseDataHoldsFewerValuesThanItsDimensions) {
+  // fdata says 4 x 3 but its data element holds 2 doubles: matio read the
+  // next variable's header as the other 10 values (1 2 1.5e-312 ... 5 6).
+  const std::string bytes =
+      V5Header() + V5Doubles("fdata", 4, 3, {1.0, 2.0}) + V5Doubles("other", 1, 2, {5.0, 6.0});
+  const std::string dir = testing::ScratchDir();
+  const std::string plain = WriteBytes(dir, "short_data.mat", bytes);
+  const std::string e = ErrorOf([&] { (void)ReadMatFile(plain, {"fdata"}); });
+  EXPECT_NE(e.find(plain + ": is truncated or damaged"), std::string::npos) << e;
+  EXPECT_NE(e.find("declares 4x3 values (96 bytes) but its data element holds 16"),
+            std::string::npos) << e;
+  // The same inside a compressed element, as MATLAB -v7 writes.
+  const std::string packed = WriteBytes(
+      dir, "short_data_z.mat", V5Header() + Compressed(V5Doubles("fdata", 4, 3, {1.0, 2.0})));
+  const std::string z = ErrorOf([&] { (void)ReadMatFile(packed, {"fdata"}); });
+  EXPECT_NE(z.find("declares 4x3 values"), std::string::npos) << z;
+  // A compressed stream cut short inside the file.
+  std::string cut = Compressed(V5Doubles("fdata", 2, 2, {1.0, 2.0, 3.0, 4.0}));
+  cut.resize(cut.size() - 6);
+  const uint32_t length = static_cast<uint32_t>(cut.size() - 8);
+  std::memcpy(cut.data() + 4, &length, 4);
+  const std::string cut_path = WriteBytes(dir, "cut_z.mat", V5Header() + cut);
+  const std::string c = ErrorOf([&] { (void)ReadMatFile(cut_path, {"fdata"}); });
+  EXPECT_NE(c.find("does not inflate"), std::string::npos) << c;
+  // Well-formed files of the same layout read, compressed or not.
+  const std::vector<double> v = {1, 2, 3, 4, 5, 6};
+  for (const std::string& good :
+       {V5Header() + V5Doubles("fdata", 3, 2, v), V5Header() + Compressed(V5Doubles("fdata", 3, 2, v))}) {
+    const RawFile raw = ReadMatFile(WriteBytes(dir, "good.mat", good), {"fdata"});
+    const RawMatrix& m = raw.variables.at("fdata");
+    ASSERT_EQ(m.rows, 3);
+    ASSERT_EQ(m.cols, 2);
+    EXPECT_EQ(m.at(2, 1), 6.0);
+  }
 }
 
 TEST(DelimitedReaderFuzzFindings, AWideFirstRowOverManyBlankLinesReadsWithoutAHugeReservation) {
