@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package aeroid needs to build, test and run.
 # Idempotent: packages already present are left alone; safe to run again.
-# Usage (as root): tools/setup-debian.sh [--bench]   (--bench adds R's leaps
-# package for the subset-regression comparison benchmark)
+# Usage (as root): tools/setup-debian.sh [--bench] [--fuzz]   (--bench adds R's
+# leaps package for the subset-regression comparison benchmark; --fuzz adds
+# clang and its libFuzzer/sanitizer runtimes for tools/fuzz.sh)
 # The validation report's plotting library, plotly.js, comes from npm (Node
 # and npm come with the machine image; Debian's npm is not installed) into
 # tools/report/node_modules, pinned by tools/report/package.json; headless
@@ -37,9 +38,13 @@ packages=(
   chromium fonts-liberation
   snakemake
 )
-if [[ "${1:-}" == "--bench" ]]; then
-  packages+=(r-base-core r-cran-leaps)
-fi
+for arg in "$@"; do
+  case "$arg" in
+    --bench) packages+=(r-base-core r-cran-leaps) ;;
+    --fuzz) packages+=(clang libclang-rt-dev) ;;
+    *) echo "setup-debian: unknown argument '$arg' (--bench, --fuzz)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

@@ -7,9 +7,15 @@
 #   AEROID_SANITIZE=thread  build with ThreadSanitizer and run only the tests
 #                     of the parallel code (TBB loops, parallel stages, HDF5
 #                     writes from many threads); slow, so not the whole suite
+#   AEROID_FUZZ_SECONDS=N  after ctest, also build the libFuzzer targets with
+#                     clang (build-fuzz/) and fuzz each reader for N seconds
+#                     (tools/fuzz.sh). Off by default: the clang build of the
+#                     whole library takes over 4 min on 2 cores. Without it the
+#                     suite still replays every seed and past crash of
+#                     fuzz/corpus through each fuzz target (ctest FuzzCorpus.*).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-tools/setup-debian.sh
+if [[ -n "${AEROID_FUZZ_SECONDS:-}" ]]; then tools/setup-debian.sh --fuzz; else tools/setup-debian.sh; fi
 build=${AEROID_BUILD_DIR:-build}
 sanitize=OFF
 sanitize_thread=OFF
@@ -31,5 +37,7 @@ esac
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DAEROID_SANITIZE=$sanitize \
   -DAEROID_SANITIZE_THREAD=$sanitize_thread
 cmake --build "$build" -j2 "${targets[@]}"
-cd "$build"
-ctest -j2 --output-on-failure --timeout 600 "${tests[@]}"
+(cd "$build" && ctest -j2 --output-on-failure --timeout 600 "${tests[@]}")
+if [[ -n "${AEROID_FUZZ_SECONDS:-}" ]]; then
+  tools/fuzz.sh --seconds "$AEROID_FUZZ_SECONDS"
+fi

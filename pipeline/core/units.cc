@@ -3,6 +3,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <string>
 #include <unordered_map>
 
@@ -127,6 +128,10 @@ ParsedUnit ParseUnit(std::string_view unit, std::string_view where) {
       size_t ps = i;
       if (u[i] == '-') ++i;
       while (i < u.size() && std::isdigit(static_cast<unsigned char>(u[i]))) ++i;
+      // Bounded before conversion: std::stoi threw std::out_of_range past
+      // 2^31 (a crash found by fuzzing the channel-map reader).
+      if (i - ps > 3 || std::abs(std::stoi(u.substr(ps, i - ps))) > 64)
+        Unknown(unit, where, "has an exponent out of range ('" + u.substr(ps, i - ps) + "')");
       power = std::stoi(u.substr(ps, i - ps));
     }
     const auto& atoms = Atoms();

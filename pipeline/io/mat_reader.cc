@@ -214,9 +214,12 @@ void CheckV4Complete(const std::string& path, std::ifstream& in, uint64_t size) 
     static constexpr uint64_t kBytes[] = {8, 4, 4, 2, 2, 1};
     if (h[0] < 0 || precision > 5 || h[1] < 0 || h[2] < 0 || h[4] < 0)
       Truncated(path, "bad variable header at byte " + std::to_string(pos));
-    const uint64_t length = sizeof h + static_cast<uint64_t>(h[4]) +
-                            static_cast<uint64_t>(h[1]) * static_cast<uint64_t>(h[2]) *
-                                kBytes[precision] * (h[3] ? 2 : 1);
+    uint64_t values = 0, data = 0;
+    if (__builtin_mul_overflow(static_cast<uint64_t>(h[1]), static_cast<uint64_t>(h[2]), &values) ||
+        __builtin_mul_overflow(values, kBytes[precision] * (h[3] ? 2 : 1), &data))
+      Truncated(path, "impossible dimensions in the variable header at byte " +
+                          std::to_string(pos));
+    const uint64_t length = sizeof h + static_cast<uint64_t>(h[4]) + data;
     if (pos + length > size)
       Truncated(path, "the variable at byte " + std::to_string(pos) + " needs " +
                           std::to_string(length) + " bytes but the file has " +
@@ -250,16 +253,47 @@ void CheckComplete(const std::string& path, mat_ft version) {
     CheckV4Complete(path, in, size);
 }
 
+const char* kResave = "Check that the file is complete; re-save it from MATLAB with -v7 or -v7.3";
+
+// matio takes a file without a v5 header (version 0x0100 or 0x0200 at byte
+// 124, then "IM" or "MI") for
+// v4 and, on opening it, allocates the first variable's name at the length
+// its header gives (2 GB from a 200-byte file, found by fuzzing). Such a file
+// is checked whole as v4 before matio sees it.
+void CheckV4BeforeOpening(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot be opened", "Check the permissions");
+  const uint64_t size = std::filesystem::file_size(path);
+  char header[128] = {};
+  in.read(header, sizeof header);
+  const std::string_view endian(header + 126, 2);
+  uint16_t version;
+  std::memcpy(&version, header + 124, 2);
+  if (endian == "MI") version = static_cast<uint16_t>((version >> 8) | (version << 8));
+  if (size >= 128 && (endian == "IM" || endian == "MI") && (version == 0x0100 || version == 0x0200))
+    return;  // v5 or v7.3
+  in.clear();
+  try {
+    CheckV4Complete(path, in, size);
+  } catch (const InputError& e) {
+    throw InputError(path,
+                     "not a readable MATLAB .mat file (no v5/v7.3 header, and as v4 it " +
+                         e.problem() + ")",
+                     kResave);
+  }
+}
+
 MatFile Open(const std::string& path) {
   if (!std::filesystem::exists(path))
     throw InputError(path, "file does not exist", "Check the path");
   CheckV73Complete(path);
+  CheckV4BeforeOpening(path);
   MatFile m(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!m)
     throw InputError(path,
                      "not a readable MATLAB .mat file (v4, v5 or v7.3), or one that is "
                      "truncated or damaged",
-                     "Check that the file is complete; re-save it from MATLAB with -v7 or -v7.3");
+                     kResave);
   CheckComplete(path, Mat_GetVersion(m.get()));
   return m;
 }

@@ -16,6 +16,7 @@
 
 #include "core/error.h"
 #include "io/artifact.h"
+#include "io/channel_map.h"
 #include "io/delimited_reader.h"
 #include "io/mat_reader.h"
 #include "support/test_support.h"
@@ -163,6 +164,40 @@ TEST(MatReaderFuzzFindings, RefusesAVariableWhoseDataHoldsFewerValuesThanItsDime
     ASSERT_EQ(m.cols, 2);
     EXPECT_EQ(m.at(2, 1), 6.0);
   }
+}
+
+TEST(MatReaderFuzzFindings, RefusesAV4HeaderWhoseNameLengthIsBeyondTheFile) {
+  // No v5 header, so matio takes it for v4 and allocated the first name at
+  // the length the header says: 2 GB here (libFuzzer's out-of-memory).
+  const int32_t header[5] = {0, 4, 3, 0, 2000000000};  // double, 4 x 3, real, name length
+  std::string bytes(reinterpret_cast<const char*>(header), sizeof header);
+  bytes += std::string("fdata\0", 6) + std::string(96, '\0');
+  const std::string path = WriteBytes(testing::ScratchDir(), "name_length.mat", bytes);
+  const std::string e = ErrorOf([&] { (void)ReadMatFile(path, {"fdata"}); });
+  EXPECT_NE(e.find(path + ": not a readable MATLAB .mat file"), std::string::npos) << e;
+  EXPECT_NE(e.find("needs 2000000116 bytes but the file has 122"), std::string::npos) << e;
+  // Dimensions whose byte count overflows 64 bits are refused too.
+  const int32_t wide[5] = {0, 2147483647, 2147483647, 1, 6};
+  std::string w(reinterpret_cast<const char*>(wide), sizeof wide);
+  w += std::string("fdata\0", 6);
+  const std::string wide_path = WriteBytes(testing::ScratchDir(), "wide.mat", w);
+  const std::string we = ErrorOf([&] { (void)ReadMatFile(wide_path, {"fdata"}); });
+  EXPECT_NE(we.find("not a readable MATLAB .mat file"), std::string::npos) << we;
+}
+
+TEST(ChannelMapFuzzFindings, AUnitExponentBeyondTheIntegerRangeIsAnInputError) {
+  // std::stoi threw std::out_of_range (an uncaught exception: abort) on the
+  // exponent of "deg^66666666666".
+  const std::string map =
+      "aircraft = \"x\"\n[time]\ncolumn = 1\nunit = \"s\"\n\n[[channel]]\nname = \"alpha\"\ncolumn = 2\n"
+      "unit = \"deg^66666666666\"\n";
+  const std::string e = ErrorOf([&] { (void)ParseChannelMap(map, "map.toml"); });
+  EXPECT_NE(e.find("map.toml"), std::string::npos) << e;
+  EXPECT_NE(e.find("exponent out of range ('66666666666')"), std::string::npos) << e;
+  const std::string big = ErrorOf([&] {
+    (void)ParseChannelMap(std::string(map).replace(map.find("66666666666"), 11, "65"), "map.toml");
+  });
+  EXPECT_NE(big.find("exponent out of range ('65')"), std::string::npos) << big;
 }
 
 TEST(DelimitedReaderFuzzFindings, AWideFirstRowOverManyBlankLinesReadsWithoutAHugeReservation) {
