@@ -21,6 +21,9 @@ function(aeroid_fuzz_target name test_name)
     target_link_libraries(aeroid_fuzz_replay_${name} PRIVATE ${ARGN})
     add_test(NAME FuzzCorpus.${test_name}
              COMMAND aeroid_fuzz_replay_${name} ${AEROID_FUZZ_CORPUS}/${name})
+    # For the AEROID_SANITIZE build: libhdf5's own leaks on damaged files.
+    set_tests_properties(FuzzCorpus.${test_name} PROPERTIES
+      ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
   endif()
 endfunction()
 
@@ -29,7 +32,7 @@ aeroid_fuzz_target(mat MatReaderSurvivesEverySeedAndPastCrash aeroid_io PkgConfi
 aeroid_fuzz_target(channel_map ChannelMapReaderSurvivesEverySeedAndPastCrash aeroid_io)
 aeroid_fuzz_target(workflow WorkflowReaderSurvivesEverySeedAndPastCrash aeroid_workflow)
 aeroid_fuzz_target(daveml DaveMlReaderSurvivesEverySeedAndPastCrash aeroid_model)
-aeroid_fuzz_target(artifact ArtifactReaderSurvivesEverySeedAndPastCrash aeroid_io)
+aeroid_fuzz_target(artifact ArtifactReaderSurvivesEverySeedAndPastCrash aeroid_io hdf5::hdf5)
 
 # The binary seeds (corpus/mat, corpus/artifact), written by aeroid and matio.
 if(NOT AEROID_FUZZ AND AEROID_BUILD_TESTS)

@@ -1,7 +1,10 @@
 // Fuzz target: the HDF5 artifact reader (io/artifact.h) on a file image in
 // memory: the maneuver artifact as the stages read it, then every object and
-// attribute of the file through each typed read.
+// attribute of the file through each typed read; no HDF5 handle may stay open.
+#include <hdf5.h>
+
 #include <algorithm>
+#include <cstdio>
 #include <string>
 
 #include "fuzz_support.h"
@@ -66,6 +69,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       int budget = 256;
       Walk(r, "/", 0, &budget);
     });
+  }
+  // Every HDF5 handle the reader opened is closed again (a leaked file,
+  // group, dataset, type or space id would keep the file open).
+  const ssize_t open_ids = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL);
+  if (open_ids > 0) {
+    std::fprintf(stderr, "artifact fuzz: %zd HDF5 object(s) left open\n", open_ids);
+    __builtin_trap();
   }
   return 0;
 }

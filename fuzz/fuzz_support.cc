@@ -25,13 +25,15 @@ InputFile::InputFile(const std::string& name, const uint8_t* data, size_t size)
 InputFile::~InputFile() { std::remove(path_.c_str()); }
 
 const std::string& ScratchFolder() {
-  static const std::string folder = [] {
+  // Never destroyed: the exit handler that removes the folder runs after
+  // the destructors of function-local statics.
+  static const std::string& folder = *[] {
     std::error_code ec;
     const std::filesystem::path base = std::filesystem::is_directory("/dev/shm", ec)
                                            ? std::filesystem::path("/dev/shm")
                                            : std::filesystem::temp_directory_path();
-    std::string pattern = (base / "aeroid-fuzz-XXXXXX").string();
-    if (!mkdtemp(pattern.data())) Fatal("mkdtemp " + pattern);
+    auto* pattern = new std::string((base / "aeroid-fuzz-XXXXXX").string());
+    if (!mkdtemp(pattern->data())) Fatal("mkdtemp " + *pattern);
     std::atexit([] {
       std::error_code ignored;
       std::filesystem::remove_all(ScratchFolder(), ignored);
