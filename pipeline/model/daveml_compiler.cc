@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "model/daveml_plan_builder.h"
@@ -32,7 +33,8 @@ class DaveMlCompiler {
         input_vars_.push_back(v);
         input_regs_.push_back(builder_.NewInput());
       }
-    for (int v = 0; v < n; ++v) Visit(v);
+    order_state_.assign(n, kUnvisited);
+    for (int v = 0; v < n; ++v) Order(v);
     return MakeModel();
   }
 
@@ -117,6 +119,68 @@ class DaveMlCompiler {
     return it->second;
   }
 
+  // The variables v uses, in the order Visit meets them: the ci of its
+  // calculation, depth first, or its function's independentVarRefs.
+  void CollectCi(const DaveMlExpr& e, std::vector<int>* out) const {
+    if (e.kind == DaveMlExpr::Kind::kVariable)
+      out->push_back(FindVar(e.name, LineWhere(e.line, "ci"), "ci"));
+    for (const DaveMlExpr& a : e.args) CollectCi(a, out);  // depth bounded by the MathML parser
+  }
+  std::vector<int> Dependencies(int v) const {
+    std::vector<int> deps;
+    const DaveMlVariable& var = doc_.variables[v];
+    if (IsInput(v)) return deps;
+    if (var.calculation) {
+      CollectCi(*var.calculation, &deps);
+    } else if (function_of_.count(v)) {
+      for (const DaveMlIndependentRef& ref : doc_.functions[function_of_.at(v)].independents)
+        deps.push_back(
+            FindVar(ref.var_id, LineWhere(ref.line, "independentVarRef"), "independentVarRef"));
+    }
+    return deps;
+  }
+
+  // Visits `root` and what it depends on, dependencies first, with an
+  // explicit stack: Visit's own recursion went as deep as the longest chain
+  // of dependencies, and a 3 MB file of 20,000 variables, each using the one
+  // defined after it, overflowed the stack (found while fuzzing the reader).
+  // Visit then finds every dependency done and recurses one level at most.
+  void Order(int root) {
+    if (order_state_[root] != kUnvisited) return;
+    struct Frame {
+      int v;
+      std::vector<int> deps;
+      size_t next = 0;
+    };
+    std::vector<Frame> frames;
+    order_state_[root] = kInProgress;
+    frames.push_back({root, Dependencies(root)});
+    while (!frames.empty()) {
+      Frame& f = frames.back();
+      if (f.next == f.deps.size()) {
+        const int v = f.v;
+        frames.pop_back();
+        order_state_[v] = kDone;
+        Visit(v);
+        continue;
+      }
+      const int u = f.deps[f.next++];
+      if (order_state_[u] == kDone) continue;
+      if (order_state_[u] == kInProgress) {
+        std::string cycle;
+        bool on = false;
+        for (const Frame& g : frames) {
+          on = on || g.v == u;
+          if (on) cycle += doc_.variables[g.v].var_id + " -> ";
+        }
+        throw InputError(VarWhere(u), "cyclic dependency: " + cycle + doc_.variables[u].var_id,
+                         "Break the cycle: a variable cannot depend on itself");
+      }
+      order_state_[u] = kInProgress;
+      frames.push_back({u, Dependencies(u)});
+    }
+  }
+
   void Visit(int v) {
     if (state_[v] == kDone) return;
     if (state_[v] == kInProgress) {
@@ -164,7 +228,7 @@ class DaveMlCompiler {
   std::map<std::string, const DaveMlGriddedTable*> gt_index_;
   std::map<std::string, const DaveMlUngriddedTable*> ut_index_;
   std::map<int, int> function_of_;  // variable -> function computing it
-  std::vector<int> reg_, state_, stack_, input_vars_, input_regs_;
+  std::vector<int> reg_, state_, stack_, input_vars_, input_regs_, order_state_;
 };
 
 int DaveMlCompiler::CompileFunction(const DaveMlFunction& fn) {

@@ -15,5 +15,5 @@ aeroid_add_test(aeroid_increment_test
 # DAVE-ML reader, compiled evaluator, exact derivatives and staticShot checks.
 aeroid_add_test(aeroid_daveml_test
   SOURCES daveml_checkcases_test.cc daveml_errors_test.cc daveml_jacobian_test.cc
-          daveml_mathml_test.cc daveml_tables_test.cc
+          daveml_mathml_test.cc daveml_tables_test.cc daveml_deep_input_test.cc
   LIBS aeroid_model)
