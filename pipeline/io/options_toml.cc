@@ -1,13 +1,71 @@
 // TOML parsing and typed value reading for ReadOptionsToml (see options_toml.h).
 #include "io/options_toml.h"
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
 namespace aeroid {
 
+namespace {
+
+// toml++ builds the tables of a dotted key (a.b.c = 1, [a.b.c]) by
+// recursion, one level per dot, and overflowed the stack at ~100,000 levels
+// (a 200 KB file, a deep input tried beside the fuzzing); its own limit
+// covers nested arrays and inline tables only. So before parsing, the dots
+// of each dotted key are counted: outside strings and comments, the run of
+// bare-key characters, quoted parts, blanks and dots between two other
+// characters. A float or a date has at most one dot.
+constexpr int kMaxKeyDepth = 64;
+
+void CheckKeyDepth(const std::string& text, const std::string& where) {
+  int dots = 0, line = 1;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '"' || c == '\'') {  // a string: skipped whole, part of the run
+      const bool multi = text.compare(i, 3, std::string(3, c)) == 0;
+      const size_t start = i;
+      i += multi ? 3 : 1;
+      while (i < text.size()) {
+        if (text[i] == '\n') ++line;
+        if (c == '"' && text[i] == '\\') {
+          i += 2;
+          continue;
+        }
+        if (text[i] == c && (!multi || text.compare(i, 3, std::string(3, c)) == 0)) break;
+        if (!multi && text[i] == '\n') break;
+        ++i;
+      }
+      if (multi && i < text.size()) i += 2;
+      if (multi && i > start + 6) dots = 0;  // a multi-line string is a value, not a key
+      continue;
+    }
+    if (c == '#') {
+      while (i < text.size() && text[i] != '\n') ++i;
+      dots = 0;
+      ++line;
+      continue;
+    }
+    if (c == '.') {
+      if (++dots > kMaxKeyDepth)
+        throw InputError(where + ":" + std::to_string(line),
+                         "a dotted key nests more than " + std::to_string(kMaxKeyDepth) +
+                             " levels",
+                         "aeroid's configs nest a few levels; check the file");
+      continue;
+    }
+    const bool key_char = std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' ||
+                          c == ' ' || c == '\t';
+    if (!key_char) dots = 0;
+    if (c == '\n') ++line;
+  }
+}
+
+}  // namespace
+
 toml::table ParseTomlString(const std::string& text, const std::string& where) {
+  CheckKeyDepth(text, where);
   try {
     return toml::parse(text, where);
   } catch (const toml::parse_error& e) {

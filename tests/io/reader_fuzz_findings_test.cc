@@ -19,6 +19,7 @@
 #include "io/channel_map.h"
 #include "io/delimited_reader.h"
 #include "io/mat_reader.h"
+#include "io/options_toml.h"
 #include "support/test_support.h"
 
 namespace aeroid {
@@ -198,6 +199,28 @@ TEST(ChannelMapFuzzFindings, AUnitExponentBeyondTheIntegerRangeIsAnInputError) {
     (void)ParseChannelMap(std::string(map).replace(map.find("66666666666"), 11, "65"), "map.toml");
   });
   EXPECT_NE(big.find("exponent out of range ('65')"), std::string::npos) << big;
+}
+
+TEST(ChannelMapFuzzFindings, ADottedKeyNestedDeeperThanAnyConfigIsRefusedBeforeTomlRecursesOnIt) {
+  // 100,000 levels of a.a.a...b = 1 (200 KB): toml++ recursed once per level
+  // and overflowed the stack (SIGSEGV), for every TOML aeroid reads.
+  std::string deep = "aircraft = \"x\"\n";
+  for (int i = 0; i < 100000; ++i) deep += "a.";
+  deep += "b = 1\n";
+  const std::string e = ErrorOf([&] { (void)ParseChannelMap(deep, "map.toml"); });
+  EXPECT_NE(e.find("map.toml:2: a dotted key nests more than 64 levels"), std::string::npos)
+      << e.substr(0, 300);
+  // Dots in floats, dates, strings and comments, and keys a few levels deep
+  // are no keys nested too deep.
+  std::string text = "a.b.c = 1.5\nd = 1979-05-27T07:32:00.999Z\n";
+  text += "s = \"" + std::string(200, '.') + "\"\nl = '" + std::string(200, '.') + "'\n";
+  text += "m = \"\"\"\n" + std::string(200, '.') + "\n\"\"\"\n# " + std::string(200, '.') + "\n";
+  text += "v = [1.5, 2.5, 3.5]\n[e.f]\n\"g.h\".i = 2\n";
+  const toml::table t = ParseTomlString(text, "ok.toml");
+  EXPECT_EQ(t["a"]["b"]["c"].value<double>(), 1.5);
+  EXPECT_EQ(t["e"]["f"]["g.h"]["i"].value<int64_t>(), 2);
+  EXPECT_EQ(t["s"].value<std::string>().value_or("").size(), 200u);
+  EXPECT_EQ(t["l"].value<std::string>().value_or("").size(), 200u);
 }
 
 TEST(DelimitedReaderFuzzFindings, AWideFirstRowOverManyBlankLinesReadsWithoutAHugeReservation) {
