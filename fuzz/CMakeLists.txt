@@ -37,5 +37,5 @@ aeroid_fuzz_target(artifact ArtifactReaderSurvivesEverySeedAndPastCrash aeroid_i
 # The binary seeds (corpus/mat, corpus/artifact), written by aeroid and matio.
 if(NOT AEROID_FUZZ AND AEROID_BUILD_TESTS)
   add_executable(aeroid_fuzz_make_seeds make_seeds.cc)
-  target_link_libraries(aeroid_fuzz_make_seeds PRIVATE aeroid_io PkgConfig::MATIO)
+  target_link_libraries(aeroid_fuzz_make_seeds PRIVATE aeroid_io PkgConfig::MATIO hdf5::hdf5)
 endif()

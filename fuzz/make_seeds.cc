@@ -1,13 +1,16 @@
 // Writes the binary seeds of the fuzz corpus (fuzz/corpus/): tiny .mat files
 // of each version matio writes (v4, v5, v5 compressed, v7.3) and a tiny
-// maneuver artifact, each written by the code the readers are meant for, so
+// maneuver artifact (and its copy in HDF5's earliest format), each written by
+// the code the readers are meant for, so
 // the seeds are valid files of today's layout. Run after a layout change:
 //   build/fuzz/aeroid_fuzz_make_seeds fuzz/corpus
+#include <hdf5.h>
 #include <matio.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "io/maneuver_artifact.h"
 
@@ -60,6 +63,42 @@ void WriteManeuver(const std::string& path) {
   aeroid::WriteManeuverArtifact(path, m, p);
 }
 
+// The same artifact in HDF5's earliest file format (as h5py and older tools
+// write by default): object headers without checksums, so that the fuzzer's
+// mutations reach HDF5's parsing of them instead of failing the checksum.
+bool CopyToEarliestFormat(const std::string& from, const std::string& to) {
+  hid_t src = H5Fopen(from.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  hid_t dst = H5Fcreate(to.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (src < 0 || dst < 0) return false;
+  bool ok = true;
+  H5G_info_t info;
+  H5Gget_info(src, &info);
+  for (hsize_t i = 0; i < info.nlinks; ++i) {
+    char name[256];
+    H5Lget_name_by_idx(src, "/", H5_INDEX_NAME, H5_ITER_INC, i, name, sizeof name, H5P_DEFAULT);
+    ok = ok && H5Ocopy(src, name, dst, name, H5P_DEFAULT, H5P_DEFAULT) >= 0;
+  }
+  H5O_info_t root;
+  H5Oget_info(src, &root);
+  for (hsize_t i = 0; i < root.num_attrs; ++i) {  // the root attributes, fixed-size types only
+    hid_t a = H5Aopen_by_idx(src, "/", H5_INDEX_NAME, H5_ITER_INC, i, H5P_DEFAULT, H5P_DEFAULT);
+    char name[256];
+    H5Aget_name(a, sizeof name, name);
+    hid_t type = H5Aget_type(a), space = H5Aget_space(a);
+    std::vector<char> buffer(H5Aget_storage_size(a) + 1);
+    ok = ok && H5Aread(a, type, buffer.data()) >= 0;
+    hid_t b = H5Acreate2(dst, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+    ok = ok && b >= 0 && H5Awrite(b, type, buffer.data()) >= 0;
+    H5Aclose(b);
+    H5Sclose(space);
+    H5Tclose(type);
+    H5Aclose(a);
+  }
+  H5Fclose(dst);
+  H5Fclose(src);
+  return ok;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -80,6 +119,11 @@ int main(int argc, char** argv) {
     return 1;
   }
   WriteManeuver((corpus / "artifact/seed_maneuver.h5").string());
+  if (!CopyToEarliestFormat((corpus / "artifact/seed_maneuver.h5").string(),
+                            (corpus / "artifact/seed_maneuver_earliest_format.h5").string())) {
+    std::fprintf(stderr, "make_seeds: could not copy the artifact to the earliest format\n");
+    return 1;
+  }
   std::printf("make_seeds: wrote the .mat and artifact seeds under %s\n", corpus.c_str());
   return 0;
 }
