@@ -7,18 +7,24 @@
 #     inputs of past crashes), registered with ctest.
 set(AEROID_FUZZ_CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
 
+# Compiled once for all targets: the shared helpers, and the replay main().
+add_library(aeroid_fuzz_support STATIC fuzz_support.cc)
+target_include_directories(aeroid_fuzz_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(aeroid_fuzz_support PUBLIC aeroid_core)
+if(NOT AEROID_FUZZ AND AEROID_BUILD_TESTS)
+  add_library(aeroid_fuzz_replay_main STATIC replay_main.cc)
+  target_link_libraries(aeroid_fuzz_replay_main PUBLIC aeroid_fuzz_support)
+endif()
+
 # aeroid_fuzz_target(name TestName libs...)
 function(aeroid_fuzz_target name test_name)
-  set(sources ${name}_fuzzer.cc fuzz_support.cc)
   if(AEROID_FUZZ)
-    add_executable(aeroid_fuzz_${name} ${sources})
-    target_include_directories(aeroid_fuzz_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(aeroid_fuzz_${name} PRIVATE ${ARGN})
+    add_executable(aeroid_fuzz_${name} ${name}_fuzzer.cc)
+    target_link_libraries(aeroid_fuzz_${name} PRIVATE aeroid_fuzz_support ${ARGN})
     target_link_options(aeroid_fuzz_${name} PRIVATE -fsanitize=fuzzer)
   elseif(AEROID_BUILD_TESTS)
-    add_executable(aeroid_fuzz_replay_${name} ${sources} replay_main.cc)
-    target_include_directories(aeroid_fuzz_replay_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(aeroid_fuzz_replay_${name} PRIVATE ${ARGN})
+    add_executable(aeroid_fuzz_replay_${name} ${name}_fuzzer.cc)
+    target_link_libraries(aeroid_fuzz_replay_${name} PRIVATE aeroid_fuzz_replay_main ${ARGN})
     add_test(NAME FuzzCorpus.${test_name}
              COMMAND aeroid_fuzz_replay_${name} ${AEROID_FUZZ_CORPUS}/${name})
     # For the AEROID_SANITIZE build: libhdf5's own leaks on damaged files.

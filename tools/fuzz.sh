@@ -46,8 +46,12 @@ CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Debug \
   -DAEROID_FUZZ=ON -DAEROID_BUILD_TESTS=OFF -DAEROID_BUILD_BENCHMARKS=OFF >/dev/null
 fuzzers=()
 for t in $targets; do fuzzers+=("aeroid_fuzz_$t"); done
-cmake --build "$build" -j2 --target "${fuzzers[@]}"
-echo "tools/fuzz.sh: build took $(($(date +%s) - build_start)) s"
+if ! cmake --build "$build" -j2 --target "${fuzzers[@]}" >"$build/fuzz-build.log" 2>&1; then
+  tail -30 "$build/fuzz-build.log"
+  echo "tools/fuzz.sh: the build failed; the whole log is $build/fuzz-build.log" >&2
+  exit 1
+fi
+echo "tools/fuzz.sh: built ${fuzzers[*]} in $build/ in $(($(date +%s) - build_start)) s"
 ((build_only)) && exit 0
 
 if ((shared)); then
@@ -76,6 +80,7 @@ for t in $targets; do
   mkdir -p "$work" "$crashes"
   seeds=(fuzz/corpus/"$t")
   [[ -d $build/corpus-shared/$t ]] && ((shared)) && seeds+=("$build/corpus-shared/$t")
+  before=$(find "$crashes" -type f | wc -l)
   start=$(date +%s)
   rc=0
   # -timeout: a hang is an input taking over 10 s; -rss_limit_mb and
@@ -85,15 +90,14 @@ for t in $targets; do
     -artifact_prefix="$crashes/" "$work" "${seeds[@]}" >"$log" 2>&1 || rc=$?
   elapsed=$(($(date +%s) - start))
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
-  found=$(find "$crashes" -type f | wc -l)
+  found=$(($(find "$crashes" -type f | wc -l) - before))
   corpus_size=$(find "$work" -type f | wc -l)
-  if ((rc != 0)); then
+  if ((rc != 0 || found > 0)); then
     failed=1
-    echo "fuzz $t: FAILED after ${elapsed} s, ${runs:-?} runs (exit $rc): see $log; inputs in $crashes/"
+    echo "fuzz $t: FAILED after ${elapsed} s, ${runs:-?} runs (exit $rc, ${found} input(s) in $crashes/): see $log"
     grep -m3 -E 'ERROR: |SUMMARY: |runtime error' "$log" | sed 's/^/  /' || true
   else
-    echo "fuzz $t: ${runs:-?} runs in ${elapsed} s, corpus ${corpus_size} inputs, crashes: 0" \
-         "(${found} file(s) in $crashes from earlier runs)"
+    echo "fuzz $t: ${runs:-?} runs in ${elapsed} s, corpus ${corpus_size} inputs, crashes: 0"
   fi
 done
 exit $failed
