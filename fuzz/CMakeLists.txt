@@ -27,9 +27,10 @@ function(aeroid_fuzz_target name test_name)
     target_link_libraries(aeroid_fuzz_replay_${name} PRIVATE aeroid_fuzz_replay_main ${ARGN})
     add_test(NAME FuzzCorpus.${test_name}
              COMMAND aeroid_fuzz_replay_${name} ${AEROID_FUZZ_CORPUS}/${name})
-    # For the AEROID_SANITIZE build: libhdf5's own leaks on damaged files.
-    set_tests_properties(FuzzCorpus.${test_name} PROPERTIES
-      ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+    # For the AEROID_SANITIZE build: libhdf5's own leaks on damaged files,
+    # and its impossible allocation sizes failing as plain malloc fails.
+    set_tests_properties(FuzzCorpus.${test_name} PROPERTIES ENVIRONMENT
+      "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;ASAN_OPTIONS=allocator_may_return_null=1")
   endif()
 endfunction()
 

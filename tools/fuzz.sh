@@ -7,6 +7,7 @@
 #   tools/fuzz.sh --seconds 600         # the long run of BENCHMARKS.md "Fuzzing"
 #   tools/fuzz.sh --seconds 600 --shared   # also seeds from ../shared's real files
 #   tools/fuzz.sh --targets "mat artifact" --seconds 60
+#   tools/fuzz.sh --targets mat --seconds 300 --keep-going   # go on after a finding
 #   tools/fuzz.sh --build-only
 # The seed corpus (fuzz/corpus/<target>, in the repo) is only read; what the
 # fuzzer adds goes to <build>/corpus/<target>, kept between runs. --shared
@@ -20,6 +21,7 @@ cd "$(dirname "$0")/.."
 seconds=5
 build_only=0
 shared=0
+keep_going=()
 all_targets="delimited mat channel_map workflow daveml artifact"
 targets=$all_targets
 while (($#)); do
@@ -28,6 +30,9 @@ while (($#)); do
     --targets) targets=$2; shift 2 ;;
     --shared) shared=1; shift ;;
     --build-only) build_only=1; shift ;;
+    # libFuzzer's fork mode: a finding is saved and the run goes on (to look
+    # past a known finding in a library underneath, fuzz/README.md).
+    --keep-going) keep_going=(-fork=1 -ignore_crashes=1 -ignore_ooms=1 -ignore_timeouts=1); shift ;;
     *) echo "tools/fuzz.sh: unknown argument '$1' (see the comment at its top)" >&2; exit 2 ;;
   esac
 done
@@ -69,7 +74,11 @@ if ((shared)); then
   fi
 fi
 
-export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1:${ASAN_OPTIONS:-}"
+# allocator_may_return_null: an impossible size (libhdf5 asking for 5 EB
+# from a damaged header) fails as malloc fails outside ASan, so the reader's
+# handling of it is what is tested; libFuzzer's -malloc_limit_mb still
+# reports any allocation over 1 GB.
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1:allocator_may_return_null=1:${ASAN_OPTIONS:-}"
 export LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp:${LSAN_OPTIONS:-}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:${UBSAN_OPTIONS:-}"
 failed=0
@@ -87,7 +96,7 @@ for t in $targets; do
   # -malloc_limit_mb: an allocation driven by a size in the file is a finding.
   nice -n 19 "$build/fuzz/aeroid_fuzz_$t" -max_total_time="$seconds" -timeout=10 \
     -rss_limit_mb=2048 -malloc_limit_mb=1024 -max_len=16384 -print_final_stats=1 \
-    -artifact_prefix="$crashes/" "$work" "${seeds[@]}" >"$log" 2>&1 || rc=$?
+    -artifact_prefix="$crashes/" "${keep_going[@]}" "$work" "${seeds[@]}" >"$log" 2>&1 || rc=$?
   elapsed=$(($(date +%s) - start))
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   found=$(($(find "$crashes" -type f | wc -l) - before))
