@@ -99,6 +99,8 @@ for t in $targets; do
     -artifact_prefix="$crashes/" "${keep_going[@]}" "$work" "${seeds[@]}" >"$log" 2>&1 || rc=$?
   elapsed=$(($(date +%s) - start))
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  # fork mode (--keep-going) prints no final stats: its last "#N:" line.
+  [[ -z $runs ]] && runs=$(sed -n 's/^#\([0-9]*\): cov:.*/\1/p' "$log" | tail -1)
   found=$(($(find "$crashes" -type f | wc -l) - before))
   corpus_size=$(find "$work" -type f | wc -l)
   if ((rc != 0 || found > 0)); then
