@@ -2,9 +2,13 @@
 #include "io/mat_reader.h"
 
 #include <matio.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <zlib.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -242,6 +246,41 @@ void CheckV73Complete(const std::string& path) {
   if (!file.valid()) Truncated(path, "HDF5 cannot open its data" + hdf5::ReasonSuffix());
 }
 
+// libhdf5 1.10.8 crashes (SIGSEGV, a copy into a NULL buffer) on some
+// damaged v7.3 files while matio lists their variables (found by fuzzing;
+// fuzz/README.md). So a v7.3 file is first listed and read in a child
+// process: if the child dies, the file is refused instead of taking the
+// whole ingest down. The parent holds the HDF5 lock across the fork, so no
+// other thread is inside HDF5 when the child's copy of it starts; the child
+// calls only HDF5 and matio, and leaves with _exit.
+void ProbeV73InChild(const std::string& path) {
+  char header[20] = {};
+  std::ifstream(path, std::ios::binary).read(header, sizeof header);
+  if (std::string_view(header, sizeof header) != "MATLAB 7.3 MAT-file,") return;
+  auto lock = hdf5::Lock();
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) return;  // no probe possible: read as before
+  if (pid == 0) {
+    if (mat_t* m = Mat_Open(path.c_str(), MAT_ACC_RDONLY)) {
+      std::vector<std::string> names;
+      while (matvar_t* v = Mat_VarReadNextInfo(m)) {
+        if (v->name) names.emplace_back(v->name);
+        Mat_VarFree(v);
+      }
+      for (const std::string& name : names) Mat_VarFree(Mat_VarRead(m, name.c_str()));
+      Mat_Close(m);
+    }
+    _exit(0);
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFSIGNALED(status))
+    Truncated(path, "HDF5 crashes reading it (signal " + std::to_string(WTERMSIG(status)) +
+                        " in a trial read of its variables)");
+}
+
 void CheckComplete(const std::string& path, mat_ft version) {
   if (version != MAT_FT_MAT5 && version != MAT_FT_MAT4) return;
   std::ifstream in(path, std::ios::binary);
@@ -287,6 +326,7 @@ MatFile Open(const std::string& path) {
   if (!std::filesystem::exists(path))
     throw InputError(path, "file does not exist", "Check the path");
   CheckV73Complete(path);
+  ProbeV73InChild(path);
   CheckV4BeforeOpening(path);
   MatFile m(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!m)

@@ -186,6 +186,24 @@ TEST(MatReaderFuzzFindings, RefusesAV4HeaderWhoseNameLengthIsBeyondTheFile) {
   EXPECT_NE(we.find("not a readable MATLAB .mat file"), std::string::npos) << we;
 }
 
+TEST(MatReaderFuzzFindings, RefusesADamagedV73FileOnWhichHdf5Crashes) {
+  // libhdf5 1.10.8 copies into a NULL buffer while matio lists these two
+  // fuzzed v7.3 files (SIGSEGV, the whole process); they are read in a child
+  // process first.
+  for (const char* name :
+       {"finding_libhdf5_btree_null_read_1.mat", "finding_libhdf5_btree_null_read_2.mat"}) {
+    const std::string path = testing::SourcePath(std::string("fuzz/corpus/mat/") + name);
+    const std::string e = ErrorOf([&] { (void)MatVariableNames(path); });
+    EXPECT_NE(e.find(path + ": is truncated or damaged: HDF5 crashes reading it"),
+              std::string::npos) << e;
+    const std::string r = ErrorOf([&] { (void)ReadMatFile(path, {"fdata"}); });
+    EXPECT_NE(r.find("HDF5 crashes reading it"), std::string::npos) << r;
+  }
+  // An intact v7.3 file still reads.
+  const RawFile raw = ReadMatFile(testing::SourcePath("fuzz/corpus/mat/seed_v73.mat"), {"fdata"});
+  EXPECT_EQ(raw.variables.at("fdata").rows, 4);
+}
+
 TEST(ChannelMapFuzzFindings, AUnitExponentBeyondTheIntegerRangeIsAnInputError) {
   // std::stoi threw std::out_of_range (an uncaught exception: abort) on the
   // exponent of "deg^66666666666".
