@@ -253,10 +253,21 @@ void CheckV73Complete(const std::string& path) {
 // whole ingest down. The parent holds the HDF5 lock across the fork, so no
 // other thread is inside HDF5 when the child's copy of it starts; the child
 // calls only HDF5 and matio, and leaves with _exit.
-void ProbeV73InChild(const std::string& path) {
+bool IsV73(const std::string& path) {
   char header[20] = {};
   std::ifstream(path, std::ios::binary).read(header, sizeof header);
-  if (std::string_view(header, sizeof header) != "MATLAB 7.3 MAT-file,") return;
+  return std::string_view(header, sizeof header) == "MATLAB 7.3 MAT-file,";
+}
+
+// matio reads a v7.3 file through HDF5, which is not thread-safe: the whole
+// read holds the process-wide HDF5 lock (recursive), as every other HDF5 use
+// in aeroid does; v4 and v5 files are read without it.
+std::unique_lock<std::recursive_mutex> LockIfV73(const std::string& path) {
+  return IsV73(path) ? hdf5::Lock() : std::unique_lock<std::recursive_mutex>();
+}
+
+void ProbeV73InChild(const std::string& path) {
+  if (!IsV73(path)) return;
   auto lock = hdf5::Lock();
   std::fflush(nullptr);
   const pid_t pid = fork();
@@ -409,6 +420,7 @@ std::string List(const std::vector<std::string>& names) {
 }  // namespace
 
 std::vector<std::string> MatVariableNames(const std::string& path) {
+  const auto lock = LockIfV73(path);
   MatFile m = Open(path);
   std::vector<std::string> names;
   while (matvar_t* raw = Mat_VarReadNextInfo(m.get())) {
@@ -419,6 +431,7 @@ std::vector<std::string> MatVariableNames(const std::string& path) {
 }
 
 RawFile ReadMatFile(const std::string& path, const std::vector<std::string>& variables) {
+  const auto lock = LockIfV73(path);
   RawFile raw;
   raw.path = path;
   raw.sha256 = Sha256OfFile(path);
