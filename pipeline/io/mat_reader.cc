@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstdint>
 #include <cstring>
@@ -273,6 +274,9 @@ void ProbeV73InChild(const std::string& path) {
   const pid_t pid = fork();
   if (pid < 0) return;  // no probe possible: read as before
   if (pid == 0) {
+    // A crash of the child is the answer, not an event: no handler of the
+    // parent's (a crash reporter, a sanitizer) acts on it.
+    for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) std::signal(sig, SIG_DFL);
     if (mat_t* m = Mat_Open(path.c_str(), MAT_ACC_RDONLY)) {
       std::vector<std::string> names;
       while (matvar_t* v = Mat_VarReadNextInfo(m)) {
