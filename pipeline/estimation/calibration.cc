@@ -37,6 +37,40 @@ double Calibration::Value(const std::string& name) const {
   return value[i];
 }
 
+double VelocityTauFromGusts(const Calibration& cal, double airspeed_mps, double dt) {
+  const double inf = std::numeric_limits<double>::infinity();
+  if (!(std::isfinite(cal.gust_scale_length) && cal.gust_scale_length > 0.0) || !(dt > 0.0) ||
+      !(airspeed_mps > 1.0))
+    return inf;
+  // Measurement noise of each velocity axis, m/s: airspeed; V alpha; V beta.
+  const std::array<double, 3> noise = {cal.output_noise[0], airspeed_mps * cal.output_noise[1],
+                                       airspeed_mps * cal.output_noise[2]};
+  const double t_u = cal.gust_scale_length / airspeed_mps;
+  const std::array<double, 3> tc = {t_u, 0.5 * t_u, 0.5 * t_u};
+  double tau = inf;
+  for (int a = 0; a < 3; ++a) {
+    const double sigma = cal.gust_rms[a], r = noise[a] * noise[a];
+    if (!(std::isfinite(sigma) && sigma > 0.0 && r > 0.0)) continue;
+    const double phi = std::exp(-dt / tc[a]);
+    const double q = sigma * sigma * (1.0 - phi * phi);
+    // Scalar Riccati recursion to its fixed point: prior p, gain p / (p + r).
+    double p = q;
+    for (int it = 0; it < 10000; ++it) {
+      const double post = p * r / (p + r);
+      const double next = phi * phi * post + q;
+      if (std::abs(next - p) <= 1e-14 * std::max(p, 1e-300)) {
+        p = next;
+        break;
+      }
+      p = next;
+    }
+    const double gain = p / (p + r);
+    if (gain <= 0.0 || gain >= 1.0) continue;
+    tau = std::min(tau, -dt / std::log(1.0 - gain));
+  }
+  return tau;
+}
+
 std::array<double, 3> AirDataDelays(const Calibration& cal) {
   return {std::max(0.0, cal.Value("tau_V")), std::max(0.0, cal.Value("tau_alpha")),
           std::max(0.0, cal.Value("tau_beta"))};

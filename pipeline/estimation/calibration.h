@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,8 @@ struct ManeuverFit {
   Eigen::Matrix<double, Eigen::Dynamic, kKinStates> states;  // filtered u v w phi theta psi h
 };
 
+inline constexpr double kNaNGust = std::numeric_limits<double>::quiet_NaN();
+
 struct Calibration {
   // All kin::kNumGlobal instrument parameters in model order (names and SI
   // units from KinematicGlobalNames / KinematicGlobalUnit).
@@ -53,6 +56,11 @@ struct Calibration {
   std::array<double, kKinOutputs> output_noise{};  // measurement noise rms (channel units)
   std::array<double, kKinInputs> input_noise{};    // input noise rms (channel units)
   std::array<double, kKinOutputs> weights{};       // W_j of the cost
+  // Turbulence the filter's gust states estimated: the rms of the body-axis
+  // gust velocity u, v, w (m/s) and the scale length used (m); NaN without
+  // gust states (or from a file that has none).
+  std::array<double, 3> gust_rms{kNaNGust, kNaNGust, kNaNGust};
+  double gust_scale_length = kNaNGust;
   std::vector<ManeuverFit> maneuvers;
   std::vector<std::string> failed_ids, failed_reasons;  // maneuvers that could not be used
   std::string summary;                                  // the stage's BriefReport
@@ -87,6 +95,15 @@ void ApplyCalibration(const Calibration& calibration, Maneuver* maneuver,
 // variance (below 1e-12 of the largest eigenvalue) are left out; none for
 // a calibration without bounds (a v1 file, NaN).
 std::vector<Eigen::VectorXd> CalibrationCovarianceFactors(const Calibration& calibration);
+
+// The time constant (s) of the aerodynamic mode's velocity states that the
+// calibration's turbulence calls for: the steady-state Kalman gain K of a
+// first-order Gauss-Markov gust (rms gust_rms, time constant L / V for u,
+// L / (2 V) for v and w) measured through the air data's noise (airspeed; V
+// times the alpha or beta noise), as kappa = 1 - K = exp(-dt / tau); the
+// smallest over the three axes. +inf without a gust estimate or for
+// negligible gusts (calm air: the paper's uniform tau).
+double VelocityTauFromGusts(const Calibration& calibration, double airspeed_mps, double dt_s);
 
 // tau_V, tau_alpha, tau_beta, s, as the aerodynamic mode's delay line takes
 // them. A delay cannot be negative: an estimate below zero (on undelayed air

@@ -64,6 +64,11 @@ void WriteCalibrationArtifact(const std::string& path, const Calibration& cal,
   w.WriteStrings("/noise/input_channels", ins);
   w.WriteStrings("/noise/input_units", Units(kKinInputs, InputUnit));
   w.WriteVector("/noise/input_rms", ToVector(cal.input_noise), "1");
+  if (std::isfinite(cal.gust_scale_length)) {  // the filter had gust states
+    w.WriteVector("/noise/gust_rms", ToVector(cal.gust_rms), "m/s");
+    w.WriteVector("/noise/gust_scale_length", Eigen::VectorXd::Constant(1, cal.gust_scale_length),
+                  "m");
+  }
   w.CreateGroup("/maneuvers");
   w.WriteStrings("/parameters/local_names", KinematicLocalNames());
   for (size_t k = 0; k < cal.maneuvers.size(); ++k) {
@@ -124,6 +129,15 @@ Calibration ReadCalibrationArtifact(const std::string& path) {
                                      ArtifactWhere(path, "/noise/weights"));
   cal.input_noise = ToArray<kKinInputs>(r.ReadVector("/noise/input_rms", "1"),
                                         ArtifactWhere(path, "/noise/input_rms"));
+  if (r.Has("/noise/gust_rms") && r.Has("/noise/gust_scale_length")) {
+    cal.gust_rms = ToArray<3>(r.ReadVector("/noise/gust_rms", "m/s"),
+                              ArtifactWhere(path, "/noise/gust_rms"));
+    const Eigen::VectorXd l = r.ReadVector("/noise/gust_scale_length", "m");
+    if (l.size() != 1 || !(l[0] > 0.0))
+      throw InputError(ArtifactWhere(path, "/noise/gust_scale_length"), "is not one length > 0",
+                       "Re-run the kinematic stage");
+    cal.gust_scale_length = l[0];
+  }
   for (const std::string& child : r.ListChildren("/maneuvers")) {
     if (!r.IsGroup("/maneuvers/" + child)) continue;
     const std::string g = "/maneuvers/" + child;

@@ -30,4 +30,10 @@ CalibratedManeuvers LoadCalibratedManeuvers(const std::vector<std::string>& mane
                                             const std::string& calibration_path,
                                             const CalibrationUse& use = {});
 
+// The velocity states' time constant (s) the calibration's turbulence calls
+// for on these maneuvers (VelocityTauFromGusts at their median airspeed and
+// sample interval); +inf without a calibration or a gust estimate.
+double VelocityTauForManeuvers(const Calibration* calibration,
+                               const std::vector<Maneuver>& maneuvers);
+
 }  // namespace aeroid

@@ -70,7 +70,8 @@ AeroProblemConfig ProblemConfig(const EstimateOptions& o) {
   c.estimate_engine_scale = o.estimate_engine_scale;
   c.prediction = o.prediction;
   c.model_sensors = o.sensor_model == "instruments";
-  c.velocity_tau_s = o.velocity_tau_s;
+  c.velocity_tau_s =
+      o.velocity_tau_s > 0.0 ? o.velocity_tau_s : std::numeric_limits<double>::infinity();
   if (o.air_data_delays_s.size() == 3)
     for (int k = 0; k < 3; ++k) c.air_data_delay_s[k] = o.air_data_delays_s[k];
   for (size_t i = 0; i < o.initial_channels.size() && i < o.initial_values.size(); ++i)
@@ -90,6 +91,8 @@ bool EstimateOptions::IsValid(std::string* error) const {
   for (double t : taus_s)
     if (!(t > 0.0)) return fail("taus_s: every tau must be > 0 (inf for output error)");
   if (outputs.empty()) return fail("outputs: list the fitted channels");
+  if (!(velocity_tau_s >= 0.0))
+    return fail("velocity_tau_s must be >= 0 (0 = from the calibration's gusts, inf = the case's tau)");
   if (noise_channels.size() != noise_rms.size())
     return fail("noise_channels and noise_rms must have the same length");
   for (double w : noise_rms)
@@ -141,6 +144,9 @@ EstimateSummary RunEstimate(const EstimateOptions& options, const Aircraft& airc
     const std::array<double, 3> d = AirDataDelays(*in.calibration);
     run.air_data_delays_s.assign(d.begin(), d.end());
   }
+  if (run.velocity_tau_s == 0.0)
+    run.velocity_tau_s = VelocityTauForManeuvers(in.calibration ? &*in.calibration : nullptr,
+                                                 in.maneuvers);
   std::set<std::string> from_calibration;
   if (in.calibration) {
     for (const auto& [channel, rms] : CalibrationNoiseLevels(*in.calibration)) {
@@ -291,6 +297,7 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
   const TauScheduleResult result = RunTauSchedule(&problem, schedule, &estimate);
   s.input_noise_draws = options.input_noise_draws;
   s.calibration_directions = static_cast<int>(config.calibration_perturbations.size());
+  s.velocity_tau_s = config.velocity_tau_s;
   for (int u = 0; u < problem.aircraft().num_inputs(); ++u)
     if (problem.input_noise_rms()[u] > 0.0)
       s.input_noise.emplace_back(problem.aircraft().inputs[u], problem.input_noise_rms()[u]);

@@ -62,13 +62,16 @@ struct EstimateOptions {
   // accelerometer; the calibration only removes biases and scale factors)
   // or "cg" (the calibration moves the data to the CG and undoes the delays).
   std::string sensor_model = "instruments";
-  // Velocity states' time constant in the filter-error cases, s, > 0 (inf =
-  // the case's tau, the paper's uniform schedule): see
-  // AeroProblemConfig::velocity_tau_s. 0.1 s: the filter follows the
-  // air-relative velocity the air data measure, gusts included (demo
-  // turbulence, 6 seeds: 95.8 % of the estimates within 2 coloured bounds,
-  // 78.2 % with the paper's uniform tau).
-  double velocity_tau_s = 0.1;
+  // Velocity states' time constant in the filter-error cases, s (inf = the
+  // case's tau, the paper's uniform schedule; see
+  // AeroProblemConfig::velocity_tau_s). 0 = from the calibration's
+  // turbulence (VelocityTauFromGusts: the steady-state Kalman gain of its
+  // gust estimate against the air data's noise; inf in calm air or without
+  // a gust estimate). With the paper's uniform tau the demo's turbulent
+  // estimates scattered 2-3 times their bounds (6 seeds: 78 % within 2
+  // coloured bounds; 96 % with 0.1 s), while in calm air 0.1 s biased
+  // CL(alpha) and CD(alpha) by several bounds (14 seeds: 70 %).
+  double velocity_tau_s = 0.0;
   // Air-data delays (airspeed, alpha, beta) the filter models, s, each in
   // [0, 1); [] = the calibration's tau_V, tau_alpha, tau_beta (0 without one).
   std::vector<double> air_data_delays_s;
@@ -118,7 +121,7 @@ struct EstimateOptions {
     v("prediction", prediction, "filter prediction: euler (the paper's), heun or rk4", "");
     v("velocity_tau_s", velocity_tau_s,
       "time constant of the velocity states in the filter-error cases, at most the case's tau, "
-      "> 0 (inf = the case's, the paper's uniform tau)",
+      ">= 0 (0 = from the calibration's gust estimate, inf = the case's, the paper's uniform tau)",
       "s");
     v("sensor_model", sensor_model,
       "outputs modelled at the instruments (positions, delays) or at the cg: instruments or cg", "");
@@ -176,6 +179,7 @@ struct EstimateSummary {
   // Directions of the calibration's covariance the coloured bounds count
   // (0 = the calibration taken as exact, or none given).
   int calibration_directions = 0;
+  double velocity_tau_s = 0.0;  // the velocity states' time constant used (s, inf = the case's)
   // Output-error (tau = inf) cost over the maneuvers whose simulation did not
   // diverge, and how many did diverge (an a priori model that departs in
   // every maneuver has no cost to show, not a cost of 0).

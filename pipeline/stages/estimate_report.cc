@@ -1,4 +1,6 @@
 // EstimateSummary::BriefReport.
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "stages/estimate.h"
@@ -27,6 +29,11 @@ std::string EstimateSummary::Report(bool console) const {
   } else {
     s += "\n  inputs taken as exact (input_noise_draws = 0): the bounds leave out their noise";
   }
+  s += std::isinf(velocity_tau_s)
+           ? std::string("\n  velocity states: the case's tau (no turbulence estimated)")
+           : fmt::format("\n  velocity states: tau {:.3g} s (from the calibration's gust estimate "
+                         "or velocity_tau_s), the other states the case's",
+                         velocity_tau_s);
   s += calibration_directions > 0
            ? fmt::format("\n  calibration uncertainty counted in the colored bounds ({} directions of "
                          "its covariance)",

@@ -320,6 +320,10 @@ KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
   }
   for (int a = 0; a < 3; ++a)
     s.gust_rms[a] = problem.noise().gusts() ? problem.noise().gust_rms[a] : kNaN;
+  if (problem.noise().gusts()) {
+    cal.gust_rms = problem.noise().gust_rms;
+    cal.gust_scale_length = problem.noise().gust_length;
+  }
   cal.output_noise = problem.noise().output_rms;
   cal.input_noise = problem.noise().input_rms;
   cal.weights = problem.weights();

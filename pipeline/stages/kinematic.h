@@ -46,7 +46,12 @@ struct KinematicOptions {
   // Gauss-Markov with time constants from the scale length and the
   // maneuver's airspeed, see extended_kalman_filter.h) whose rms the noise
   // cycles estimate with the other noise levels, starting from gust_rms.
-  bool gust_states = false;
+  // On by default: in light turbulence the filter without them left the
+  // vanes' bias and scale factor several bounds off and the identified
+  // increment with them (twin-jet archive, 8 maneuvers: 7 of 11 estimates
+  // within 3 coloured bounds, 11 of 11 within 2 with them). The textbook
+  // posings (SIDPAC's HARV, FVSysID's ATTAS) have none and say so.
+  bool gust_states = true;
   double gust_scale_length = 533.4;  // m, Dryden L (1750 ft, MIL-F-8785C above 2000 ft), > 0
   double gust_rms = 0.5;             // m/s, start of the gust rms of each axis, > 0
   double flag_ratio = 3.0;           // flag a maneuver whose rms exceeds this x median, > 1

@@ -35,7 +35,8 @@ AeroProblemConfig ProblemConfig(const StructureOptions& o) {
   c.estimate_engine_scale = o.estimate_engine_scale;
   c.prediction = o.prediction;
   c.model_sensors = o.sensor_model == "instruments";
-  c.velocity_tau_s = o.velocity_tau_s;
+  c.velocity_tau_s =
+      o.velocity_tau_s > 0.0 ? o.velocity_tau_s : std::numeric_limits<double>::infinity();
   if (o.air_data_delays_s.size() == 3)
     for (int k = 0; k < 3; ++k) c.air_data_delay_s[k] = o.air_data_delays_s[k];
   return c;
@@ -110,6 +111,8 @@ bool StructureOptions::IsValid(std::string* error) const {
   };
   if (structure.empty()) return fail("structure: give the model structure TOML file");
   if (!(tau_s > 0.0)) return fail("tau_s must be > 0 (inf for output error)");
+  if (!(velocity_tau_s >= 0.0))
+    return fail("velocity_tau_s must be >= 0 (0 = from the calibration's gusts, inf = the case's tau)");
   if (outputs.empty()) return fail("outputs: list the fitted channels");
   if (sensor_model != "instruments" && sensor_model != "cg")
     return fail("sensor_model: '" + sensor_model + "' is not instruments or cg");
@@ -184,6 +187,9 @@ StructureSummary RunStructure(const StructureOptions& options, const Aircraft& a
     const std::array<double, 3> d = AirDataDelays(*in.calibration);
     run.air_data_delays_s.assign(d.begin(), d.end());
   }
+  if (run.velocity_tau_s == 0.0)
+    run.velocity_tau_s = VelocityTauForManeuvers(in.calibration ? &*in.calibration : nullptr,
+                                                 in.maneuvers);
   StructureSummary s = RunStructureOnManeuvers(run, aircraft, std::move(in.maneuvers), in.inputs);
   s.outcome.items += static_cast<int>(read.failures.size());
   s.outcome.failures.insert(s.outcome.failures.begin(), read.failures.begin(), read.failures.end());

@@ -149,5 +149,39 @@ TEST(ComputeParameterStatistics, CountsTheCalibrationsCovarianceInTheColoredBoun
   EXPECT_LT(residual_share, 2.0 * st.crlb_white[0] * st.crlb_white[0]);
 }
 
+// The steady-state Kalman gain of a scalar Gauss-Markov state x' = phi x + w
+// (var q) measured as y = x + v (var r), in closed form: the prior variance
+// P solves P^2 + P (r (1 - phi^2) - q) - q r = 0.
+double ClosedFormTau(double sigma, double noise, double time_constant, double dt) {
+  const double phi = std::exp(-dt / time_constant), q = sigma * sigma * (1 - phi * phi),
+               r = noise * noise;
+  const double b = r * (1 - phi * phi) - q;
+  const double p = 0.5 * (-b + std::sqrt(b * b + 4 * q * r));
+  return -dt / std::log(1.0 - p / (p + r));
+}
+
+TEST(VelocityTauFromGusts, IsTheSteadyStateKalmanGainOfTheStiffestAxis) {
+  Calibration c;
+  c.output_noise.fill(0.0);
+  c.output_noise[0] = 0.25;     // airspeed, m/s
+  c.output_noise[1] = 8.7e-4;   // alpha, rad
+  c.output_noise[2] = 8.7e-4;   // beta, rad
+  c.gust_scale_length = 533.4;  // m
+  c.gust_rms = {0.84, 0.70, 0.69};
+  const double v = 115.0, dt = 0.05, t = 533.4 / v;
+  const double want = std::min({ClosedFormTau(0.84, 0.25, t, dt),
+                                ClosedFormTau(0.70, v * 8.7e-4, 0.5 * t, dt),
+                                ClosedFormTau(0.69, v * 8.7e-4, 0.5 * t, dt)});
+  const double tau = VelocityTauFromGusts(c, v, dt);
+  EXPECT_NEAR(tau, want, 1e-9 * want);
+  EXPECT_LT(tau, 0.1);  // the demo's light turbulence: the air data lead
+  // Calm air (the gust estimate at its floor): the states follow slowly.
+  c.gust_rms = {0.027, 0.019, 0.023};
+  EXPECT_GT(VelocityTauFromGusts(c, v, dt), 0.5);
+  // No gust states: the case's tau.
+  c.gust_scale_length = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(std::isinf(VelocityTauFromGusts(c, v, dt)));
+}
+
 }  // namespace
 }  // namespace aeroid

@@ -179,13 +179,11 @@ TEST(NewAircraft, TwinJetRunsThroughEveryStageWithTheShippedConfigs) {
   EXPECT_EQ(r.estimate.maneuver_fits.size(), 12u);
 }
 
-// Disabled: after main's estimator fixes (RK4 prediction, outputs at the
-// instruments) every selected truth parameter and K_e lands within 3
-// coloured bounds, but the structure stage (every criterion but the knee)
-// also selects a spurious Cm.de, estimated -0.0047 +- 0.0008 (6 bounds from
-// its true 0). Enable once that is understood. Run with
-// --gtest_also_run_disabled_tests.
-TEST(NewAircraft, DISABLED_RecoversTheTruthWithinThreeColouredBoundsOfEveryEstimate) {
+// Every estimate the structure stage selected, K_e included, within 3
+// coloured bounds of the truth. It failed until the kinematic stage's gust
+// states became the default and the velocity states took their time
+// constant from them: a spurious Cm.de (truth 0) came out -0.0047 +- 0.0010.
+TEST(NewAircraft, RecoversTheTruthWithinThreeColouredBoundsOfEveryEstimate) {
   const TwinJetRun& r = TwinJet();
   ASSERT_TRUE(r.ok && r.estimate.converged);
   const fs::path old_dir = fs::current_path();

@@ -6,9 +6,9 @@
 // EstimateOptions as they default on the truth's terms, all starting at
 // zero (no structure stage). The calibration's free instrument parameters
 // and every estimate must lie within 3 of their coloured bounds of the
-// archive's truth (stages/truth_grading.h). Today the calibration does; the
-// estimate does with the kinematic stage's gust states, not on the default
-// path (a DISABLED_ test, with the measured misses).
+// archive's truth (stages/truth_grading.h). Both do, with the kinematic
+// stage's gust states, which are on by default; without them the estimate
+// does not (a DISABLED_ test, with the measured misses).
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -31,9 +31,9 @@ struct DefaultPathRun {
   EstimateSummary estimate;
 };
 
-// Simulate, ingest, kinematic (with gust states if `gusts`), estimate (if
-// `estimate`), grade.
-DefaultPathRun RunTwinJet(bool gusts, bool estimate) {
+// Simulate, ingest, kinematic (without gust states if `no_gusts`, else as
+// it defaults), estimate (if `estimate`), grade.
+DefaultPathRun RunTwinJet(bool no_gusts, bool estimate) {
   {
     DefaultPathRun r;
     const std::string dir = testing::FreshTemporaryFolder();
@@ -46,7 +46,7 @@ DefaultPathRun RunTwinJet(bool gusts, bool estimate) {
     ko.inputs = a.maneuvers;
     ko.output = dir + "/calibration.h5";
     ko.num_threads = 2;
-    ko.gust_states = gusts;
+    if (no_gusts) ko.gust_states = false;
     r.kinematic = RunKinematic(ko);
     r.calibration = GradeCalibrationAgainstTruth(ko.output, a.truth_dir);
     std::cout << GradingReport("kinematic", r.calibration);
@@ -81,7 +81,7 @@ const DefaultPathRun& TwinJetDefaultPath(bool estimate) {
   static const DefaultPathRun run = RunTwinJet(false, true);
   return run;
 }
-const DefaultPathRun& TwinJetWithGustStates() {
+const DefaultPathRun& TwinJetWithoutGustStates() {
   static const DefaultPathRun run = RunTwinJet(true, true);
   return run;
 }
@@ -102,29 +102,26 @@ TEST(DefaultPathRecovery, KinematicStageRecoversTheInstrumentErrorsWithinThreeCo
   ExpectWithinThreeColouredBounds(r.calibration);
 }
 
-// Disabled: fails. Measured at b1d778e (main's estimator with the
-// calibration's uncertainty in the coloured bounds; 8 maneuvers, seed 1): 9
-// of 11 estimates within 3 coloured bounds, CL.alpha[0] 0.060 +- 0.0175 for
-// 0 (3.4 bounds) and Cm.alpha[0] -0.0053 +- 0.0015 for 0 (3.6); 2 of 11
-// within 2. (At e312ff3, before that: 2 of 11 within 3, CL.alpha[1] 22
-// bounds off.) The calibration it ran on covers its truth (the test above)
-// with wide bounds: k_alpha 0.005 +- 0.018 for 0.05, b_V -5.2 +- 2.1 m/s
-// for 0. Run with --gtest_also_run_disabled_tests.
-TEST(DefaultPathRecovery, DISABLED_EstimateStageRecoversTheIncrementAndKeWithinThreeColouredBounds) {
+// The default path: the kinematic stage with its gust states, the estimate
+// as it defaults. Measured at this commit: 11 of 11 estimates within 2
+// coloured bounds (at e312ff3, without gust states by default and before the
+// calibration's uncertainty counted: 2 of 11 within 3, CL.alpha[1] 22 bounds
+// off).
+TEST(DefaultPathRecovery, EstimateStageRecoversTheIncrementAndKeWithinThreeColouredBounds) {
   const DefaultPathRun& r = TwinJetDefaultPath(true);
   EXPECT_TRUE(r.estimate.converged) << r.estimate.BriefReport();
   EXPECT_GE(r.model.size(), 10u);
   ExpectWithinThreeColouredBounds(r.model);
 }
 
-// The same archive with the kinematic stage's gust states (the demo
-// workflow's choice, workflows/kinematic/f16_demo.toml), estimate as it
-// defaults: every calibration parameter and every estimate within 3
-// coloured bounds (measured at b1d778e: all within 2; at e312ff3, before
-// the calibration's uncertainty was in the bounds, CL.alpha[1] missed by
-// 5.3).
-TEST(GustStateRecovery, EstimateStageRecoversTheIncrementAndKeWithinThreeColouredBounds) {
-  const DefaultPathRun& r = TwinJetWithGustStates();
+// Disabled: fails. The same archive with the kinematic stage's gust states
+// off (the default before this commit). Measured with velocity_tau_s 0.1 and
+// the calibration's uncertainty in the bounds: 7 of 11 estimates within 3
+// coloured bounds, CL.alpha[0] 0.047 +- 0.0126 for 0 (3.8 bounds), CL.alpha[2]
+// 3.4, Cm.alpha[0] 3.5, Cm.alpha[2] 3.4. Without gust states the gusts the
+// vanes see are taken for vane errors. Run with --gtest_also_run_disabled_tests.
+TEST(WithoutGustStates, DISABLED_EstimateStageRecoversTheIncrementAndKeWithinThreeColouredBounds) {
+  const DefaultPathRun& r = TwinJetWithoutGustStates();
   ExpectWithinThreeColouredBounds(r.calibration);
   EXPECT_TRUE(r.estimate.converged) << r.estimate.BriefReport();
   EXPECT_GE(r.model.size(), 10u);
