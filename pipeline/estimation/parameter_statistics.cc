@@ -145,24 +145,24 @@ ParameterStatistics ComputeParameterStatistics(const MultiManeuverProblem& probl
   // residuals of equal variance on every channel give the white covariance.
   const double dof = n_res > n_free ? static_cast<double>(n_res) / (n_res - n_free) : 1.0;
   Eigen::MatrixXd cov_colored = dof * s_inv * mid * s_inv;
-  Eigen::MatrixXd cov_input = Eigen::MatrixXd::Zero(p, p);
-  if (draws > 0) {
-    Eigen::MatrixXd grad = Eigen::MatrixXd::Zero(p, draws);
+  // The estimates' scatter from data changes: each column of the maneuvers'
+  // summed gradients Jt' dr is one Gauss-Newton step S^-1 Jt' dr, and the
+  // covariance is sum d d' / divisor (input-noise draws: their mean;
+  // calibration directions: their sum).
+  auto step_covariance = [&](const std::vector<Eigen::MatrixXd>& gradient, int columns,
+                             double divisor) {
+    Eigen::MatrixXd grad = Eigen::MatrixXd::Zero(p, columns);
     for (int k = 0; k < m; ++k)
-      if (!skip[k] && input_gradient[k].size() > 0) grad += input_gradient[k];
+      if (!skip[k] && gradient[k].size() > 0) grad += gradient[k];
     const Eigen::MatrixXd step = s_inv * grad;
-    cov_input = step * step.transpose() / draws;
-    cov_colored += cov_input;
-  }
-  Eigen::MatrixXd cov_calibration = Eigen::MatrixXd::Zero(p, p);
-  if (perturbations > 0) {
-    Eigen::MatrixXd grad = Eigen::MatrixXd::Zero(p, perturbations);
-    for (int k = 0; k < m; ++k)
-      if (!skip[k] && calibration_gradient[k].size() > 0) grad += calibration_gradient[k];
-    const Eigen::MatrixXd step = s_inv * grad;
-    cov_calibration = step * step.transpose();
-    cov_colored += cov_calibration;
-  }
+    return Eigen::MatrixXd(step * step.transpose() / divisor);
+  };
+  const Eigen::MatrixXd cov_input =
+      draws > 0 ? step_covariance(input_gradient, draws, draws) : Eigen::MatrixXd::Zero(p, p);
+  const Eigen::MatrixXd cov_calibration = perturbations > 0
+                                              ? step_covariance(calibration_gradient, perturbations, 1.0)
+                                              : Eigen::MatrixXd::Zero(p, p);
+  cov_colored += cov_input + cov_calibration;
   cov_colored = 0.5 * (cov_colored + cov_colored.transpose()).eval();
   const double inf = std::numeric_limits<double>::infinity();
   for (int a = 0; a < p; ++a) {
