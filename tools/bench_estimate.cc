@@ -31,6 +31,7 @@
 #include "model/model_structure.h"
 #include "stages/ingest.h"
 #include "stages/simulate.h"
+#include "bench_archive.h"
 
 using namespace aeroid;
 
@@ -140,22 +141,7 @@ int main(int argc, char** argv) {
   sim["truth"].as_table()->insert_or_assign("aircraft", aircraft_path);
   sim["truth"].as_table()->insert_or_assign("increment", work + "/truth_increment.toml");
   sim["truth"].as_table()->insert_or_assign("engine_scale", 0.9);
-  std::ofstream(work + "/simulate.toml") << sim << "\n";
-  SimulateOptions so;
-  so.config = work + "/simulate.toml";
-  so.output = work + "/archive";
-  so.maneuvers = maneuvers;
-  so.num_threads = 2;
-  RunSimulate(so);
-  IngestOptions io;
-  io.inputs = {work + "/archive/raw"};
-  io.channel_map = work + "/archive/channel_map.toml";
-  io.manifest = work + "/archive/manifest.csv";
-  io.output = work + "/maneuvers";
-  io.num_threads = 2;
-  std::vector<Maneuver> archive;
-  for (const IngestedManeuver& m : RunIngest(io).written)
-    archive.push_back(ReadManeuverArtifact(m.artifact));
+  std::vector<Maneuver> archive = SimulateAndIngest(sim, work, maneuvers, 2);
   maneuvers = static_cast<int>(archive.size());
   const Aircraft apriori = LoadAircraftConfig(aircraft_path);
   long samples = 0;

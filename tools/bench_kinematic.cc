@@ -25,6 +25,7 @@
 #include "stages/ingest.h"
 #include "stages/kinematic.h"
 #include "stages/simulate.h"
+#include "bench_archive.h"
 
 namespace {
 double Seconds(std::chrono::steady_clock::time_point t0) {
@@ -60,23 +61,7 @@ int main(int argc, char** argv) {
   sim["archive"].as_table()->insert_or_assign("output_rate_hz", rate);
   fs::remove_all(work);
   fs::create_directories(work);
-  std::ofstream(work + "/simulate.toml") << sim << "\n";
-  SimulateOptions so;
-  so.config = work + "/simulate.toml";
-  so.output = work + "/archive";
-  so.maneuvers = count;
-  so.num_threads = 2;
-  RunSimulate(so);
-  IngestOptions io;
-  io.inputs = {work + "/archive/raw"};
-  io.channel_map = work + "/archive/channel_map.toml";
-  io.manifest = work + "/archive/manifest.csv";
-  io.output = work + "/maneuvers";
-  io.num_threads = 2;
-  const IngestSummary ingested = RunIngest(io);
-  std::vector<Maneuver> maneuvers;
-  for (const IngestedManeuver& m : ingested.written)
-    maneuvers.push_back(ReadManeuverArtifact(m.artifact));
+  std::vector<Maneuver> maneuvers = SimulateAndIngest(sim, work, count, 2);
   count = static_cast<int>(maneuvers.size());
   std::printf("simulated and ingested %d maneuvers (aeroid simulate, %s) at %.0f Hz (%d samples "
               "each) in %.1f s\n",
