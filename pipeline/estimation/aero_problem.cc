@@ -38,6 +38,14 @@ int StateOrThrow(const std::string& name, const std::string& where) {
   return *s;
 }
 
+// 0, 1, 2 for the delayed air-data channels airspeed, alpha, beta; else -1.
+int AirDataDelayChannel(const std::string& name) {
+  if (name == "airspeed") return 0;
+  if (name == "alpha") return 1;
+  if (name == "beta") return 2;
+  return -1;
+}
+
 // The residual layout for the statistics: `fitted` channels per sample, and
 // which rows are real measurements (the filter gives zero rows for the rest).
 void MarkMeasured(const FilterData& d, ManeuverResiduals* out) {
@@ -57,6 +65,10 @@ void ValidateAeroProblemConfig(const AeroProblemConfig& config, const std::strin
   for (const auto& o : config.outputs) OutputOrThrow(o, where + ": outputs");
   for (const auto& o : config.output_biases) OutputOrThrow(o, where + ": output_biases");
   for (const auto& o : config.instrument_biases) OutputOrThrow(o, where + ": instrument_biases");
+  for (const auto& o : config.instrument_delays)
+    if (AirDataDelayChannel(o) < 0)
+      throw InputError(where + ": instrument_delays", "'" + o + "' has no modelled delay",
+                       "Give airspeed, alpha or beta");
   for (const auto& s : config.initial_states) StateOrThrow(s, where + ": initial_states");
   for (const auto& s : config.clamped_states) StateOrThrow(s, where + ": clamped_states");
   if (!(config.velocity_tau_s > 0.0))
@@ -189,6 +201,9 @@ AeroProblem::AeroProblem(Aircraft aircraft, IncrementModel model, std::vector<Fi
   for (const auto& o : config.output_biases) columns_.output_biases.push_back(*FindAeroOutput(o));
   for (const auto& o : config.instrument_biases)
     columns_.global_output_biases.push_back(*FindAeroOutput(o));
+  for (const auto& o : config.instrument_delays)
+    columns_.global_air_data_delays.push_back(AirDataDelayChannel(o));
+  air_data_delay_start_s_ = config.air_data_delay_s;
   for (const auto& s : config.clamped_states) settings_.clamped[*FindStateIndex(s)] = true;
   velocity_tau_s_ = config.velocity_tau_s;
   input_noise_draws_ = std::max(0, config.input_noise_draws);
@@ -251,15 +266,44 @@ std::span<const double> AeroProblem::GlobalBiases(const Eigen::VectorXd& global)
   return {global.data() + columns_.first_global_bias(), static_cast<size_t>(n)};
 }
 
-bool AeroProblem::RunFilter(const FilterData& d, const Eigen::VectorXd& global,
+bool AeroProblem::RunFilter(const FilterData& d_in, const Eigen::VectorXd& global,
                             const Eigen::VectorXd& local, bool want_jacobians,
                             ManeuverResiduals* out, FilterTrace* trace) const {
   const std::vector<double> theta = IncrementValues(global);
   FilterValues values{theta, EngineScale(global), local, GlobalBiases(global)};
-  if (!RunSimpleFilter(aircraft_, model_, d, settings_, columns_, values, want_jacobians, out,
+  const FilterData* d = &d_in;
+  FilterData delayed;
+  if (!columns_.global_air_data_delays.empty()) {
+    // The estimated delays replace the data's; x_meas is advanced by them,
+    // and its derivative w.r.t. each is a central difference of that
+    // correction (piecewise linear in tau: exact but within 1e-7 s of a whole
+    // sample).
+    delayed = d_in;
+    const int first = columns_.first_global_delay();
+    for (size_t c = 0; c < columns_.global_air_data_delays.size(); ++c)
+      delayed.sensors.air_data_delay_s[columns_.global_air_data_delays[c]] =
+          std::max(0.0, global[first + c]);
+    delayed.to_cg = MeasurementToCgCorrection(delayed.measured, delayed.dt, delayed.sensors);
+    delayed.to_cg_delay_rate.clear();
+    if (want_jacobians) {
+      constexpr double kStep = 1e-7;  // s
+      for (int channel : columns_.global_air_data_delays) {
+        AeroSensors up = delayed.sensors, down = delayed.sensors;
+        up.air_data_delay_s[channel] += kStep;
+        down.air_data_delay_s[channel] = std::max(0.0, down.air_data_delay_s[channel] - kStep);
+        const double h = up.air_data_delay_s[channel] - down.air_data_delay_s[channel];
+        delayed.to_cg_delay_rate.push_back(
+            (MeasurementToCgCorrection(delayed.measured, delayed.dt, up) -
+             MeasurementToCgCorrection(delayed.measured, delayed.dt, down)) /
+            h);
+      }
+    }
+    d = &delayed;
+  }
+  if (!RunSimpleFilter(aircraft_, model_, *d, settings_, columns_, values, want_jacobians, out,
                        trace))
     return false;
-  MarkMeasured(d, out);
+  MarkMeasured(*d, out);
   return true;
 }
 
@@ -352,6 +396,17 @@ MultiManeuverEstimate AeroProblem::InitialEstimate() const {
     e.global_lower[c] = 1e-3;
     e.global_upper[c] = 1.0;
   }
+  // Delays from the calibration's, within [0, the delay line's reach].
+  double reach = std::numeric_limits<double>::infinity();
+  for (const FilterData& d : data_)
+    reach = std::min(reach, (AirDataDelayLine::kMaxSamples - 1) * d.dt);
+  for (size_t c = 0; c < columns_.global_air_data_delays.size(); ++c) {
+    const int j = columns_.first_global_delay() + static_cast<int>(c);
+    e.global[j] = std::clamp(air_data_delay_start_s_[columns_.global_air_data_delays[c]], 0.0,
+                             reach);
+    e.global_lower[j] = 0.0;
+    e.global_upper[j] = reach;
+  }
   e.local.assign(data_.size(), Eigen::VectorXd::Zero(columns_.num_local()));
   return e;
 }
@@ -362,6 +417,8 @@ std::vector<std::string> AeroProblem::GlobalNames() const {
   if (columns_.engine_scale) names.push_back("K_e");
   for (AeroOutput o : columns_.global_output_biases)
     names.push_back("bias." + std::string(AeroOutputChannel(o)));
+  for (int c : columns_.global_air_data_delays)
+    names.push_back("delay." + std::string(AeroOutputChannel(static_cast<AeroOutput>(c))));
   return names;
 }
 
@@ -494,6 +551,12 @@ std::vector<long> CountExcitingSamples(const AeroProblem& problem, int num_threa
       const int o = static_cast<int>(cols.global_output_biases[b]);
       for (int i = 0; i < d.num_samples(); ++i)
         if (std::isfinite(d.measured(o, i))) ++count[cols.first_global_bias() + b];
+    }
+    // A delay, likewise by its channel's samples.
+    for (size_t c = 0; c < cols.global_air_data_delays.size(); ++c) {
+      const int o = cols.global_air_data_delays[c];
+      for (int i = 0; i < d.num_samples(); ++i)
+        if (std::isfinite(d.measured(o, i))) ++count[cols.first_global_delay() + c];
     }
   });
   std::vector<long> total(ng, 0);

@@ -57,6 +57,14 @@ struct AeroProblemConfig {
   // parameters: what the kinematic calibration left (its bounds propagate
   // into the aerodynamic ones only this way).
   std::vector<std::string> instrument_biases;
+  // Air-data delays shared by every maneuver ("airspeed", "alpha", "beta"),
+  // estimated beside the aerodynamic parameters from the start values
+  // air_data_delay_s below. The aerodynamic mode models what the kinematic
+  // mode cannot: in turbulence the aircraft's response to a gust (in the
+  // accelerometers and rates) is correlated with the gust the vanes see,
+  // and a kinematic filter whose gust states ignore that takes the air data
+  // for late (demo light turbulence: 0.052 s for a true 0.04 s, 5 bounds).
+  std::vector<std::string> instrument_delays;
   // Draws of the measured inputs' noise whose effect on the estimates the
   // bounds count (ParameterStatistics::covariance_input); 0 = inputs exact.
   // The noise level of each input channel is estimated from the data
@@ -181,6 +189,7 @@ class AeroProblem final : public MultiManeuverProblem {
   FilterColumns columns_;
   FilterSettings settings_;
   double velocity_tau_s_ = std::numeric_limits<double>::infinity();
+  std::array<double, 3> air_data_delay_start_s_{};  // start values of estimated delays
   int input_noise_draws_ = 0;
   std::vector<double> input_noise_rms_;
   std::vector<DataPerturbation> calibration_perturbations_;

@@ -73,16 +73,30 @@ Eigen::Matrix<double, kStateOutputCount, Eigen::Dynamic> MeasurementToCgCorrecti
   Eigen::Matrix<double, kStateOutputCount, Eigen::Dynamic> c =
       Eigen::Matrix<double, kStateOutputCount, Eigen::Dynamic>::Zero(kStateOutputCount, n);
   if (n < 2 || (s.AirDataAtCg() && !s.AirDataDelayed())) return c;
-  // Air data at the sample's own time: y(t_i + tau), linear, held at the end.
+  // Air data at the sample's own time: y(t_i + tau), held at the end; by
+  // Catmull-Rom interpolation, whose first derivative in tau is continuous
+  // (linear interpolation made the cost kink at every whole sample of an
+  // estimated delay, and the fit stopped in a false minimum beyond one).
+  // Linear next to a missing sample.
   Eigen::Matrix<double, 3, Eigen::Dynamic> air(3, n);
   for (int k = 0; k < 3; ++k) {
     const double shift = s.air_data_delay_s[k] / dt;
+    const int row = kAir[k];
     for (int i = 0; i < n; ++i) {
       const double at = std::min(i + shift, static_cast<double>(n - 1));
       const int lo = std::min(static_cast<int>(at), n - 2);
       const double f = at - lo;
-      const double a = y(kAir[k], lo), b = y(kAir[k], lo + 1);
-      air(k, i) = std::isfinite(b) ? a + f * (b - a) : a;
+      const double a = y(row, lo), b = y(row, lo + 1);
+      const double p0 = y(row, std::max(lo - 1, 0)), p3 = y(row, std::min(lo + 2, n - 1));
+      if (!std::isfinite(b)) {
+        air(k, i) = a;
+      } else if (!std::isfinite(p0) || !std::isfinite(p3)) {
+        air(k, i) = a + f * (b - a);
+      } else {
+        air(k, i) = a + 0.5 * f *
+                            ((b - p0) + f * ((2.0 * p0 - 5.0 * a + 4.0 * b - p3) +
+                                             f * (-p0 + 3.0 * a - 3.0 * b + p3)));
+      }
     }
   }
   const int ip = static_cast<int>(AeroOutput::kP);
@@ -116,8 +130,18 @@ std::array<double, 4> CubicLagrangeWeights(double s) {
           -s * (s - 1.0) * (s - 3.0) / 2.0, s * (s - 1.0) * (s - 2.0) / 6.0};
 }
 
-AirDataDelayLine::AirDataDelayLine(const AeroSensors& s, double dt, int num_columns) {
-  active_ = s.AirDataDelayed();
+std::array<double, 4> CubicLagrangeWeightRates(double s) {
+  // d/ds of each product of three factors: the sum of the pairwise products.
+  auto pair_sum = [s](double a, double b, double c) {
+    return (s - b) * (s - c) + (s - a) * (s - c) + (s - a) * (s - b);
+  };
+  return {-pair_sum(1.0, 2.0, 3.0) / 6.0, pair_sum(0.0, 2.0, 3.0) / 2.0,
+          -pair_sum(0.0, 1.0, 3.0) / 2.0, pair_sum(0.0, 1.0, 2.0) / 6.0};
+}
+
+AirDataDelayLine::AirDataDelayLine(const AeroSensors& s, double dt, int num_columns, bool always) {
+  active_ = always || s.AirDataDelayed();
+  dt_ = dt;
   for (int c = 0; c < 3; ++c) {
     const double samples = s.air_data_delay_s[c] / dt;
     AEROID_CHECK(samples >= 0.0);

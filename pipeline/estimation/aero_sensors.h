@@ -61,7 +61,7 @@ Eigen::Vector3d AccelerometerReading(const Eigen::Vector3d& f_cg, const Eigen::V
 
 // The additive correction c (kStateOutputCount x N; zero rows except air
 // data) such that measured + c is the air data at the CG and at the sample's
-// own time: the delay undone by linear interpolation, the probe and vane
+// own time: the delay undone by Catmull-Rom interpolation, the probe and vane
 // positions by the measured rates. Used only for x_meas (the filter's update
 // target and start), so an error in it is not an error in the residuals.
 Eigen::Matrix<double, kStateOutputCount, Eigen::Dynamic> MeasurementToCgCorrection(
@@ -79,19 +79,24 @@ class AirDataDelayLine {
  public:
   static constexpr int kMaxSamples = 16;  // longest delay, in samples
   static constexpr int kSlots = kMaxSamples + 4;  // history kept
-  AirDataDelayLine(const AeroSensors& s, double dt, int num_columns);
+  // `always`: active even when every delay is zero (a delay being estimated).
+  AirDataDelayLine(const AeroSensors& s, double dt, int num_columns, bool always = false);
   bool active() const { return active_; }
   // Records sample i's predicted air data (rows 0-2 of `value` and `rows`).
   template <typename Rows>
   void Push(const Eigen::Matrix<double, kStateOutputCount, 1>& value, const Rows& rows);
-  // Overwrites rows 0-2 with the delayed ones.
+  // Overwrites rows 0-2 with the delayed ones; `rate`, if given, receives
+  // d value / d tau per channel (1/s times the value's unit), the derivative
+  // of the interpolation w.r.t. the delay at fixed history.
   template <typename Rows>
-  void Read(Eigen::Matrix<double, kStateOutputCount, 1>* value, Rows* rows) const;
+  void Read(Eigen::Matrix<double, kStateOutputCount, 1>* value, Rows* rows,
+            std::array<double, 3>* rate = nullptr) const;
 
  private:
   bool active_ = false;
   std::array<int, 3> whole_{};     // whole samples of each delay
   std::array<double, 3> frac_{};   // and the fraction of the next
+  double dt_ = 1.0;
   int count_ = 0;                  // samples pushed
   Eigen::Matrix<double, 3, kSlots> values_;
   std::array<Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>, kSlots> rows_;
@@ -100,6 +105,8 @@ class AirDataDelayLine {
 // Weights of the four samples newest, newest - 1, ... at `s` samples before
 // the newest (cubic Lagrange on equally spaced nodes), s in [0, 3].
 std::array<double, 4> CubicLagrangeWeights(double s);
+// Their derivatives w.r.t. s.
+std::array<double, 4> CubicLagrangeWeightRates(double s);
 
 template <typename Rows>
 void AirDataDelayLine::Push(const Eigen::Matrix<double, kStateOutputCount, 1>& value,
@@ -111,8 +118,8 @@ void AirDataDelayLine::Push(const Eigen::Matrix<double, kStateOutputCount, 1>& v
 }
 
 template <typename Rows>
-void AirDataDelayLine::Read(Eigen::Matrix<double, kStateOutputCount, 1>* value,
-                            Rows* rows) const {
+void AirDataDelayLine::Read(Eigen::Matrix<double, kStateOutputCount, 1>* value, Rows* rows,
+                            std::array<double, 3>* rate) const {
   const int newest = count_ - 1;
   for (int c = 0; c < 3; ++c) {
     // Four nodes j0 .. j0 - 3 around the delayed time, one newer than it
@@ -124,6 +131,13 @@ void AirDataDelayLine::Read(Eigen::Matrix<double, kStateOutputCount, 1>* value,
       double v = 0.0;
       for (int n = 0; n < 4; ++n) v += w[n] * values_(c, (j0 - n) % kSlots);
       (*value)[c] = v;
+      if (rate) {
+        const std::array<double, 4> dw =
+            CubicLagrangeWeightRates(whole_[c] + frac_[c] - (newest - j0));
+        double dv = 0.0;
+        for (int n = 0; n < 4; ++n) dv += dw[n] * values_(c, (j0 - n) % kSlots);
+        (*rate)[c] = dv / dt_;
+      }
       if (rows->cols() > 0) {
         rows->row(c) = w[0] * rows_[j0 % kSlots].row(c);
         for (int n = 1; n < 4; ++n) rows->row(c) += w[n] * rows_[(j0 - n) % kSlots].row(c);
@@ -134,6 +148,7 @@ void AirDataDelayLine::Read(Eigen::Matrix<double, kStateOutputCount, 1>* value,
     const int sa = a % kSlots, sb = b % kSlots;
     const double f = frac_[c];
     (*value)[c] = (1.0 - f) * values_(c, sa) + f * values_(c, sb);
+    if (rate) (*rate)[c] = a > b ? (values_(c, sb) - values_(c, sa)) / dt_ : 0.0;
     if (rows->cols() > 0) rows->row(c) = (1.0 - f) * rows_[sa].row(c) + f * rows_[sb].row(c);
   }
 }

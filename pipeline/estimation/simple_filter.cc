@@ -113,6 +113,18 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
     return z;
   };
 
+  // Estimated delays: d x_meas / d tau through the advancing correction
+  // (zero for a held start value).
+  const size_t num_delays = columns.global_air_data_delays.size();
+  const int first_delay = columns.first_global_delay();
+  AEROID_CHECK(!want_jacobians || data.to_cg_delay_rate.size() == num_delays);
+  auto delay_meas_sens = [&](const MeasuredState& m, int s, size_t c, int i, bool start) {
+    double d = 0.0;
+    for (int o = 0; o < 3; ++o)
+      if (!(start && std::isfinite(data.initial_outputs[o])))
+        d += m.d_outputs(s, o) * data.to_cg_delay_rate[c](o, i);
+    return d;
+  };
   // Initial condition: h^-1 of the first sample plus the corrections.
   StateVector x = data.default_state;
   Sens sens = Sens::Zero(kStateSize, want_jacobians ? nc : 0);
@@ -124,12 +136,15 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
     for (int s = 0; s < kStateSize; ++s) {
       if (!m.measured[s]) continue;
       x[s] = m.x[s];
-      if (want_jacobians)
+      if (want_jacobians) {
         for (const BiasColumn& b : bias_columns) {
           const bool held =
               b.output < kStateOutputCount && std::isfinite(data.initial_outputs[b.output]);
           sens(s, b.column) = held ? 0.0 : meas_sens(m, s, b);
         }
+        for (size_t c = 0; c < num_delays; ++c)
+          sens(s, first_delay + c) = delay_meas_sens(m, s, c, 0, true);
+      }
     }
     for (size_t c = 0; c < columns.initial_states.size(); ++c) {
       x[columns.initial_states[c]] += local[c];
@@ -205,7 +220,8 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
   };
 
   StateOutputs h, h_mid;
-  AirDataDelayLine delay(data.sensors, data.dt, want_jacobians ? nc : 0);
+  AirDataDelayLine delay(data.sensors, data.dt, want_jacobians ? nc : 0, num_delays > 0);
+  std::array<double, 3> delay_rate{};
   const bool accelerometer_offset = !data.sensors.accelerometer.isZero();
   Eigen::Matrix3d acc_d_omega, acc_d_omega_dot;
   Eigen::Matrix<double, kStateOutputCount, 1> h_value;
@@ -224,7 +240,13 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
     }
     if (delay.active()) {  // the air data answer tau late: y(t_i) = h(x(t_i - tau))
       delay.Push(h_value, dy_state);
-      delay.Read(&h_value, &dy_state);
+      const bool rates = want_jacobians && num_delays > 0;
+      delay.Read(&h_value, &dy_state, rates ? &delay_rate : nullptr);
+      if (rates)
+        for (size_t c = 0; c < num_delays; ++c) {
+          const int channel = columns.global_air_data_delays[c];
+          dy_state(channel, first_delay + c) += delay_rate[channel];
+        }
     }
     yhat.head<kStateOutputCount>() = h_value + bias.head<kStateOutputCount>();
     // Update towards the measured state.
@@ -238,6 +260,8 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
       if (want_jacobians) {
         sens.row(s) *= k;
         for (const BiasColumn& b : bias_columns) sens(s, b.column) += (1.0 - k) * meas_sens(m, s, b);
+        for (size_t c = 0; c < num_delays; ++c)
+          sens(s, first_delay + c) += (1.0 - k) * delay_meas_sens(m, s, c, i, false);
       }
     }
     // Dynamics at the updated state: accelerations now, prediction next.

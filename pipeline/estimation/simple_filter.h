@@ -57,6 +57,9 @@ struct FilterData {
   // Additive correction of the measured state outputs to the CG and to the
   // sample's time, for x_meas only (MeasurementToCgCorrection); empty = none.
   Eigen::Matrix<double, kStateOutputCount, Eigen::Dynamic> to_cg;
+  // d to_cg / d tau, one per FilterColumns::global_air_data_delays column
+  // (the Jacobian of x_meas w.r.t. an estimated delay); empty without them.
+  std::vector<Eigen::Matrix<double, kStateOutputCount, Eigen::Dynamic>> to_cg_delay_rate;
   // State outputs (aero_outputs.h order, SI) that replace the first sample's
   // measurements when the filter starts (x(0) = h^-1 of them); NaN = use the
   // first sample. Held, not estimated: the textbook cases' fixed x0.
@@ -92,20 +95,30 @@ struct FilterSettings {
 
 // The parameters with Jacobian columns: global block first
 // (increment parameters, then K_e, then instrument biases shared by every
-// maneuver), local block after (initial-state corrections, then output
-// biases of the maneuver). A bias b of output o, global or local, enters as
-// yhat_o + b and, for state outputs, x_meas = h^-1(y - b).
+// maneuver, then air-data delays), local block after (initial-state
+// corrections, then output biases of the maneuver). A bias b of output o,
+// global or local, enters as yhat_o + b and, for state outputs, x_meas =
+// h^-1(y - b). A delay column's value is data.sensors.air_data_delay_s of
+// its channel (the caller sets it): yhat = h(x(t - tau)) read from the
+// filter's history, x_meas advanced by tau (data.to_cg, its derivative
+// data.to_cg_delay_rate).
 struct FilterColumns {
   std::vector<int> increment_parameters;  // indices into the model's parameters
   bool engine_scale = false;
   std::vector<AeroOutput> global_output_biases;  // per global column, after K_e
+  // Air-data delays estimated (0 airspeed, 1 alpha, 2 beta), per global
+  // column after the biases.
+  std::vector<int> global_air_data_delays;
   std::vector<int> initial_states;        // StateIndex per column
   std::vector<AeroOutput> output_biases;  // per column
   int first_global_bias() const {
     return static_cast<int>(increment_parameters.size()) + (engine_scale ? 1 : 0);
   }
-  int num_global() const {
+  int first_global_delay() const {
     return first_global_bias() + static_cast<int>(global_output_biases.size());
+  }
+  int num_global() const {
+    return first_global_delay() + static_cast<int>(global_air_data_delays.size());
   }
   int num_local() const { return static_cast<int>(initial_states.size() + output_biases.size()); }
 };

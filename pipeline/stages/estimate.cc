@@ -65,6 +65,7 @@ AeroProblemConfig ProblemConfig(const EstimateOptions& o) {
   c.initial_states = o.initial_states;
   c.output_biases = o.output_biases;
   c.instrument_biases = o.instrument_biases;
+  c.instrument_delays = o.instrument_delays;
   c.input_noise_draws = o.input_noise_draws;
   c.clamped_states = o.clamped_states;
   c.estimate_engine_scale = o.estimate_engine_scale;
@@ -108,6 +109,11 @@ bool EstimateOptions::IsValid(std::string* error) const {
     return fail("input_noise_draws must be in [0, 1000]");
   if (sensor_model != "instruments" && sensor_model != "cg")
     return fail("sensor_model: '" + sensor_model + "' is not instruments or cg");
+  for (const std::string& c : instrument_delays)
+    if (c != "airspeed" && c != "alpha" && c != "beta")
+      return fail("instrument_delays: '" + c + "' has no modelled delay (airspeed, alpha, beta)");
+  if (!instrument_delays.empty() && sensor_model != "instruments")
+    return fail("instrument_delays: the delays are modelled only with sensor_model = instruments");
   if (!air_data_delays_s.empty() && air_data_delays_s.size() != 3)
     return fail("air_data_delays_s: give three delays (airspeed, alpha, beta) or none");
 

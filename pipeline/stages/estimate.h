@@ -46,6 +46,7 @@ struct EstimateOptions {
   std::vector<std::string> initial_states;   // per-maneuver initial-state corrections
   std::vector<std::string> output_biases;    // per-maneuver output biases
   std::vector<std::string> instrument_biases;  // archive-wide instrument biases, estimated
+  std::vector<std::string> instrument_delays;  // archive-wide air-data delays, estimated
   int input_noise_draws = 16;  // draws of the inputs' noise counted in the bounds, 0 = exact inputs
   // Count the calibration's own uncertainty (its covariance, moved along
   // each direction of its square root) in the bounds; false = the
@@ -111,6 +112,10 @@ struct EstimateOptions {
     v("instrument_biases", instrument_biases,
       "instrument biases shared by every maneuver, estimated beside the aerodynamic parameters "
       "(what the calibration left; channel names)",
+      "");
+    v("instrument_delays", instrument_delays,
+      "air-data delays (airspeed, alpha, beta) estimated beside the aerodynamic parameters, "
+      "from the calibration's values; the kinematic mode takes them late in turbulence",
       "");
     v("clamped_states", clamped_states, "states replaced by their measurement", "");
     v("free_parameters", free_parameters, "increment parameters to estimate, [] = structure's", "");

@@ -1,4 +1,5 @@
 // Options validation and the brief report of the kinematic stage (see kinematic.h).
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -7,6 +8,11 @@
 #include "stages/kinematic.h"
 
 namespace aeroid {
+namespace {
+// Gust rms above which the air is turbulent for the delay note, m/s (the
+// demo's light turbulence is 0.7-0.8; calm data give 0.01-0.1).
+constexpr double kTurbulentGustRms = 0.3;
+}  // namespace
 
 bool KinematicOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& m) {
@@ -66,10 +72,21 @@ std::string KinematicSummary::Report(bool console) const {
        "(Morelli-Klein), white = assuming white residuals, scaled by the fit's residual "
        "variance:\n";
   s += fmt::format("  {:<10} {:>13} {:>11} {:>11}\n", "", "value", "colored", "white");
+  // In turbulence the air-data delays are biased late (see below).
+  const bool turbulent = std::isfinite(gust_rms[0]) &&
+                         std::max({gust_rms[0], gust_rms[1], gust_rms[2]}) > kTurbulentGustRms;
+  auto air_delay = [](const std::string& n) {
+    return n == "tau_V" || n == "tau_alpha" || n == "tau_beta";
+  };
+  bool late = false;
   for (const auto& e : estimates) {
+    const bool biased = turbulent && e.identifiable && air_delay(e.name);
+    late |= biased;
     s += fmt::format("  {:<10} {:>13.6g} {:>11.4g} {:>11.4g} {:<6}{}\n", e.name, e.value,
                      e.crlb_colored, e.crlb_white, e.unit,
-                     e.identifiable ? "" : "  NOT IDENTIFIABLE (held at start value)");
+                     !e.identifiable ? "  NOT IDENTIFIABLE (held at start value)"
+                     : biased        ? "  BIASED LATE in turbulence (see below)"
+                                     : "");
   }
   s += "innovation rms per channel, before -> after:\n";
   for (int j = 0; j < kKinOutputs; ++j) {
@@ -80,6 +97,12 @@ std::string KinematicSummary::Report(bool console) const {
   if (std::isfinite(gust_rms[0]))
     s += fmt::format("gust rms (body u v w): {:.3g} {:.3g} {:.3g} m/s\n", gust_rms[0], gust_rms[1],
                      gust_rms[2]);
+  if (late)
+    s += "air-data delays: in turbulence the aircraft's response to a gust (accelerometers, "
+         "rates) is correlated with the gust the vanes see, which the kinematic mode's gust "
+         "states cannot model, so it takes the air data for late (demo's light turbulence: "
+         "0.052 s for a true 0.04 s, 5 bounds); estimate them in the aerodynamic mode: "
+         "aeroid-estimate instrument_delays = [\"alpha\", \"beta\"]\n";
   if (flagged.empty()) s += "flagged maneuvers: none\n";
   for (const auto& f : flagged) s += "flagged: " + f.item + ": " + f.reason + "\n";
   if (console && !outcome.ok())

@@ -89,6 +89,8 @@ std::vector<GradedEstimate> GradeModelAgainstTruth(const std::string& model_arti
       g.truth = (truth["bias"][channel].value<double>().value_or(0.0) - calibrated("b_", channel)) /
                 (1.0 + calibrated("k_", channel));
     }
+    else if (g.name.rfind("delay.", 0) == 0)
+      g.truth = truth["sensors"]["air_data_delay_s"].value<double>().value_or(0.0);
     g.value = model.estimate_values[j];
     g.bound_white = model.crlb_white[j];
     g.bound_colored = std::isfinite(model.crlb_colored[j]) ? model.crlb_colored[j] : 0.0;
