@@ -238,7 +238,9 @@ int main(int argc, char** argv) {
         write_csv(seed, "kinematic", g);
       }
       const int n_graded = static_cast<int>(graded.size());
-      const double k_e = graded.empty() ? 0.0 : graded.back().value;
+      double k_e = NAN;
+      for (const GradedEstimate& g : graded)
+        if (g.name == "K_e") k_e = g.value;
       std::printf("seed %d: estimate %s, %d of %d estimates within 3 bounds, K_e %.4f\n", seed,
                   es.converged ? "converged" : "NOT converged", within3, n_graded, k_e);
       if (!es.converged) std::printf("  (%s)\n", es.schedule_message.c_str());

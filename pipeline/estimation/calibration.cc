@@ -71,6 +71,12 @@ double VelocityTauFromGusts(const Calibration& cal, double airspeed_mps, double 
   return tau;
 }
 
+bool CalibrationSawTurbulence(const Calibration& cal) {
+  for (double g : cal.gust_rms)
+    if (std::isfinite(g) && g > kTurbulentGustRms) return true;
+  return false;
+}
+
 std::array<double, 3> AirDataDelays(const Calibration& cal) {
   return {std::max(0.0, cal.Value("tau_V")), std::max(0.0, cal.Value("tau_alpha")),
           std::max(0.0, cal.Value("tau_beta"))};

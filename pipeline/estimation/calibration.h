@@ -105,6 +105,14 @@ std::vector<Eigen::VectorXd> CalibrationCovarianceFactors(const Calibration& cal
 // negligible gusts (calm air: the paper's uniform tau).
 double VelocityTauFromGusts(const Calibration& calibration, double airspeed_mps, double dt_s);
 
+// Whether the calibration's gust states saw turbulence: a gust rms above
+// kTurbulentGustRms (0.3 m/s; the demo's light turbulence gives 0.7-0.8, calm
+// data 0.01-0.1). Its free air-data delays are then biased late: the
+// aircraft's response to a gust, in the inputs of the kinematic mode, is
+// correlated with the gust the vanes see.
+inline constexpr double kTurbulentGustRms = 0.3;  // m/s
+bool CalibrationSawTurbulence(const Calibration& calibration);
+
 // tau_V, tau_alpha, tau_beta, s, as the aerodynamic mode's delay line takes
 // them. A delay cannot be negative: an estimate below zero (on undelayed air
 // data it lands there half the time, within its bound) means no delay, and

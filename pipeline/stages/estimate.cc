@@ -146,9 +146,22 @@ EstimateSummary RunEstimate(const EstimateOptions& options, const Aircraft& airc
   // The kinematic stage's noise levels are the weights W_j of the channels
   // the options do not give.
   EstimateOptions run = options;
+  bool delays_from_zero = false;
   if (in.calibration && run.sensor_model == "instruments" && run.air_data_delays_s.empty()) {
     const std::array<double, 3> d = AirDataDelays(*in.calibration);
     run.air_data_delays_s.assign(d.begin(), d.end());
+    // A delay estimated here starts from 0, not from a calibration made in
+    // turbulence: those are late, and from a far one the fit stays in a
+    // false minimum (demo seed 1: tau_V 0.625 s stayed at 0.52 s; from 0 it
+    // came to 0.023 +- 0.007 s for a true 0.04 s).
+    if (CalibrationSawTurbulence(*in.calibration)) {
+      delays_from_zero = !run.instrument_delays.empty();
+      const char* channels[3] = {"airspeed", "alpha", "beta"};
+      for (int k = 0; k < 3; ++k)
+        if (std::find(run.instrument_delays.begin(), run.instrument_delays.end(), channels[k]) !=
+            run.instrument_delays.end())
+          run.air_data_delays_s[k] = 0.0;
+    }
   }
   if (run.velocity_tau_s == 0.0)
     run.velocity_tau_s = VelocityTauForManeuvers(in.calibration ? &*in.calibration : nullptr,
@@ -168,6 +181,10 @@ EstimateSummary RunEstimate(const EstimateOptions& options, const Aircraft& airc
                                              in.calibration ? &*in.calibration : nullptr);
   for (EstimateWeight& w : s.weights)
     if (from_calibration.count(w.channel)) w.source = "calibration";
+  if (delays_from_zero)
+    s.delay_start = "from 0: the calibration's delays were made in turbulence and are late";
+  else if (!run.instrument_delays.empty())
+    s.delay_start = "from the calibration's (or air_data_delays_s)";
   s.outcome.items += read.failures.size();
   s.outcome.failures.insert(s.outcome.failures.begin(), read.failures.begin(), read.failures.end());
   return s;

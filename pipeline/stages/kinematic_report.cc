@@ -4,15 +4,11 @@
 
 #include <fmt/format.h>
 
+#include "estimation/calibration.h"
 #include "estimation/kinematic_model.h"
 #include "stages/kinematic.h"
 
 namespace aeroid {
-namespace {
-// Gust rms above which the air is turbulent for the delay note, m/s (the
-// demo's light turbulence is 0.7-0.8; calm data give 0.01-0.1).
-constexpr double kTurbulentGustRms = 0.3;
-}  // namespace
 
 bool KinematicOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& m) {
