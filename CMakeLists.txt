@@ -16,6 +16,14 @@ option(AEROID_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(AEROID_SANITIZE_THREAD "Build with ThreadSanitizer (not with AEROID_SANITIZE)" OFF)
 option(AEROID_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(AEROID_BUILD_BENCHMARKS "Build the benchmark executables in tools/" ON)
+# A stage is a short process (the HFB-320 textbook estimate is tens of ms):
+# loading and relocating some forty shared libraries (HDF5 pulls in curl,
+# GnuTLS, Kerberos, LDAP ...) took half of its start-up. With this option the
+# libraries Debian also ships as archives (HDF5 with szip/aec and zlib, matio,
+# OpenSSL's libcrypto, pugixml, SQLite) are linked statically; TBB, fmt,
+# toml++ and the C++ runtime stay shared (Debian ships no archives of the first
+# three). An archive that is missing falls back to the shared library, saying so.
+option(AEROID_STATIC_LINK "Link HDF5, matio, libcrypto, pugixml and SQLite statically" ON)
 option(AEROID_FUZZ "Build the libFuzzer targets of fuzz/ (clang; tools/fuzz.sh)" OFF)
 set(AEROID_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "Folder with reference/ and data/ (the real flight data and DAVE-ML files)")
@@ -65,6 +73,7 @@ find_package(PkgConfig REQUIRED)
 find_package(tomlplusplus REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 find_package(pugixml REQUIRED)
+include(cmake/static_link.cmake)
 
 # Version string: project version plus the git commit, baked in at configure time.
 execute_process(COMMAND git describe --always --dirty --tags
@@ -76,6 +85,7 @@ if(NOT AEROID_GIT_DESCRIBE)
 endif()
 
 add_subdirectory(pipeline)
+aeroid_static_sqlite3()
 add_subdirectory(stages)
 if(AEROID_BUILD_BENCHMARKS)
   add_subdirectory(tools)
