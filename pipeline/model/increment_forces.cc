@@ -62,7 +62,13 @@ BodyIncrement ToBodyAxes(const IncrementEvaluation& eval, const IncrementVariabl
   const Eigen::Map<const Eigen::Matrix<double, kCoefficientCount, 1>> c(eval.coefficient.data());
   BodyIncrement out;
   out.coefficient = t * c;
-  out.d_coefficient_d_variable = t * eval.d_coefficient_d_variable;
+  // t has two or three non-zeros a row: combine those rows of the variable
+  // Jacobian (Eigen's general product of a 6 x 10 by a 10 x 29 matrix went
+  // through its blocked kernel, once per derivative evaluation of the filter).
+  out.d_coefficient_d_variable.setZero();
+  for (int r = 0; r < 6; ++r)
+    for (int k = 0; k < kCoefficientCount; ++k)
+      if (t(r, k) != 0.0) out.d_coefficient_d_variable.row(r) += t(r, k) * eval.d_coefficient_d_variable.row(k);
   out.d_coefficient_d_variable.col(kAlphaCol) += BodyFromCoefficientsDAlpha(alpha) * c;
   return out;
 }
