@@ -23,6 +23,7 @@ add_library(aeroid_estimation
   increment_binding.cc
   simple_filter.cc
   aero_problem.cc
+  evaluation_memo.cc
   maneuver_fit.cc
   ml_noise.cc
   tau_schedule.cc

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/parallel.h"
 #include "estimation/calibration.h"
+#include "estimation/evaluation_memo.h"
 #include "estimation/increment_binding.h"
 #include "estimation/noise_level.h"
 
@@ -206,7 +207,14 @@ AeroProblem::AeroProblem(Aircraft aircraft, IncrementModel model, std::vector<Fi
       config.prediction == "heun"  ? FilterPrediction::kHeun
       : config.prediction == "rk4" ? FilterPrediction::kRk4
                                    : FilterPrediction::kEuler;
+  double jacobian_bytes = 0.0;
+  for (const FilterData& d : data_)
+    jacobian_bytes += 8.0 * d.num_samples() * d.fitted.size() * (num_global() + num_local(0));
+  keeps_jacobians_ = jacobian_bytes <= kMemoJacobianBytes;
+  for (size_t k = 0; k < data_.size(); ++k) memo_.push_back(std::make_unique<EvaluationMemo>());
 }
+
+AeroProblem::~AeroProblem() = default;
 
 void AeroProblem::SetTau(double tau_s) {
   AEROID_CHECK(tau_s > 0.0);
@@ -256,7 +264,9 @@ bool AeroProblem::RunFilter(const FilterData& d, const Eigen::VectorXd& global,
                             ManeuverResiduals* out, FilterTrace* trace) const {
   const std::vector<double> theta = IncrementValues(global);
   FilterValues values{theta, EngineScale(global), local, GlobalBiases(global)};
-  if (!RunSimpleFilter(aircraft_, model_, d, settings_, columns_, values, want_jacobians, out,
+  FilterSettings unweighted = settings_;
+  unweighted.unit_weights = true;
+  if (!RunSimpleFilter(aircraft_, model_, d, unweighted, columns_, values, want_jacobians, out,
                        trace))
     return false;
   MarkMeasured(d, out);
@@ -265,7 +275,45 @@ bool AeroProblem::RunFilter(const FilterData& d, const Eigen::VectorXd& global,
 
 bool AeroProblem::Evaluate(int k, const Eigen::VectorXd& global, const Eigen::VectorXd& local,
                            bool want_jacobians, ManeuverResiduals* out) const {
-  return RunFilter(data_[k], global, local, want_jacobians, out, nullptr);
+  EvaluationMemo& memo = *memo_[k];
+  std::lock_guard<std::mutex> lock(memo.mutex);
+  if (!memo.Matches(global, local, settings_, want_jacobians)) {
+    memo.valid = false;
+    // Jacobians the memo may not keep are simulated straight into `out`; the
+    // memo then keeps the residuals alone.
+    const bool keep = !want_jacobians || keeps_jacobians_;
+    ManeuverResiduals* target = keep ? &memo.result : out;
+    memo.ok = RunFilter(data_[k], global, local, want_jacobians, target, nullptr);
+    if (!keep) {
+      memo.result.residuals = out->residuals;
+      memo.result.channels_per_sample = out->channels_per_sample;
+      memo.result.measured = out->measured;
+      memo.result.jac_global.resize(0, 0);
+      memo.result.jac_local.resize(0, 0);
+    }
+    memo.jacobians = want_jacobians && keep;
+    memo.global = global;
+    memo.local = local;
+    memo.settings = settings_;
+    memo.valid = true;
+    if (!keep) {
+      if (memo.ok) ApplyChannelWeights(data_[k], out);
+      return memo.ok;
+    }
+  }
+  if (!memo.ok) return false;
+  out->residuals = memo.result.residuals;
+  out->channels_per_sample = memo.result.channels_per_sample;
+  out->measured = memo.result.measured;
+  if (want_jacobians) {
+    out->jac_global = memo.result.jac_global;
+    out->jac_local = memo.result.jac_local;
+  } else {
+    out->jac_global.resize(0, 0);
+    out->jac_local.resize(0, 0);
+  }
+  ApplyChannelWeights(data_[k], out);
+  return true;
 }
 
 bool AeroProblem::EvaluateWithInputNoise(int k, int draw, const Eigen::VectorXd& global,
@@ -282,7 +330,9 @@ bool AeroProblem::EvaluateWithInputNoise(int k, int draw, const Eigen::VectorXd&
       if (rms > 0.0) d.inputs(u, i) += rms * e;
     }
   }
-  return RunFilter(d, global, local, false, out, nullptr);
+  if (!RunFilter(d, global, local, false, out, nullptr)) return false;
+  ApplyChannelWeights(d, out);
+  return true;
 }
 
 bool AeroProblem::EvaluateWithDataPerturbation(int k, int j, double sign,
@@ -302,7 +352,9 @@ bool AeroProblem::EvaluateWithDataPerturbation(int k, int j, double sign,
   for (Eigen::Vector3d* r : {&d.sensors.airspeed_probe, &d.sensors.alpha_vane, &d.sensors.beta_vane})
     if (!r->isZero()) *r += sign * p.air_data_position_m;
   if (!d.sensors.accelerometer.isZero()) d.sensors.accelerometer += sign * p.accelerometer_position_m;
-  return RunFilter(d, global, local, false, out, nullptr);
+  if (!RunFilter(d, global, local, false, out, nullptr)) return false;
+  ApplyChannelWeights(d, out);
+  return true;
 }
 
 DataPerturbation PerturbationOfCalibration(const Calibration& cal, const Eigen::VectorXd& delta) {
@@ -334,7 +386,10 @@ DataPerturbation PerturbationOfCalibration(const Calibration& cal, const Eigen::
 
 bool AeroProblem::Simulate(int k, const MultiManeuverEstimate& estimate, ManeuverResiduals* out,
                            FilterTrace* trace) const {
-  return RunFilter(data_[k], estimate.global, estimate.local[k], false, out, trace);
+  if (!trace) return Evaluate(k, estimate.global, estimate.local[k], false, out);
+  if (!RunFilter(data_[k], estimate.global, estimate.local[k], false, out, trace)) return false;
+  ApplyChannelWeights(data_[k], out);
+  return true;
 }
 
 MultiManeuverEstimate AeroProblem::InitialEstimate() const {

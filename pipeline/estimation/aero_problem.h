@@ -15,6 +15,7 @@
 #include <array>
 #include <limits>
 #include <map>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -26,6 +27,7 @@
 namespace aeroid {
 
 struct Calibration;
+struct EvaluationMemo;
 
 // A small change of the data an estimate was made from, as a change of the
 // calibration applied to them moves it (estimation/calibration.h): each
@@ -116,10 +118,16 @@ class AeroProblem final : public MultiManeuverProblem {
               const AeroProblemConfig& config);
   AeroProblem(const AeroProblem&) = delete;
   AeroProblem& operator=(const AeroProblem&) = delete;
+  ~AeroProblem() override;
 
   int num_global() const override { return columns_.num_global(); }
   int num_maneuvers() const override { return static_cast<int>(data_.size()); }
   int num_local(int) const override { return columns_.num_local(); }
+  // Each maneuver's last evaluation is kept (evaluation_memo.h): asked again
+  // at the same values and tau (with Jacobians only if those were kept), it
+  // is answered from there, weighted by the weights of now. Jacobians are
+  // kept when the archive's whole Jacobian takes at most kMemoJacobianBytes
+  // (KeepsJacobians); residuals always.
   bool Evaluate(int k, const Eigen::VectorXd& global, const Eigen::VectorXd& local,
                 bool want_jacobians, ManeuverResiduals* out) const override;
   int num_input_noise_draws() const override { return input_noise_draws_; }
@@ -149,6 +157,9 @@ class AeroProblem final : public MultiManeuverProblem {
   void SetWeights(const std::map<std::string, double>& rms);
   std::map<std::string, double> Weights() const;
   const FilterSettings& settings() const { return settings_; }
+  // Whether the memo keeps the maneuvers' Jacobians (see Evaluate).
+  static constexpr double kMemoJacobianBytes = 128.0 * 1024 * 1024;
+  bool KeepsJacobians() const { return keeps_jacobians_; }
 
   // Start: the model's values, K_e of the aircraft, zero instrument biases
   // and locals, K_e bounded to [1e-3, 1].
@@ -171,7 +182,8 @@ class AeroProblem final : public MultiManeuverProblem {
   const FilterColumns& columns() const { return columns_; }
 
  private:
-  // The filter on `d` (data_[k] or a perturbed copy) at (global, local).
+  // The filter on `d` (data_[k] or a perturbed copy) at (global, local),
+  // unweighted (FilterSettings::unit_weights).
   bool RunFilter(const FilterData& d, const Eigen::VectorXd& global, const Eigen::VectorXd& local,
                  bool want_jacobians, ManeuverResiduals* out, FilterTrace* trace) const;
 
@@ -184,6 +196,8 @@ class AeroProblem final : public MultiManeuverProblem {
   int input_noise_draws_ = 0;
   std::vector<double> input_noise_rms_;
   std::vector<DataPerturbation> calibration_perturbations_;
+  bool keeps_jacobians_ = false;
+  std::vector<std::unique_ptr<EvaluationMemo>> memo_;  // per maneuver
 };
 
 // Fit per channel over all maneuvers at an estimate: rms of yhat - y (SI) and

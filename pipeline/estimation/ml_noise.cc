@@ -1,8 +1,12 @@
 // The relaxation of ml_noise.h: Gauss-Newton steps on the normal equations
 // of the problem weighted by the current R, each step accepted when det R
 // (re-estimated at the trial point) falls, else halved, as ml_oem2 does. The
-// trial point's residuals give the next R, so a relaxation costs one
-// residual-and-Jacobian simulation and one residual simulation.
+// trial point's residuals give the next R. A relaxation costs one
+// residual-and-Jacobian simulation: the full step's trial point is simulated
+// with its Jacobians, which the next relaxation's normals take from the
+// problem's memo (evaluation_memo.h) under the new R; a problem too large to
+// keep Jacobians simulates the trial's residuals alone and the next point's
+// Jacobians again.
 #include "estimation/ml_noise.h"
 
 #include <algorithm>
@@ -24,10 +28,18 @@ struct NoiseAt {
 };
 
 // R at `estimate`: each channel's mean squared residual over every maneuver
-// whose simulation did not diverge.
+// whose simulation did not diverge. With `jacobians` (and a problem that
+// keeps them) the maneuvers are simulated with their Jacobians, which the
+// next relaxation's normals then take from the problem's memo instead of
+// simulating the same point a second time.
 NoiseAt NoiseOf(const AeroProblem& problem, const MultiManeuverEstimate& estimate,
                 const std::map<std::string, double>& start, double min_relative_rms,
-                int num_threads) {
+                int num_threads, bool jacobians) {
+  if (jacobians && problem.KeepsJacobians()) {
+    std::vector<internal::ManeuverNormals> unused;
+    internal::EvaluateNormals(problem, estimate, std::vector<bool>(problem.num_maneuvers(), false),
+                              num_threads, &unused);
+  }
   const ArchiveFit fit = ComputeArchiveFit(problem, estimate, num_threads);
   NoiseAt n;
   n.rms = problem.Weights();
@@ -61,7 +73,7 @@ LmSummary SolveWithMlNoise(AeroProblem* problem, const LmOptions& lm, const MlNo
       estimate->global_fixed.empty() ? std::vector<bool>(g, false) : estimate->global_fixed;
   LmSummary total;
   MlNoiseSummary ml;
-  NoiseAt noise = NoiseOf(*problem, *estimate, start, options.min_relative_rms, threads);
+  NoiseAt noise = NoiseOf(*problem, *estimate, start, options.min_relative_rms, threads, true);
   if (noise.diverged == m) {
     total.message = "the simulation diverges in every maneuver at the start";
     if (summary) *summary = ml;
@@ -109,7 +121,10 @@ LmSummary SolveWithMlNoise(AeroProblem* problem, const LmOptions& lm, const MlNo
         trial.global[i] = std::clamp(estimate->global[i] + scale * dg[i], lower[i], upper[i]);
       for (int k = 0; k < m; ++k)
         if (!skip[k]) trial.local[k] = estimate->local[k] + scale * dl[k];
-      trial_noise = NoiseOf(*problem, trial, start, options.min_relative_rms, threads);
+      // The full step is nearly always kept: its Jacobians are simulated now
+      // (when the problem keeps them); a halved one's only if it is kept.
+      trial_noise =
+          NoiseOf(*problem, trial, start, options.min_relative_rms, threads, half == 0);
       change = std::abs(std::expm1(trial_noise.log_det - noise.log_det));
       accepted = dg.allFinite() && trial_noise.diverged <= noise.diverged &&
                  trial_noise.log_det <= noise.log_det;

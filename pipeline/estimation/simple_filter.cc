@@ -266,7 +266,7 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
       }
       double e = yhat[o] - y;
       if (o == static_cast<int>(AeroOutput::kPsi)) e = WrapAngle(e);
-      const double w = 1.0 / data.weight[k];
+      const double w = settings.unit_weights ? 1.0 : 1.0 / data.weight[k];
       out->residuals[static_cast<Eigen::Index>(i) * nout + k] = e * w;
       if (!want_jacobians) continue;
       if (o < kStateOutputCount) {
@@ -274,9 +274,12 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
       } else if (o < kFirstAngularAccelerationOutput) {
         jac_block.row(k) = w * dy_accel.row(o - kFirstSpecificForceOutput);
       } else {  // pdot, qdot, rdot: the rows of p, q, r of the sensitivities' rate
-        jac_block.row(k) = w * a_sens.row(kStateP + o - kFirstAngularAccelerationOutput);
+        // Bias columns added before the weighting, so that the row is one
+        // product by w (as ApplyChannelWeights weights an unweighted row).
+        jac_block.row(k) = a_sens.row(kStateP + o - kFirstAngularAccelerationOutput);
         for (const BiasColumn& b : bias_columns)
-          if (b.output == o) jac_block(k, b.column) += w;
+          if (b.output == o) jac_block(k, b.column) += 1.0;
+        jac_block.row(k) *= w;
       }
     }
     if (want_jacobians) {

@@ -82,6 +82,11 @@ struct FilterSettings {
   // States replaced by their measurement at every sample (kappa = 0), e.g.
   // lateral states of a longitudinal-only model.
   std::array<bool, kStateSize> clamped{};
+  // Residuals and Jacobian rows in SI, not divided by the weights W_j (the
+  // caller weights them: AeroProblem keeps the unweighted ones for reuse,
+  // evaluation_memo.h). Weighting them afterwards by r * (1 / W) gives the
+  // same bits as the filter's own weighting.
+  bool unit_weights = false;
   FilterSettings() { tau.fill(std::numeric_limits<double>::infinity()); }
   static FilterSettings Uniform(double tau_s) {
     FilterSettings s;

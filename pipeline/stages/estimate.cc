@@ -337,14 +337,17 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
     s.parameters.push_back({names[j], estimate.global[j], st.crlb_white[j], st.crlb_colored[j],
                             flagged, held, exciting[j]});
   }
+  // The identified fits first: an output-error schedule's last simulation was
+  // at this estimate and tau, and the problem answers from it (AeroProblem's
+  // memo); the a priori fit simulates the start once more.
   problem.SetTau(std::numeric_limits<double>::infinity());
-  const ArchiveFit fit_apriori = ComputeArchiveFit(problem, apriori, options.num_threads);
   const ArchiveFit fit_identified = ComputeArchiveFit(problem, estimate, options.num_threads);
+  s.maneuver_fits = ComputeManeuverFits(problem, estimate, options.num_threads);
+  const ArchiveFit fit_apriori = ComputeArchiveFit(problem, apriori, options.num_threads);
   s.output_error_cost_apriori = fit_apriori.cost;
   s.output_error_diverged_apriori = fit_apriori.diverged;
   s.output_error_cost_identified = fit_identified.cost;
   s.output_error_diverged_identified = fit_identified.diverged;
-  s.maneuver_fits = ComputeManeuverFits(problem, estimate, options.num_threads);
 
   // The artifact.
   IncrementModel final_model = problem.model();

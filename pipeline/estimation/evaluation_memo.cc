@@ -1,0 +1,45 @@
+// The unweighted memo of one maneuver's evaluation (see evaluation_memo.h).
+#include "estimation/evaluation_memo.h"
+
+#include <vector>
+
+#include "core/error.h"
+
+namespace aeroid {
+namespace {
+
+bool SameBits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  if (a.size() != b.size()) return false;
+  for (Eigen::Index i = 0; i < a.size(); ++i)
+    if (!(a[i] == b[i])) return false;  // a NaN matches nothing
+  return true;
+}
+
+}  // namespace
+
+void ApplyChannelWeights(const FilterData& d, ManeuverResiduals* r) {
+  const int nout = static_cast<int>(d.fitted.size());
+  AEROID_CHECK(nout > 0 && r->residuals.size() % nout == 0);
+  std::vector<double> w(nout);
+  for (int j = 0; j < nout; ++j) w[j] = 1.0 / d.weight[j];
+  const Eigen::Index rows = r->residuals.size();
+  for (Eigen::Index i = 0; i < rows; ++i) r->residuals[i] *= w[i % nout];
+  for (Eigen::MatrixXd* jac : {&r->jac_global, &r->jac_local}) {
+    if (jac->size() == 0) continue;
+    AEROID_CHECK(jac->rows() == rows);
+    for (Eigen::Index c = 0; c < jac->cols(); ++c)
+      for (Eigen::Index i = 0; i < rows; ++i) (*jac)(i, c) *= w[i % nout];
+  }
+}
+
+bool EvaluationMemo::Matches(const Eigen::VectorXd& global_values,
+                             const Eigen::VectorXd& local_values,
+                             const FilterSettings& filter_settings, bool want_jacobians) const {
+  return valid && (jacobians || !want_jacobians) &&
+         settings.prediction == filter_settings.prediction &&
+         settings.tau == filter_settings.tau && settings.clamped == filter_settings.clamped &&
+         settings.unit_weights == filter_settings.unit_weights &&
+         SameBits(global, global_values) && SameBits(local, local_values);
+}
+
+}  // namespace aeroid
