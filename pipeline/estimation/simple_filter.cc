@@ -154,6 +154,13 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
   Sens rk_sum(kStateSize, want_jacobians ? nc : 0), rk_s(kStateSize, want_jacobians ? nc : 0);
   Eigen::Matrix<double, kStateSize, kStateSize> a_state;  // d xdot / d x
   Eigen::Matrix<double, 3, kStateSize> c_state;           // d specific force / d x
+  // d [xdot; specific force] / d C per Coefficient; only the columns of
+  // coefficient_used are filled.
+  Eigen::Matrix<double, DynamicsJacobian::kRows, kCoefficientCount> d_stab;
+  std::array<bool, kCoefficientCount> coefficient_used{};
+  for (int c = 0; c < ninc; ++c)
+    coefficient_used[static_cast<int>(
+        model.parameter_coefficient(columns.increment_parameters[c]))] = true;
   // xdot at (xs, u) and the sensitivities' rate A S + B; with `accel` also
   // the specific-force outputs and their Jacobian.
   auto dynamics = [&](const StateVector& xs, const Sens& s, StateVector* xdot_out, Sens* sdot,
@@ -175,9 +182,16 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
     model.Evaluate(vars, values.increment, &eval);
     const CoefficientRotation t = BodyFromCoefficients(alpha);
     const int inc0 = kStateSize + nu + 1;
-    // d [xdot; sf] / d C (every Coefficient), 15 x 10.
-    const Eigen::Matrix<double, DynamicsJacobian::kRows, kCoefficientCount> d_stab =
-        jac.matrix.block<DynamicsJacobian::kRows, 6>(0, inc0) * t;
+    // d [xdot; sf] / d C, only the columns of the coefficients the free
+    // parameters belong to, from the non-zeros of t (two or three a column):
+    // the whole 15 x 6 by 6 x 10 product was a tenth of the run.
+    for (int coef = 0; coef < kCoefficientCount; ++coef) {
+      if (!coefficient_used[coef]) continue;
+      d_stab.col(coef).setZero();
+      for (int r = 0; r < 6; ++r)
+        if (t(r, coef) != 0.0)
+          d_stab.col(coef) += t(r, coef) * jac.matrix.block<DynamicsJacobian::kRows, 1>(0, inc0 + r);
+    }
     a_state = jac.matrix.block<kStateSize, kStateSize>(0, 0);
     if (accel) {
       c_state = jac.matrix.block<3, kStateSize>(kStateSize, 0);
@@ -251,8 +265,8 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
                                              data.sensors.accelerometer, &acc_d_omega,
                                              &acc_d_omega_dot);
       if (want_jacobians)
-        dy_accel.noalias() += acc_d_omega * sens.middleRows<3>(kStateP) +
-                              acc_d_omega_dot * a_sens.middleRows<3>(kStateP);
+        dy_accel.noalias() += acc_d_omega.lazyProduct(sens.middleRows<3>(kStateP)) +
+                              acc_d_omega_dot.lazyProduct(a_sens.middleRows<3>(kStateP));
     }
     // Residuals of this sample. Its Jacobian rows are gathered in a small
     // block first and stored column by column: row by row, every element of
