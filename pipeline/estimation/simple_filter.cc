@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "estimation/increment_binding.h"
 #include "model/equations_of_motion.h"
+#include "model/frames.h"
 #include "model/increment_forces.h"
 
 namespace aeroid {
@@ -37,6 +38,18 @@ bool Diverged(const StateVector& x, const Eigen::Vector3d& wind_ned, StateOutput
   if (std::abs(x[kStateTheta]) > kMaxAbsTheta) return true;
   *h = EvaluateStateOutputs(x, wind_ned);
   return !(h->value[0] > kMinAirspeed);
+}
+
+// The same test at a Heun or RK4 stage point, where the outputs are not
+// needed: the airspeed alone (EvaluateStateOutputs with its derivatives was
+// a twentieth of the run there).
+bool StageDiverged(const StateVector& x, const Eigen::Vector3d& wind_ned) {
+  if (!x.allFinite()) return true;
+  if (std::abs(x[kStateTheta]) > kMaxAbsTheta) return true;
+  Eigen::Vector3d vel_air = x.segment<3>(kStateU);
+  if (!wind_ned.isZero())
+    vel_air -= BodyFromNed(x[kStatePhi], x[kStateTheta], x[kStatePsi]) * wind_ned;
+  return !(vel_air.norm() > kMinAirspeed);
 }
 
 }  // namespace
@@ -218,7 +231,7 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
     return true;
   };
 
-  StateOutputs h, h_mid;
+  StateOutputs h;
   AirDataDelayLine delay(data.sensors, data.dt, want_jacobians ? nc : 0);
   const bool accelerometer_offset = !data.sensors.accelerometer.isZero();
   Eigen::Matrix3d acc_d_omega, acc_d_omega_dot;
@@ -316,7 +329,7 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
         if (want_jacobians) s_mid = sens + data.dt * a_sens;
         u = data.inputs.col(i + 1);
         StateVector xdot_mid;
-        if (Diverged(x_mid, wind, &h_mid) || !dynamics(x_mid, s_mid, &xdot_mid, &b_sens, false))
+        if (StageDiverged(x_mid, wind) || !dynamics(x_mid, s_mid, &xdot_mid, &b_sens, false))
           return false;
         x += 0.5 * data.dt * (xdot + xdot_mid);
         if (want_jacobians) sens += 0.5 * data.dt * (a_sens + b_sens);
@@ -335,7 +348,7 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
           if (stage == 3) u = data.inputs.col(i + 1);
           x_mid = x + step * *k_prev;
           if (want_jacobians) s_mid = sens + step * *sk_prev;
-          if (Diverged(x_mid, wind, &h_mid) || !dynamics(x_mid, s_mid, &k_stage, &b_sens, false))
+          if (StageDiverged(x_mid, wind) || !dynamics(x_mid, s_mid, &k_stage, &b_sens, false))
             return false;
           const double w = stage == 3 ? 1.0 : 2.0;
           k_sum += w * k_stage;
