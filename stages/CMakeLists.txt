@@ -39,3 +39,13 @@ foreach(stage ingest kinematic estimate structure validate)
     set_target_properties(aeroid_${stage} PROPERTIES OUTPUT_NAME aeroid-${stage})
   endif()
 endforeach()
+
+# With AEROID_STATIC_LINK the executables are also position-dependent
+# (-no-pie): the loader then has no 40 000 relative relocations of their own
+# to apply, which dirtied a page each (aeroid-estimate --help: 333 -> 224 page
+# faults, 11 -> 9 ms). Not with ThreadSanitizer, which needs PIE.
+if(AEROID_STATIC_LINK AND NOT AEROID_SANITIZE_THREAD)
+  foreach(exe aeroid_ingest aeroid_kinematic aeroid_estimate aeroid_structure aeroid_validate aeroid)
+    target_link_options(${exe} PRIVATE -no-pie)
+  endforeach()
+endif()
