@@ -43,25 +43,21 @@ find_library(AEROID_HDF5_ARCHIVE NAMES libhdf5_serial.a libhdf5.a
 find_library(AEROID_SZ_ARCHIVE NAMES libsz.a)
 find_library(AEROID_AEC_ARCHIVE NAMES libaec.a)
 find_library(AEROID_Z_ARCHIVE NAMES libz.a)
-set(_aeroid_hdf5_static OFF)
+# matio goes with HDF5, both static or both shared: a shared matio beside a
+# static HDF5 would load a second, shared HDF5 into the process.
+find_library(AEROID_MATIO_ARCHIVE NAMES libmatio.a)
 if(TARGET hdf5::hdf5 AND AEROID_HDF5_ARCHIVE AND AEROID_SZ_ARCHIVE AND AEROID_AEC_ARCHIVE
-   AND AEROID_Z_ARCHIVE)
+   AND AEROID_Z_ARCHIVE AND AEROID_MATIO_ARCHIVE)
+  set(_aeroid_hdf5_archives "${AEROID_HDF5_ARCHIVE};${AEROID_SZ_ARCHIVE};${AEROID_AEC_ARCHIVE};${AEROID_Z_ARCHIVE}")
   _aeroid_use_archive(hdf5::hdf5 "${AEROID_HDF5_ARCHIVE}"
                       "${AEROID_SZ_ARCHIVE};${AEROID_AEC_ARCHIVE};${AEROID_Z_ARCHIVE};m;dl")
-  set(_aeroid_hdf5_static ON)
-else()
-  message(WARNING "AEROID_STATIC_LINK: no static HDF5 (with libsz.a, libaec.a, libz.a); linking it shared")
-endif()
-
-# matio: static only beside a static HDF5 (a shared matio would load a second,
-# shared HDF5 into the process). The HDF5 archives are named again after it:
-# the linker reads an archive once, in order, and io links HDF5 before matio.
-find_library(AEROID_MATIO_ARCHIVE NAMES libmatio.a)
-if(AEROID_MATIO_ARCHIVE AND _aeroid_hdf5_static)
+  # The HDF5 archives are named again after matio's: the linker reads an
+  # archive once, in order, and io links HDF5 before matio.
   set_property(TARGET PkgConfig::MATIO PROPERTY INTERFACE_LINK_LIBRARIES
-               "${AEROID_MATIO_ARCHIVE};${AEROID_HDF5_ARCHIVE};${AEROID_SZ_ARCHIVE};${AEROID_AEC_ARCHIVE};${AEROID_Z_ARCHIVE};m")
+               "${AEROID_MATIO_ARCHIVE};${_aeroid_hdf5_archives};m")
 else()
-  message(WARNING "AEROID_STATIC_LINK: no static matio beside a static HDF5; linking it shared")
+  message(WARNING "AEROID_STATIC_LINK: no static HDF5 with libsz.a, libaec.a, libz.a and "
+                  "libmatio.a; linking HDF5 and matio shared")
 endif()
 
 # libcrypto (SHA-256 of the inputs for provenance).
