@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "estimation/increment_binding.h"
 #include "model/equations_of_motion.h"
+#include "model/frames.h"
 #include "model/increment_forces.h"
 
 namespace aeroid {
@@ -37,6 +38,18 @@ bool Diverged(const StateVector& x, const Eigen::Vector3d& wind_ned, StateOutput
   if (std::abs(x[kStateTheta]) > kMaxAbsTheta) return true;
   *h = EvaluateStateOutputs(x, wind_ned);
   return !(h->value[0] > kMinAirspeed);
+}
+
+// The same test at a Heun or RK4 stage point, where the outputs are not
+// needed: the airspeed alone (EvaluateStateOutputs with its derivatives was
+// a twentieth of the run there).
+bool StageDiverged(const StateVector& x, const Eigen::Vector3d& wind_ned) {
+  if (!x.allFinite()) return true;
+  if (std::abs(x[kStateTheta]) > kMaxAbsTheta) return true;
+  Eigen::Vector3d vel_air = x.segment<3>(kStateU);
+  if (!wind_ned.isZero())
+    vel_air -= BodyFromNed(x[kStatePhi], x[kStateTheta], x[kStatePsi]) * wind_ned;
+  return !(vel_air.norm() > kMinAirspeed);
 }
 
 }  // namespace
@@ -169,6 +182,13 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
   Sens rk_sum(kStateSize, want_jacobians ? nc : 0), rk_s(kStateSize, want_jacobians ? nc : 0);
   Eigen::Matrix<double, kStateSize, kStateSize> a_state;  // d xdot / d x
   Eigen::Matrix<double, 3, kStateSize> c_state;           // d specific force / d x
+  // d [xdot; specific force] / d C per Coefficient; only the columns of
+  // coefficient_used are filled.
+  Eigen::Matrix<double, DynamicsJacobian::kRows, kCoefficientCount> d_stab;
+  std::array<bool, kCoefficientCount> coefficient_used{};
+  for (int c = 0; c < ninc; ++c)
+    coefficient_used[static_cast<int>(
+        model.parameter_coefficient(columns.increment_parameters[c]))] = true;
   // xdot at (xs, u) and the sensitivities' rate A S + B; with `accel` also
   // the specific-force outputs and their Jacobian.
   auto dynamics = [&](const StateVector& xs, const Sens& s, StateVector* xdot_out, Sens* sdot,
@@ -190,9 +210,16 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
     model.Evaluate(vars, values.increment, &eval);
     const CoefficientRotation t = BodyFromCoefficients(alpha);
     const int inc0 = kStateSize + nu + 1;
-    // d [xdot; sf] / d C (every Coefficient), 15 x 10.
-    const Eigen::Matrix<double, DynamicsJacobian::kRows, kCoefficientCount> d_stab =
-        jac.matrix.block<DynamicsJacobian::kRows, 6>(0, inc0) * t;
+    // d [xdot; sf] / d C, only the columns of the coefficients the free
+    // parameters belong to, from the non-zeros of t (two or three a column):
+    // the whole 15 x 6 by 6 x 10 product was a tenth of the run.
+    for (int coef = 0; coef < kCoefficientCount; ++coef) {
+      if (!coefficient_used[coef]) continue;
+      d_stab.col(coef).setZero();
+      for (int r = 0; r < 6; ++r)
+        if (t(r, coef) != 0.0)
+          d_stab.col(coef) += t(r, coef) * jac.matrix.block<DynamicsJacobian::kRows, 1>(0, inc0 + r);
+    }
     a_state = jac.matrix.block<kStateSize, kStateSize>(0, 0);
     if (accel) {
       c_state = jac.matrix.block<3, kStateSize>(kStateSize, 0);
@@ -219,7 +246,7 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
     return true;
   };
 
-  StateOutputs h, h_mid;
+  StateOutputs h;
   AirDataDelayLine delay(data.sensors, data.dt, want_jacobians ? nc : 0, num_delays > 0);
   std::array<double, 3> delay_rate{};
   const bool accelerometer_offset = !data.sensors.accelerometer.isZero();
@@ -275,8 +302,8 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
                                              data.sensors.accelerometer, &acc_d_omega,
                                              &acc_d_omega_dot);
       if (want_jacobians)
-        dy_accel.noalias() += acc_d_omega * sens.middleRows<3>(kStateP) +
-                              acc_d_omega_dot * a_sens.middleRows<3>(kStateP);
+        dy_accel.noalias() += acc_d_omega.lazyProduct(sens.middleRows<3>(kStateP)) +
+                              acc_d_omega_dot.lazyProduct(a_sens.middleRows<3>(kStateP));
     }
     // Residuals of this sample. Its Jacobian rows are gathered in a small
     // block first and stored column by column: row by row, every element of
@@ -290,7 +317,7 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
       }
       double e = yhat[o] - y;
       if (o == static_cast<int>(AeroOutput::kPsi)) e = WrapAngle(e);
-      const double w = 1.0 / data.weight[k];
+      const double w = settings.unit_weights ? 1.0 : 1.0 / data.weight[k];
       out->residuals[static_cast<Eigen::Index>(i) * nout + k] = e * w;
       if (!want_jacobians) continue;
       if (o < kStateOutputCount) {
@@ -298,9 +325,12 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
       } else if (o < kFirstAngularAccelerationOutput) {
         jac_block.row(k) = w * dy_accel.row(o - kFirstSpecificForceOutput);
       } else {  // pdot, qdot, rdot: the rows of p, q, r of the sensitivities' rate
-        jac_block.row(k) = w * a_sens.row(kStateP + o - kFirstAngularAccelerationOutput);
+        // Bias columns added before the weighting, so that the row is one
+        // product by w (as ApplyChannelWeights weights an unweighted row).
+        jac_block.row(k) = a_sens.row(kStateP + o - kFirstAngularAccelerationOutput);
         for (const BiasColumn& b : bias_columns)
-          if (b.output == o) jac_block(k, b.column) += w;
+          if (b.output == o) jac_block(k, b.column) += 1.0;
+        jac_block.row(k) *= w;
       }
     }
     if (want_jacobians) {
@@ -323,7 +353,7 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
         if (want_jacobians) s_mid = sens + data.dt * a_sens;
         u = data.inputs.col(i + 1);
         StateVector xdot_mid;
-        if (Diverged(x_mid, wind, &h_mid) || !dynamics(x_mid, s_mid, &xdot_mid, &b_sens, false))
+        if (StageDiverged(x_mid, wind) || !dynamics(x_mid, s_mid, &xdot_mid, &b_sens, false))
           return false;
         x += 0.5 * data.dt * (xdot + xdot_mid);
         if (want_jacobians) sens += 0.5 * data.dt * (a_sens + b_sens);
@@ -342,7 +372,7 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
           if (stage == 3) u = data.inputs.col(i + 1);
           x_mid = x + step * *k_prev;
           if (want_jacobians) s_mid = sens + step * *sk_prev;
-          if (Diverged(x_mid, wind, &h_mid) || !dynamics(x_mid, s_mid, &k_stage, &b_sens, false))
+          if (StageDiverged(x_mid, wind) || !dynamics(x_mid, s_mid, &k_stage, &b_sens, false))
             return false;
           const double w = stage == 3 ? 1.0 : 2.0;
           k_sum += w * k_stage;
