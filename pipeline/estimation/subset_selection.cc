@@ -53,8 +53,9 @@ std::string EquationSelection::Table() const {
       "effective N_e = {:.0f} (BICe)\n",
       name, search.candidates.size(), search.forced.size(), search.num_rows,
       choice.residual_autocorrelation, choice.effective_samples);
-  t += fmt::format("{:>4} {:>5} {:>13} {:>13} {:>13} {:>13} {:>13} {:>11} {:>12}  {}\n", "size",
-                   "param", "RSS", "PSE", "BIC", "BICe", "CV", "status", "subsets", "chosen by");
+  t += fmt::format("{:>4} {:>5} {:>13} {:>13} {:>13} {:>13} {:>13} {:>8} {:>8} {:>11} {:>12}  {}\n",
+                   "size", "param", "RSS", "PSE", "BIC", "BICe", "CV", "t_col", "t_white", "status",
+                   "subsets", "chosen by");
   for (const auto& r : choice.rows) {
     std::string marks;
     auto mark = [&](int k, const char* what) {
@@ -65,11 +66,28 @@ std::string EquationSelection::Table() const {
     mark(choice.bic_effective_size, "BICe");
     mark(choice.cv_size, "CV");
     mark(choice.knee_size, "knee");
+    mark(choice.colored_t_size, "t");
     if (r.size == choice.recommended_size) marks += "  <== recommended";
-    t += fmt::format("{:>4} {:>5} {:>13} {:>13} {:>13} {:>13} {:>13} {:>11} {:>12}  {}\n", r.size,
-                     r.num_parameters, Num(r.rss), Num(r.pse), Num(r.bic), Num(r.bic_effective),
-                     Num(r.cv),
-                     r.proven_optimal ? "proven" : "best-found", r.subsets_evaluated, marks);
+    auto tnum = [](double v) {
+      return std::isnan(v) ? std::string("n/a") : std::isinf(v) ? "-" : fmt::format("{:.2f}", v);
+    };
+    t += fmt::format("{:>4} {:>5} {:>13} {:>13} {:>13} {:>13} {:>13} {:>8} {:>8} {:>11} {:>12}  {}",
+                     r.size, r.num_parameters, Num(r.rss), Num(r.pse), Num(r.bic),
+                     Num(r.bic_effective), Num(r.cv), tnum(r.weakest_t_colored),
+                     tnum(r.weakest_t_white), r.proven_optimal ? "proven" : "best-found",
+                     r.subsets_evaluated, marks);
+    if (r.size > 0 && r.size < static_cast<int>(search.sizes.size()) &&
+        !search.sizes[r.size].best.empty()) {
+      t += "  [";
+      for (size_t i = 0; i < search.sizes[r.size].best.front().columns.size(); ++i) {
+        const int c = search.sizes[r.size].best.front().columns[i];
+        t += (i ? " " : "") + (c < static_cast<int>(column_names.size())
+                                   ? column_names[c]
+                                   : fmt::format("column {}", c));
+      }
+      t += "]";
+    }
+    t += "\n";
   }
   t += fmt::format("recommended size {} ({}): {}\n", choice.recommended_size, choice.criterion,
                    choice.reason);
@@ -81,10 +99,10 @@ std::string EquationSelection::Table() const {
         min_excitation);
     for (size_t i = 0; i < not_excited.size(); ++i) {
       const int c = not_excited[i];
-      t += fmt::format(" {} ({:.2g})",
-                       c < static_cast<int>(column_names.size()) ? column_names[c]
-                                                                 : fmt::format("column {}", c),
-                       not_excited_share[i]);
+      t += fmt::format(
+          " {} ({:.2g})",
+          c < static_cast<int>(column_names.size()) ? column_names[c] : fmt::format("column {}", c),
+          not_excited_share[i]);
     }
     t += "\n";
   }
@@ -124,7 +142,8 @@ SubsetSelectionSummary SelectSubsets(const std::vector<QrAccumulator>& maneuvers
                                      const std::vector<std::string>& column_names,
                                      const std::vector<CandidateGroup>& equations,
                                      const std::vector<int>& forced,
-                                     const SubsetSelectionOptions& options) {
+                                     const SubsetSelectionOptions& options,
+                                     const Eigen::MatrixXd& colored_middle) {
   std::string error;
   if (!options.IsValid(&error)) throw InputError("structure determination options", error);
   if (maneuvers.empty())
@@ -136,6 +155,11 @@ SubsetSelectionSummary SelectSubsets(const std::vector<QrAccumulator>& maneuvers
       throw InputError(fmt::format("structure determination maneuver {}", g),
                        "its accumulator has a different column count",
                        "accumulate every maneuver over the same parameter vector");
+  if (colored_middle.size() > 0 && (colored_middle.rows() != p || colored_middle.cols() != p))
+    throw InputError(
+        "structure determination coloured middle matrix",
+        fmt::format("{} x {} for {} columns", colored_middle.rows(), colored_middle.cols(), p),
+        "give the p x p middle matrix of the problem's columns or none");
   if (!column_names.empty() && static_cast<int>(column_names.size()) != p)
     throw InputError("structure determination column names",
                      fmt::format("{} names for {} columns", column_names.size(), p),
@@ -172,8 +196,15 @@ SubsetSelectionSummary SelectSubsets(const std::vector<QrAccumulator>& maneuvers
     sel.not_excited_share = not_excited_share[e];
     sel.min_excitation = options.min_excitation;
     sel.search = FindBestSubsets(total, excited[e].columns, held, options.search);
-    sel.choice = ChooseSubsetSize(
-        sel.search, maneuvers.size() >= 2 ? maneuvers : std::vector<QrAccumulator>{}, options.size);
+    ColoredInformation colour;
+    if (colored_middle.size() > 0) {
+      colour.total = &total;
+      colour.middle = &colored_middle;
+    }
+    if (!column_names.empty()) colour.column_names = &column_names;
+    sel.choice = ChooseSubsetSize(sel.search,
+                                  maneuvers.size() >= 2 ? maneuvers : std::vector<QrAccumulator>{},
+                                  options.size, colour);
     summary.all_proven = summary.all_proven && sel.search.completed;
     summary.equations.push_back(std::move(sel));
   }

@@ -98,10 +98,13 @@ std::vector<double> ExcitationShares(const QrAccumulator& total, const Candidate
 // no cross-validation). `column_names`: p names (or empty). `equations`: the
 // candidate groups searched one after another. `forced`: columns always in the
 // model (intercepts, nuisance parameters). Bad indices are InputErrors.
+// `colored_middle`: the Morelli-Klein middle matrix over all p columns
+// (ColoredInformation), or empty: no colored_t criterion.
 SubsetSelectionSummary SelectSubsets(const std::vector<QrAccumulator>& maneuvers,
                                      const std::vector<std::string>& column_names,
                                      const std::vector<CandidateGroup>& equations,
                                      const std::vector<int>& forced,
-                                     const SubsetSelectionOptions& options);
+                                     const SubsetSelectionOptions& options,
+                                     const Eigen::MatrixXd& colored_middle = {});
 
 }  // namespace aeroid

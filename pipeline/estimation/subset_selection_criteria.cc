@@ -7,6 +7,7 @@
 #include <limits>
 
 #include <fmt/format.h>
+#include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 
 #include "core/error.h"
@@ -16,6 +17,7 @@ namespace aeroid {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Coefficients of forced + set on a reduced accumulator whose first f columns
 // are the forced ones and whose next ones are the union of the candidates.
@@ -58,6 +60,12 @@ Eigen::VectorXd FitForcedPlus(const QrAccumulator& red, int f, const std::vector
   return a.colPivHouseholderQr().solve(z);
 }
 
+std::string ColumnLabel(const ColoredInformation& colour, int column) {
+  if (colour.column_names && column >= 0 && column < static_cast<int>(colour.column_names->size()))
+    return (*colour.column_names)[column];
+  return fmt::format("column {}", column);
+}
+
 template <typename T>
 int ArgMin(const std::vector<SizeCriteriaRow>& rows, T SizeCriteriaRow::*field) {
   int best = -1;
@@ -73,10 +81,14 @@ int ArgMin(const std::vector<SizeCriteriaRow>& rows, T SizeCriteriaRow::*field) 
 
 bool SizeSelectionOptions::IsValid(std::string* error) const {
   if (recommend != "cv" && recommend != "bic" && recommend != "bic_effective" &&
-      recommend != "pse" && recommend != "knee") {
+      recommend != "pse" && recommend != "knee" && recommend != "colored_t") {
     if (error)
-      *error = "recommend must be one of cv, bic, bic_effective, pse, knee (got '" + recommend +
-               "')";
+      *error = "recommend must be one of colored_t, cv, bic, bic_effective, pse, knee (got '" +
+               recommend + "')";
+    return false;
+  }
+  if (!(colored_t_min > 0.0) || !std::isfinite(colored_t_min)) {
+    if (error) *error = "colored_t_min must be > 0 and finite";
     return false;
   }
   if (!(residual_autocorrelation >= 0.0 && residual_autocorrelation < 1.0)) {
@@ -110,6 +122,56 @@ std::vector<std::vector<double>> CrossValidationErrors(
   return err;
 }
 
+SubsetTRatios ColoredTRatios(const QrAccumulator& total, const Eigen::MatrixXd& middle,
+                             const std::vector<int>& forced, const std::vector<int>& subset) {
+  const int p = total.num_columns();
+  AEROID_CHECK(middle.rows() == p && middle.cols() == p);
+  std::vector<int> cols = forced;
+  cols.insert(cols.end(), subset.begin(), subset.end());
+  const int q = static_cast<int>(cols.size()), f = static_cast<int>(forced.size());
+  SubsetTRatios out;
+  if (subset.empty()) return out;
+  Eigen::MatrixXd a(p, q);
+  for (int j = 0; j < q; ++j) a.col(j) = total.r_factor().col(cols[j]);
+  // M = a'a scaled to unit diagonal; its pseudo-inverse on the directions
+  // above 1e-12 of the largest eigenvalue.
+  const Eigen::MatrixXd m = a.transpose() * a;
+  Eigen::VectorXd scale(q);
+  for (int j = 0; j < q; ++j) scale[j] = m(j, j) > 0.0 ? 1.0 / std::sqrt(m(j, j)) : 0.0;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(scale.asDiagonal() * m * scale.asDiagonal());
+  const Eigen::VectorXd& ev = eig.eigenvalues();
+  const double tol = 1e-12 * std::max(ev.maxCoeff(), 1e-300);
+  Eigen::VectorXd inv(q);
+  std::vector<bool> null_column(q, false);
+  for (int k = 0; k < q; ++k) {
+    inv[k] = ev[k] > tol ? 1.0 / ev[k] : 0.0;
+    if (ev[k] <= tol)
+      for (int j = 0; j < q; ++j)
+        if (std::abs(eig.eigenvectors()(j, k)) > 0.1) null_column[j] = true;
+  }
+  const Eigen::MatrixXd m_inv = scale.asDiagonal() * eig.eigenvectors() * inv.asDiagonal() *
+                                eig.eigenvectors().transpose() * scale.asDiagonal();
+  const Eigen::VectorXd b = m_inv * (a.transpose() * total.qt_residual());
+  Eigen::MatrixXd mid(q, q);
+  for (int i = 0; i < q; ++i)
+    for (int j = 0; j < q; ++j) mid(i, j) = middle(cols[i], cols[j]);
+  const double n = static_cast<double>(total.num_rows());
+  const double dof = n > q ? n / (n - q) : 1.0;
+  const double rss = std::max(total.total_sum_of_squares() -
+                                  2.0 * b.dot(a.transpose() * total.qt_residual()) + b.dot(m * b),
+                              0.0);
+  const double s2 = n > q ? rss / (n - q) : 0.0;
+  const Eigen::MatrixXd w = m_inv.rightCols(q - f);  // M^+ e_j for the subset's j
+  for (int j = f; j < q; ++j) {
+    const double colored = dof * w.col(j - f).dot(mid * w.col(j - f));
+    const double white = s2 * m_inv(j, j);
+    const bool ok = !null_column[j] && scale[j] > 0.0;
+    out.colored.push_back(ok && colored > 0.0 ? std::abs(b[j]) / std::sqrt(colored) : 0.0);
+    out.white.push_back(ok && white > 0.0 ? std::abs(b[j]) / std::sqrt(white) : 0.0);
+  }
+  return out;
+}
+
 int KneeOfCurve(const std::vector<double>& rss) {
   const int n = static_cast<int>(rss.size());
   if (n < 3) return n - 1;
@@ -130,7 +192,7 @@ int KneeOfCurve(const std::vector<double>& rss) {
 
 SizeChoice ChooseSubsetSize(const SubsetSearchResult& search,
                             const std::vector<QrAccumulator>& maneuvers,
-                            const SizeSelectionOptions& options) {
+                            const SizeSelectionOptions& options, const ColoredInformation& colour) {
   std::string error;
   if (!options.IsValid(&error)) throw InputError("size selection options", error);
   SizeChoice out;
@@ -154,6 +216,18 @@ SizeChoice ChooseSubsetSize(const SubsetSearchResult& search,
     row.bic_effective =
         ne * std::log(std::max(row.rss, 1e-300) / n) + row.num_parameters * std::log(ne);
     row.cv = row.cv_standard_error = kNaN;
+    const bool colored = colour.total && colour.middle;
+    row.weakest_t_colored = row.weakest_t_white = colored ? kInf : kNaN;
+    if (colored && !s.best.front().columns.empty()) {
+      const std::vector<int>& subset = s.best.front().columns;
+      const SubsetTRatios t = ColoredTRatios(*colour.total, *colour.middle, search.forced, subset);
+      for (size_t j = 0; j < subset.size(); ++j)
+        if (t.colored[j] < row.weakest_t_colored) {
+          row.weakest = subset[j];
+          row.weakest_t_colored = t.colored[j];
+          row.weakest_t_white = t.white[j];
+        }
+    }
     row.proven_optimal = s.proven_optimal;
     row.subsets_evaluated = s.subsets_evaluated;
     out.rows.push_back(row);
@@ -196,11 +270,31 @@ SizeChoice ChooseSubsetSize(const SubsetSearchResult& search,
   std::vector<double> curve;
   for (const auto& r : out.rows) curve.push_back(r.rss);
   out.knee_size = KneeOfCurve(curve);
+  out.colored_t_min = options.colored_t_min;
+  // Up from size 0, as forward stepwise regression stops at the first term
+  // below its F-to-enter: a larger size that passes again past a failing one
+  // (the best subset of a size is not nested in the next) is not taken, for
+  // it passes by trading a true knot for a collinear mix of others.
+  for (const auto& r : out.rows) {
+    if (!(r.weakest_t_colored >= options.colored_t_min)) break;
+    out.colored_t_size = r.size;
+  }
 
   std::string pick = options.recommend;
   if (pick == "cv" && out.cv_size < 0) pick = "bic";
+  if (pick == "colored_t" && out.colored_t_size < 0) pick = "bic_effective";
   out.criterion = pick;
-  if (pick == "cv") {
+  if (pick == "colored_t") {
+    out.recommended_size = out.colored_t_size;
+    out.reason = fmt::format(
+        "every candidate of every size up to this one is at least {:g} coloured bounds from zero",
+        options.colored_t_min);
+    const int next = out.colored_t_size + 1;
+    if (next < static_cast<int>(out.rows.size()) && out.rows[next].weakest >= 0)
+      out.reason += fmt::format(" (size {}'s weakest, {}, is at {:.2f}, white {:.2f})", next,
+                                ColumnLabel(colour, out.rows[next].weakest),
+                                out.rows[next].weakest_t_colored, out.rows[next].weakest_t_white);
+  } else if (pick == "cv") {
     out.recommended_size = out.cv_size;
     out.reason = options.cv_one_standard_error && cv_min != out.cv_size
                      ? fmt::format(
@@ -219,6 +313,8 @@ SizeChoice ChooseSubsetSize(const SubsetSearchResult& search,
         "BIC with the effective sample size is least (N_e = {:.0f} of N = {:.0f}, lag-1 "
         "autocorrelation {:.3f})",
         ne, n, rho);
+    if (options.recommend == "colored_t")
+      out.reason += " (colored_t asked for, but no coloured information was given)";
   } else if (pick == "pse") {
     out.recommended_size = out.pse_size;
     out.reason = "predicted squared error is least";
@@ -227,17 +323,30 @@ SizeChoice ChooseSubsetSize(const SubsetSearchResult& search,
     out.reason = "knee of the residual curve";
   }
   auto show = [](int k) { return k < 0 ? std::string("n/a") : std::to_string(k); };
-  out.reason += fmt::format("; PSE {}, BIC {}, BICe {}, CV {}, knee {}", show(out.pse_size),
-                            show(out.bic_size), show(out.bic_effective_size), show(out.cv_size),
-                            show(out.knee_size));
+  out.reason += fmt::format("; coloured t {}, PSE {}, BIC {}, BICe {}, CV {}, knee {}",
+                            show(out.colored_t_size), show(out.pse_size), show(out.bic_size),
+                            show(out.bic_effective_size), show(out.cv_size), show(out.knee_size));
+  // The criteria that count evidence (the knee only reads the curve's shape).
   const int candidates = static_cast<int>(search.candidates.size());
-  if (out.bic_size >= 0 && out.cv_size >= 0 &&
-      std::abs(out.bic_size - out.cv_size) > std::max(3, candidates / 4))
+  int lo = candidates, hi = -1;
+  for (int k :
+       {out.colored_t_size, out.pse_size, out.bic_size, out.bic_effective_size, out.cv_size})
+    if (k >= 0) lo = std::min(lo, k), hi = std::max(hi, k);
+  if (hi - lo > std::max(3, candidates / 4)) {
     out.disagreement = fmt::format(
-        "BIC keeps {} and CV {} of {} candidates: BIC counts all N = {:.0f} samples as "
-        "independent, but the residuals' lag-1 autocorrelation is {:.3f}, so they hold about "
-        "N_e = {:.0f}; BIC with N_e keeps {}",
-        out.bic_size, out.cv_size, candidates, n, rho, ne, show(out.bic_effective_size));
+        "of {} candidates, BIC keeps {}, PSE {}, CV {}, BICe {}, coloured t {}: BIC and PSE "
+        "count all N = {:.0f} samples as independent, but the residuals are coloured (lag-1 "
+        "autocorrelation {:.3f}, N_e = {:.0f} by AR(1))",
+        candidates, show(out.bic_size), show(out.pse_size), show(out.cv_size),
+        show(out.bic_effective_size), show(out.colored_t_size), n, rho, ne);
+    const int next = lo + 1;
+    if (next < static_cast<int>(out.rows.size()) && out.rows[next].weakest >= 0)
+      out.disagreement += fmt::format(
+          "; size {}'s weakest candidate, {}, is {:.1f} white bounds from zero but {:.1f} "
+          "coloured ones",
+          next, ColumnLabel(colour, out.rows[next].weakest), out.rows[next].weakest_t_white,
+          out.rows[next].weakest_t_colored);
+  }
   if (out.recommended_size >= 0 && !out.rows[out.recommended_size].proven_optimal)
     out.reason += " (that size is best found, not proven optimal)";
   return out;

@@ -112,7 +112,8 @@ bool StructureOptions::IsValid(std::string* error) const {
   if (structure.empty()) return fail("structure: give the model structure TOML file");
   if (!(tau_s > 0.0)) return fail("tau_s must be > 0 (inf for output error)");
   if (!(velocity_tau_s >= 0.0))
-    return fail("velocity_tau_s must be >= 0 (0 = from the calibration's gusts, inf = the case's tau)");
+    return fail(
+        "velocity_tau_s must be >= 0 (0 = from the calibration's gusts, inf = the case's tau)");
   if (outputs.empty()) return fail("outputs: list the fitted channels");
   if (sensor_model != "instruments" && sensor_model != "cg")
     return fail("sensor_model: '" + sensor_model + "' is not instruments or cg");
@@ -159,6 +160,7 @@ SubsetSelectionOptions StructureOptions::Selection() const {
   s.search.time_budget_s = time_budget_s;
   s.search.dependence_tolerance = dependence_tolerance;
   s.size.recommend = recommend;
+  s.size.colored_t_min = colored_t_min;
   s.size.cv_one_standard_error = cv_one_standard_error;
   s.size.num_threads = num_threads;
   s.hold_other_equations_in_model = hold_other_equations_in_model;
@@ -175,8 +177,8 @@ StructureSummary RunStructure(const StructureOptions& options, const Aircraft& a
   if (options.maneuvers.empty())
     throw InputError("structure options: maneuvers", "no maneuver artifacts given",
                      "List the maneuver artifacts written by ingest");
-  const CalibrationUse use = options.sensor_model == "cg" ? CalibrationUse{}
-                                                          : CalibrationUse{false, false};
+  const CalibrationUse use =
+      options.sensor_model == "cg" ? CalibrationUse{} : CalibrationUse{false, false};
   CalibratedManeuvers in = LoadCalibratedManeuvers(options.maneuvers, options.calibration, use);
   const BatchOutcome& read = in.read;
   if (in.maneuvers.empty())
@@ -188,9 +190,10 @@ StructureSummary RunStructure(const StructureOptions& options, const Aircraft& a
     run.air_data_delays_s.assign(d.begin(), d.end());
   }
   if (run.velocity_tau_s == 0.0)
-    run.velocity_tau_s = VelocityTauForManeuvers(in.calibration ? &*in.calibration : nullptr,
-                                                 in.maneuvers);
-  StructureSummary s = RunStructureOnManeuvers(run, aircraft, std::move(in.maneuvers), in.inputs);
+    run.velocity_tau_s =
+        VelocityTauForManeuvers(in.calibration ? &*in.calibration : nullptr, in.maneuvers);
+  StructureSummary s = RunStructureOnManeuvers(run, aircraft, std::move(in.maneuvers), in.inputs,
+                                               in.calibration ? &*in.calibration : nullptr);
   s.outcome.items += static_cast<int>(read.failures.size());
   s.outcome.failures.insert(s.outcome.failures.begin(), read.failures.begin(), read.failures.end());
   return s;
@@ -199,7 +202,8 @@ StructureSummary RunStructure(const StructureOptions& options, const Aircraft& a
 StructureSummary RunStructureOnManeuvers(const StructureOptions& options,
                                          const Aircraft& apriori_aircraft,
                                          std::vector<Maneuver> maneuvers,
-                                         std::vector<InputRecord> inputs) {
+                                         std::vector<InputRecord> inputs,
+                                         const Calibration* calibration) {
   const auto start = std::chrono::steady_clock::now();
   std::string error;
   if (!options.IsValid(&error)) throw InputError("structure options", error, "Fix the option");
@@ -226,7 +230,10 @@ StructureSummary RunStructureOnManeuvers(const StructureOptions& options,
   aircraft.increment = BoundModel{};
   aircraft.engine_scale = engine_scale;
 
-  const AeroProblemConfig config = ProblemConfig(options);
+  AeroProblemConfig config = ProblemConfig(options);
+  if (calibration && options.calibration_uncertainty && options.sensor_model == "instruments")
+    for (const Eigen::VectorXd& c : CalibrationCovarianceFactors(*calibration))
+      config.calibration_perturbations.push_back(PerturbationOfCalibration(*calibration, c));
   std::map<std::string, double> given;
   for (size_t i = 0; i < options.noise_channels.size(); ++i)
     given[options.noise_channels[i]] = options.noise_rms[i];
@@ -319,7 +326,8 @@ StructureSummary RunStructureOnManeuvers(const StructureOptions& options,
 
   SubsetSelectionOptions selection = options.Selection();
   selection.size.residual_autocorrelation = lin.residual_autocorrelation;
-  s.selection = SelectSubsets(lin.maneuvers, names, groups, forced, selection);
+  const Eigen::MatrixXd middle = lin.colored_middle + lin.calibration_middle;
+  s.selection = SelectSubsets(lin.maneuvers, names, groups, forced, selection, middle);
   std::vector<int> chosen;
   for (EquationSelection& e : s.selection.equations) {
     OverruleSize(options, &e);
@@ -338,7 +346,8 @@ StructureSummary RunStructureOnManeuvers(const StructureOptions& options,
       whole.columns.insert(whole.columns.end(), g.columns.begin(), g.columns.end());
       whole.terms.insert(whole.terms.end(), g.terms.begin(), g.terms.end());
     }
-    SubsetSelectionSummary w = SelectSubsets(lin.maneuvers, names, {whole}, forced, selection);
+    SubsetSelectionSummary w =
+        SelectSubsets(lin.maneuvers, names, {whole}, forced, selection, middle);
     s.selection.all_proven = s.selection.all_proven && w.all_proven;
     s.selection.equations.push_back(std::move(w.equations.front()));
   }

@@ -26,6 +26,7 @@
 
 #include "core/maneuver.h"
 #include "estimation/aero_problem.h"
+#include "estimation/calibration.h"
 #include "estimation/subset_selection.h"
 #include "io/provenance.h"
 #include "model/aircraft.h"
@@ -56,6 +57,10 @@ struct StructureOptions {
   std::vector<std::string> output_biases;   // per-maneuver output biases (eliminated)
   std::vector<std::string> clamped_states;  // states taken from the measurements
   bool estimate_engine_scale = true;        // K_e held in every model (not selected)
+  // The kinematic calibration's covariance counts in the coloured t-ratios
+  // (colored_t): the data moved along each direction of its square root, as
+  // the estimate stage's bounds count it (instruments sensor model only).
+  bool calibration_uncertainty = true;
   std::string prediction = "rk4";         // filter prediction: "rk4", "heun" or "euler" (the paper's)
   // Where the outputs are modelled: "instruments" (the default: air data at
   // their probe and vanes with their delays, accelerations at the
@@ -92,6 +97,9 @@ struct StructureOptions {
   // knee 37 and 6 (the branch h/aircraft report has the table). All are
   // reported.
   std::string recommend = "bic_effective";
+  // colored_t: every candidate of the chosen subset at least this many
+  // coloured bounds from zero, > 0.
+  double colored_t_min = 3.0;
   bool cv_one_standard_error = true;          // cv: smallest size within one standard error
   bool hold_other_equations_in_model = true;  // others' candidates in while one is searched
   // A candidate whose information (J'J diagonal at the linearisation) is below
@@ -125,6 +133,8 @@ struct StructureOptions {
     v("output_biases", output_biases, "per-maneuver output biases, eliminated", "");
     v("clamped_states", clamped_states, "states replaced by their measurement", "");
     v("estimate_engine_scale", estimate_engine_scale, "K_e held in every model", "");
+    v("calibration_uncertainty", calibration_uncertainty,
+      "the calibration's covariance counts in the coloured t-ratios", "");
     v("prediction", prediction, "filter prediction: euler (the paper's), heun or rk4", "");
     v("velocity_tau_s", velocity_tau_s,
       "time constant of the velocity states in the filter-error cases, at most the case's tau, "
@@ -141,7 +151,10 @@ struct StructureOptions {
     v("time_budget_s", time_budget_s, "time budget per equation's search, 0 = none", "s");
     v("dependence_tolerance", dependence_tolerance,
       "relative R-factor pivot below which a column counts as dependent, (0, 1e-2]", "");
-    v("recommend", recommend, "size criterion: bic, bic_effective, cv, pse or knee", "");
+    v("recommend", recommend, "size criterion: colored_t, bic, bic_effective, cv, pse or knee",
+      "");
+    v("colored_t_min", colored_t_min,
+      "colored_t: smallest |estimate| / coloured bound of every candidate chosen, > 0", "1");
     v("cv_one_standard_error", cv_one_standard_error,
       "cv takes the smallest size within one standard error of the minimum", "");
     v("hold_other_equations_in_model", hold_other_equations_in_model,
@@ -186,10 +199,13 @@ struct StructureSummary {
 // bad structure, calibration or model artifact, or when no maneuver is usable.
 StructureSummary RunStructure(const StructureOptions& options, const Aircraft& aircraft);
 
-// The same on maneuvers already in memory (ids must be unique).
+// The same on maneuvers already in memory (ids must be unique). With
+// `calibration` (the one applied to them) and options.calibration_uncertainty
+// its covariance counts in the coloured t-ratios.
 StructureSummary RunStructureOnManeuvers(const StructureOptions& options, const Aircraft& aircraft,
                                          std::vector<Maneuver> maneuvers,
-                                         std::vector<InputRecord> inputs = {});
+                                         std::vector<InputRecord> inputs = {},
+                                         const Calibration* calibration = nullptr);
 
 // One accumulator per maneuver of the linearised problem over the problem's
 // globals: rows [J_g, J_g x - r] of each maneuver at `at`, with the range of
@@ -205,6 +221,14 @@ struct LinearisedArchive {
   // within each channel's time series), clamped to [0, 0.999]: the colour
   // that makes BIC's N an overcount (SizeSelectionOptions).
   double residual_autocorrelation = 0.0;
+  // Morelli-Klein middle matrix of the globals (p x p, summed over the
+  // maneuvers; see structure_linearise.cc): with M = J'J of a column set A,
+  // M_AA^-1 (colored_middle + calibration_middle)_AA M_AA^-1 is the coloured
+  // covariance of that subset's estimates. calibration_middle is G G' of the
+  // problem's calibration directions (zero without any).
+  Eigen::MatrixXd colored_middle, calibration_middle;
+  int calibration_directions = 0;
+  long num_residuals = 0;  // measured rows, all maneuvers
   BatchOutcome outcome;
 };
 LinearisedArchive LineariseArchive(const AeroProblem& problem, const MultiManeuverEstimate& at,
