@@ -4,6 +4,8 @@
 // subset_columns), best first within each size.
 #include "estimation/structure_artifact.h"
 
+#include <limits>
+
 #include "core/error.h"
 #include "io/artifact.h"
 
@@ -44,6 +46,10 @@ void WriteEquation(ArtifactWriter& w, const EquationSelection& e) {
   w.SetAttribute(g, "bic_size", c.bic_size);
   w.SetAttribute(g, "cv_size", c.cv_size);
   w.SetAttribute(g, "knee_size", c.knee_size);
+  w.SetAttribute(g, "bic_effective_size", c.bic_effective_size);
+  w.SetAttribute(g, "colored_t_size", c.colored_t_size);
+  w.SetAttribute(g, "colored_t_min", c.colored_t_min);
+  w.SetAttribute(g, "disagreement", c.disagreement);
   w.WriteIntVector(g + "/candidates", s.candidates, "1");
   w.WriteIntVector(g + "/forced", s.forced, "1");
   w.WriteIntVector(g + "/excluded_dependent", s.excluded_dependent, "1");
@@ -62,6 +68,13 @@ void WriteEquation(ArtifactWriter& w, const EquationSelection& e) {
   w.WriteVector(g + "/cv", Doubles(c.rows, [](const auto& r) { return r.cv; }), "1");
   w.WriteVector(g + "/cv_standard_error",
                 Doubles(c.rows, [](const auto& r) { return r.cv_standard_error; }), "1");
+  w.WriteVector(g + "/bic_effective",
+                Doubles(c.rows, [](const auto& r) { return r.bic_effective; }), "1");
+  w.WriteIntVector(g + "/weakest", Ints(c.rows, [](const auto& r) { return r.weakest; }), "1");
+  w.WriteVector(g + "/weakest_t_colored",
+                Doubles(c.rows, [](const auto& r) { return r.weakest_t_colored; }), "1");
+  w.WriteVector(g + "/weakest_t_white",
+                Doubles(c.rows, [](const auto& r) { return r.weakest_t_white; }), "1");
   std::vector<int> sizes, offsets = {0}, columns;
   std::vector<double> rss;
   for (const SubsetSizeResult& r : s.sizes)
@@ -106,6 +119,14 @@ EquationSelection ReadEquation(const ArtifactReader& r, const std::string& name,
   c.bic_size = r.ReadIntAttribute(g, "bic_size");
   c.cv_size = r.ReadIntAttribute(g, "cv_size");
   c.knee_size = r.ReadIntAttribute(g, "knee_size");
+  // Artifacts written before the coloured t-ratios have none of these.
+  const bool colored = r.HasAttribute(g, "colored_t_size");
+  if (colored) {
+    c.bic_effective_size = r.ReadIntAttribute(g, "bic_effective_size");
+    c.colored_t_size = r.ReadIntAttribute(g, "colored_t_size");
+    c.colored_t_min = r.ReadDoubleAttribute(g, "colored_t_min");
+    c.disagreement = r.ReadStringAttribute(g, "disagreement");
+  }
   s.candidates = r.ReadIntVector(g + "/candidates", "1");
   s.forced = r.ReadIntVector(g + "/forced", "1");
   s.excluded_dependent = r.ReadIntVector(g + "/excluded_dependent", "1");
@@ -119,6 +140,18 @@ EquationSelection ReadEquation(const ArtifactReader& r, const std::string& name,
   const Eigen::VectorXd bic = r.ReadVector(g + "/bic", "1");
   const Eigen::VectorXd cv = r.ReadVector(g + "/cv", "1");
   const Eigen::VectorXd cv_se = r.ReadVector(g + "/cv_standard_error", "1");
+  const size_t stored = colored ? num_parameters.size() : 0;
+  const Eigen::VectorXd bic_e =
+      colored ? r.ReadVector(g + "/bic_effective", "1") : Eigen::VectorXd();
+  const std::vector<int> weakest =
+      colored ? r.ReadIntVector(g + "/weakest", "1") : std::vector<int>();
+  const Eigen::VectorXd t_colored =
+      colored ? r.ReadVector(g + "/weakest_t_colored", "1") : Eigen::VectorXd();
+  const Eigen::VectorXd t_white =
+      colored ? r.ReadVector(g + "/weakest_t_white", "1") : Eigen::VectorXd();
+  if (size_t(bic_e.size()) != stored || weakest.size() != stored ||
+      size_t(t_colored.size()) != stored || size_t(t_white.size()) != stored)
+    Damaged(r.path(), g, "coloured t-ratio datasets differ in length from the criteria");
   const size_t n = size.size();
   if (proven.size() != n || size_t(lower.size()) != n || size_t(evaluated.size()) != n)
     Damaged(r.path(), g, "per-size datasets differ in length");
@@ -140,6 +173,16 @@ EquationSelection ReadEquation(const ArtifactReader& r, const std::string& name,
     row.num_parameters = num_parameters[k];
     row.rss = rss[k], row.pse = pse[k], row.bic = bic[k], row.cv = cv[k];
     row.cv_standard_error = cv_se[k];
+    if (colored) {
+      row.bic_effective = bic_e[k];
+      row.weakest = weakest[k];
+      if (row.weakest < -1 || row.weakest >= p)
+        Damaged(r.path(), g + "/weakest", "column out of range");
+      row.weakest_t_colored = t_colored[k], row.weakest_t_white = t_white[k];
+    } else {
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      row.bic_effective = row.weakest_t_colored = row.weakest_t_white = nan;
+    }
     row.proven_optimal = proven[k] != 0;
     row.subsets_evaluated = s.sizes[k].subsets_evaluated;
     c.rows.push_back(row);

@@ -335,15 +335,16 @@ SizeChoice ChooseSubsetSize(const SubsetSearchResult& search,
   if (hi - lo > std::max(3, candidates / 4)) {
     out.disagreement = fmt::format(
         "of {} candidates, BIC keeps {}, PSE {}, CV {}, BICe {}, coloured t {}: BIC and PSE "
-        "count all N = {:.0f} samples as independent, but the residuals are coloured (lag-1 "
-        "autocorrelation {:.3f}, N_e = {:.0f} by AR(1))",
+        "weigh a term by its white t-ratio, every one of the N = {:.0f} samples independent and "
+        "the calibration exact (lag-1 autocorrelation {:.3f}, AR(1) N_e = {:.0f})",
         candidates, show(out.bic_size), show(out.pse_size), show(out.cv_size),
         show(out.bic_effective_size), show(out.colored_t_size), n, rho, ne);
     const int next = lo + 1;
     if (next < static_cast<int>(out.rows.size()) && out.rows[next].weakest >= 0)
       out.disagreement += fmt::format(
           "; size {}'s weakest candidate, {}, is {:.1f} white bounds from zero but {:.1f} "
-          "coloured ones",
+          "coloured ones (the residuals' full correlation and the calibration's uncertainty "
+          "counted)",
           next, ColumnLabel(colour, out.rows[next].weakest), out.rows[next].weakest_t_white,
           out.rows[next].weakest_t_colored);
   }

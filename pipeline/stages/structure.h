@@ -8,8 +8,9 @@
 // parameters (initial states, biases) projected out, and the best subsets of
 // every size are found per coefficient equation by leaps and bounds
 // (estimation/subset_selection.h). The size of each equation is chosen by
-// cross-validation across maneuvers (or BIC, PSE, the knee; or set by the
-// analyst), and the structure artifact (estimation/structure_artifact.h)
+// the coloured t-ratios of its best subsets (or BIC, BICe, cross-validation
+// across maneuvers, PSE, the knee; or set by the analyst), and the structure
+// artifact (estimation/structure_artifact.h)
 // records it all; the estimate stage takes its selection as free parameters.
 //
 //   StructureOptions options;
@@ -89,14 +90,20 @@ struct StructureOptions {
   int num_best = 1;                    // best subsets kept per size, 1..1000
   double time_budget_s = 60.0;         // per equation, s, 0 = none
   double dependence_tolerance = 1e-9;  // relative R pivot of a dependent column, (0, 1e-2]
-  // Size criterion: bic_effective, bic, cv, pse or knee. bic_effective (BIC
-  // with the effective sample size of the residuals' autocorrelation) is the
-  // default: on synthetic twin-jet archives in calm air, light and strong
-  // turbulence (two seeds each) it found 45 of the 48 true terms with 14
-  // spurious ones, against BIC 46 and 26, CV 46 and 19, PSE 47 and 41, the
-  // knee 37 and 6 (the branch h/aircraft report has the table). All are
-  // reported.
-  std::string recommend = "bic_effective";
+  // Size criterion: colored_t, bic_effective, bic, cv, pse or knee; all are
+  // computed and reported. colored_t (every candidate of the chosen subset,
+  // and of every smaller size, at least colored_t_min coloured bounds from
+  // zero: the Morelli-Klein bound of the residuals' full auto- and
+  // cross-correlation plus the calibration's share) is the default. On the
+  // twin-jet archives of `aeroid simulate` in calm air, light and strong
+  // turbulence, two seeds each (table in workflows/structure/twinjet.toml),
+  // it found 46 of the 48 true terms with 14 spurious ones and gave the exact
+  // true set in both light-turbulence runs; BICe found 47 with 33 spurious,
+  // BIC 47 and 34, CV 47 and 29, PSE 47 and 46, the knee 41 and 12, none
+  // exact. The spurious terms BICe kept are 7-23 white bounds from zero but
+  // about one coloured bound: what the calibration's uncertainty and the
+  // residuals' colour leave in the data, not aerodynamics.
+  std::string recommend = "colored_t";
   // colored_t: every candidate of the chosen subset at least this many
   // coloured bounds from zero, > 0.
   double colored_t_min = 3.0;

@@ -16,6 +16,8 @@ std::string StructureSummary::Report(bool console) const {
                      e.choice.criterion, e.choice.reason);
     s += fmt::format("           proven optimal at {} of {} sizes, {} nodes\n",
                      e.search.num_proven(), e.search.sizes.size(), e.search.nodes_expanded);
+    if (!e.choice.disagreement.empty())
+      s += "           criteria disagree: " + e.choice.disagreement + "\n";
   }
   s += fmt::format("  {} parameters selected:", selected.size());
   for (const std::string& n : selected) s += " " + n;

@@ -140,6 +140,47 @@ TEST(ChooseSubsetSize, ColoredTLeavesOutASlowCandidateThatBicTakesUnderColouredN
   EXPECT_NE(plain.reason.find("no coloured information"), std::string::npos) << plain.reason;
 }
 
+// The same colour with five slow candidates: BIC takes several, colored_t
+// none of them, and the choice says so and why.
+TEST(ChooseSubsetSize, SaysWhenTheCriteriaDisagreeAndWhy) {
+  const int n = 4000, p = 7;
+  std::mt19937 rng(9);
+  std::normal_distribution<double> g;
+  Eigen::MatrixXd x(n, p);
+  Eigen::VectorXd e(n);
+  double ar = 0.0;
+  for (int i = 0; i < n; ++i) {
+    x(i, 0) = 1.0;
+    x(i, 1) = g(rng);
+    for (int j = 2; j < p; ++j) x(i, j) = std::sin(2.0 * M_PI * i / (700.0 + 300.0 * j) + j);
+    ar = 0.995 * ar + std::sqrt(1.0 - 0.995 * 0.995) * g(rng);
+    e[i] = 0.5 * ar + 0.05 * g(rng);
+  }
+  const Eigen::VectorXd y = x.col(1) + e;
+  std::vector<QrAccumulator> parts;
+  for (int k = 0; k < 4; ++k) {
+    parts.emplace_back(p);
+    parts.back().AddRows(x.middleRows(k * n / 4, n / 4), y.segment(k * n / 4, n / 4));
+  }
+  const QrAccumulator total = MergeAll(parts);
+  const Eigen::VectorXd b = x.colPivHouseholderQr().solve(y);
+  const Eigen::MatrixXd middle = ColoredResidualMiddle(y - x * b, 1, {}, x);
+  const std::vector<std::string> names = {"one", "x1", "s2", "s3", "s4", "s5", "s6"};
+  const SubsetSelectionSummary s = SelectSubsets(parts, names, {{"CL", {1, 2, 3, 4, 5, 6}}}, {0},
+                                                 SubsetSelectionOptions{}, middle);
+  const SizeChoice& c = s.equations[0].choice;
+  EXPECT_EQ(c.colored_t_size, 1);
+  EXPECT_GE(c.bic_size, 5);
+  ASSERT_FALSE(c.disagreement.empty()) << s.FullReport();
+  EXPECT_NE(c.disagreement.find("BIC keeps " + std::to_string(c.bic_size)), std::string::npos)
+      << c.disagreement;
+  EXPECT_NE(c.disagreement.find("white bounds from zero"), std::string::npos) << c.disagreement;
+  const int weakest = c.rows[2].weakest;
+  ASSERT_GE(weakest, 2);
+  EXPECT_NE(c.disagreement.find(names[weakest]), std::string::npos) << c.disagreement;
+  EXPECT_NE(s.FullReport().find("criteria disagree"), std::string::npos);
+}
+
 TEST(SelectSubsets, RejectsAColoredMiddleMatrixOfTheWrongSize) {
   const ColouredCase c = MakeColouredCase(5);
   SubsetSelectionOptions options;

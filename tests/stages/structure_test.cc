@@ -160,14 +160,16 @@ TEST(Structure, WritesASelectionThatFollowsItsSchemaReadsBackAndFeedsTheEstimate
   EXPECT_EQ(e.parameters.back().name, "K_e");
 }
 
-// Disabled: on the twin-jet archive of `aeroid simulate` (light turbulence,
-// sensors off the CG; 4 maneuvers, 20 s each, seed 1) the default BIC
-// selection misses CD.CD0 (truth 0.006) and adds a spurious Cl_stab.Clb;
-// linearised at the estimate below (3 iterations at tau = 0.05 s on another
-// 2 x 10 s) the cost is 2.1e6 against 2.9e4 after the stage's own fit, and
-// the selection loses the CL, CD and Cm0 terms. Measured at e312ff3's and b1d778e's
-// estimator; run with --gtest_also_run_disabled_tests.
-TEST(Structure, DISABLED_RecoversWhichTermsOfASyntheticIncrementArePresent) {
+// On the twin-jet archive of `aeroid simulate` (light turbulence, sensors off
+// the CG; 4 maneuvers, 20 s each, seed 1), with the default criterion,
+// colored_t. BICe, the default before it, missed CD.CD0 (truth 0.006) and
+// added a spurious Cl_stab.Clb (2.41 coloured bounds from zero, 9.37 white).
+// The linearisation at a model artifact is at the estimate of the selection
+// on these same maneuvers: at an estimate from another 2 x 10 s (3
+// iterations, tau 0.05 s) the cost on these was 5 times the stage's own fit
+// (228231 against 42797), the residuals were mostly model error, and the
+// coloured bounds rightly found Cl_stab.Clp and CL.alpha[1] insignificant.
+TEST(Structure, RecoversWhichTermsOfASyntheticIncrementArePresent) {
   Case c = MakeCase();
   StructureOptions options = Options(c);
   options.output = c.dir + "/structure.h5";
@@ -198,12 +200,19 @@ TEST(Structure, DISABLED_RecoversWhichTermsOfASyntheticIncrementArePresent) {
     const EquationSelection& run = s.selection.equations[e];
     EXPECT_EQ(back.name, run.name);
     EXPECT_EQ(back.choice.recommended_size, run.choice.recommended_size);
+    EXPECT_EQ(back.choice.colored_t_size, run.choice.colored_t_size);
+    EXPECT_EQ(back.choice.bic_effective_size, run.choice.bic_effective_size);
+    EXPECT_EQ(back.choice.disagreement, run.choice.disagreement);
     EXPECT_EQ(back.RecommendedTerms(), run.RecommendedTerms());
     ASSERT_EQ(back.search.sizes.size(), run.search.sizes.size());
     for (size_t k = 0; k < run.search.sizes.size(); ++k) {
       EXPECT_EQ(back.search.sizes[k].best.front().columns,
                 run.search.sizes[k].best.front().columns);
       EXPECT_DOUBLE_EQ(back.choice.rows[k].rss, run.choice.rows[k].rss);
+      EXPECT_EQ(back.choice.rows[k].weakest, run.choice.rows[k].weakest);
+      EXPECT_EQ(back.choice.rows[k].weakest_t_colored, run.choice.rows[k].weakest_t_colored);
+      EXPECT_EQ(back.choice.rows[k].weakest_t_white, run.choice.rows[k].weakest_t_white);
+      EXPECT_EQ(back.choice.rows[k].bic_effective, run.choice.rows[k].bic_effective);
     }
   }
   EXPECT_NE(a.report.find("recommended"), std::string::npos);
@@ -221,7 +230,7 @@ TEST(Structure, DISABLED_RecoversWhichTermsOfASyntheticIncrementArePresent) {
   ASSERT_TRUE(estimate.IsValid(&error)) << error;
   const EstimateSummary e =
       RunEstimateOnManeuvers(estimate, testing_aero::Baseline(),
-                             testing_aero::SyntheticArchive(TruthModel(), 2, 10.0));
+                             testing_aero::SyntheticArchive(TruthModel(), 4, 20.0));
   ASSERT_EQ(e.parameters.size(), kTrueTerms.size() + 1);  // and K_e
   for (size_t j = 0; j < kTrueTerms.size(); ++j) EXPECT_EQ(e.parameters[j].name, kTrueTerms[j]);
 
@@ -238,12 +247,10 @@ TEST(Structure, DISABLED_RecoversWhichTermsOfASyntheticIncrementArePresent) {
   EXPECT_EQ(s2.selected, kTrueTerms) << s2.FullReport();
 }
 
-// BIC, the stage's default, recovers the truth whatever the archive's size.
-// Disabled: on the twin-jet archive (light turbulence, sensors off the CG,
-// seed 1) it adds a spurious Cl_stab.Clb at 3, 6 and 8 maneuvers, and at 3
-// also a spurious CY.CYb and misses CD.CD0 (measured at e312ff3's and b1d778e's
-// estimator). Run with --gtest_also_run_disabled_tests.
-TEST(Structure, DISABLED_BicRecoversTheTrueTermsFromThreeSixAndEightManeuvers) {
+// The default criterion (colored_t) recovers the truth whatever the
+// archive's size. BICe, the default before it, added a spurious Cl_stab.Clb
+// at 3, 6 and 8 maneuvers, and at 3 also a spurious CY.CYb and missed CD.CD0.
+TEST(Structure, ColoredTRecoversTheTrueTermsFromThreeSixAndEightManeuvers) {
   for (int count : {3, 6, 8}) {
     Case c = MakeCase();
     c.archive = testing_aero::SyntheticArchive(TruthModel(), count, 20.0);
@@ -319,6 +326,11 @@ TEST(Structure, RejectsBadOptionsWithClearMessages) {
   o.recommend = "aic";
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("aic"), std::string::npos) << error;
+  o.recommend = "colored_t";
+  o.colored_t_min = -1.0;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("colored_t_min"), std::string::npos) << error;
+  o.colored_t_min = 3.0;
   o.recommend = "cv";
   o.output_biases = {"nz"};
   EXPECT_FALSE(o.IsValid(&error));

@@ -1,0 +1,91 @@
+#!/bin/bash
+# The criteria table at the top of workflows/structure/twinjet.toml: the
+# twin-jet archive (workflows/simulate/twinjet.toml, 12 maneuvers) at three
+# turbulence levels and two seeds, each through aeroid simulate, ingest,
+# kinematic (workflows/kinematic/twinjet.toml) and aeroid-structure with
+# workflows/structure/twinjet.toml; every criterion's selection is read from
+# the size tables (--tables) and compared with the truth increment.
+#   bash workflows/structure/twinjet_criteria.sh [OUT] [extra aeroid-structure options]
+# From the checkout, after building aeroid, aeroid-ingest, aeroid-kinematic
+# and aeroid-structure. OUT (default /tmp/twinjet-criteria) holds the runs.
+set -euo pipefail
+SRC=$(cd "$(dirname "$0")/../.." && pwd)
+B=$SRC/build/stages
+OUT=${1:-/tmp/twinjet-criteria}
+shift || true
+mkdir -p "$OUT"
+runs=()
+for seed in 3 4; do
+  for turb in calm demo strong; do
+    d=$OUT/$turb-s$seed
+    runs+=("$d/structure.txt")
+    if [ ! -f "$d/cal.h5" ]; then
+      rm -rf "$d" && mkdir -p "$d"
+      case $turb in
+        calm) t='enabled = false' ;;
+        demo) t=$'enabled = true\nsigma_high = 0.8\nwind_speed_20ft = 5.0' ;;
+        strong) t=$'enabled = true\nsigma_high = 2.0\nwind_speed_20ft = 10.0' ;;
+      esac
+      sed -e "s|^seed = .*|seed = $seed|" \
+          -e "s|\"../aircraft/twinjet.toml\"|\"$SRC/workflows/aircraft/twinjet.toml\"|" \
+          -e "s|\"twinjet_truth_increment.toml\"|\"$SRC/workflows/simulate/twinjet_truth_increment.toml\"|" \
+          -e '/^\[turbulence\]/,$d' "$SRC/workflows/simulate/twinjet.toml" > "$d/simulate.toml"
+      printf '[turbulence]\n%s\n' "$t" >> "$d/simulate.toml"
+      "$B/aeroid" simulate --config "$d/simulate.toml" --output "$d/archive" > "$d/simulate.log" 2>&1
+      "$B/aeroid-ingest" --inputs "$d/archive/raw" --channel-map "$d/archive/channel_map.toml" \
+          --manifest "$d/archive/manifest.csv" --output "$d/maneuvers" > "$d/ingest.log" 2>&1
+      (cd "$SRC" && "$B/aeroid-kinematic" --config workflows/kinematic/twinjet.toml \
+          --output "$d/cal.h5" "$d"/maneuvers/*.h5 > "$d/kinematic.log" 2>&1)
+    fi
+    (cd "$SRC" && "$B/aeroid-structure" --config workflows/structure/twinjet.toml \
+        --calibration "$d/cal.h5" --tables "$@" "$d"/maneuvers/*.h5 > "$d/structure.txt" 2>&1)
+  done
+done
+python3 - "$SRC/workflows/simulate/twinjet_truth_increment.toml" "${runs[@]}" <<'PY'
+import os, re, sys, tomllib
+# The truth: every nonzero knot of the truth increment, named as the candidates are.
+truth_toml = tomllib.load(open(sys.argv[1], "rb"))
+truth = set()
+for term in truth_toml["term"]:
+    for k, v in enumerate(term["initial"]):
+        if v != 0.0:
+            name = f'{term["coefficient"]}.{term["name"]}'
+            truth.add(f"{name}[{k}]" if "knots" in term else name)
+crits = ["t", "BICe", "BIC", "CV", "PSE", "knee"]
+label = {"t": "colored_t", "BICe": "bic_effective", "BIC": "bic", "CV": "cv", "PSE": "pse",
+         "knee": "knee"}
+runs = sys.argv[2:]
+sel, rho = {}, {}
+for r in runs:
+    s = {c: set() for c in crits}
+    for line in open(r):
+        m = re.match(r"^CL: .*lag-1 autocorrelation ([0-9.]+)", line)
+        if m: rho[r] = m.group(1)
+        if not re.match(r"^\s+\d+\s+\d+\s+\S+", line): continue
+        terms = re.search(r"\[(.*)\]\s*$", line)
+        terms = set(terms.group(1).split()) if terms else set()
+        toks = re.sub(r"\[.*\]\s*$", "", line).replace("<== recommended", "").split()
+        for c in (toks[11].split(",") if len(toks) > 11 else []):
+            if c in s: s[c] |= terms
+    sel[r] = s
+names = [os.path.basename(os.path.dirname(r)) for r in runs]
+print(f"truth: {len(truth)} nonzero: {' '.join(sorted(truth))}")
+print("lag-1 autocorrelation: " + ", ".join(f"{n} {rho.get(r, '?')}" for n, r in zip(names, runs)))
+print(f"{'criterion':14s} " + " ".join(f"{n:>9s}" for n in names) + "  found  spurious  exact")
+for c in crits:
+    f_all = sp_all = exact = 0
+    cells = []
+    for r in runs:
+        s = sel[r][c]
+        f, sp = len(s & truth), len(s - truth)
+        f_all, sp_all, exact = f_all + f, sp_all + sp, exact + (s == truth)
+        cells.append(f"{f} +{sp}")
+    print(f"{label[c]:14s} " + " ".join(f"{x:>9s}" for x in cells) +
+          f"  {f_all:5d}  {sp_all:8d}  {exact:5d}")
+for c in crits:
+    for n, r in zip(names, runs):
+        miss, extra = truth - sel[r][c], sel[r][c] - truth
+        if miss or extra:
+            print(f"  {label[c]} {n}: missed {' '.join(sorted(miss)) or '-'}; "
+                  f"spurious {' '.join(sorted(extra)) or '-'}")
+PY
