@@ -1,6 +1,7 @@
 // Per-equation subset selection and its report (see subset_selection.h).
 #include "estimation/subset_selection.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -106,6 +107,15 @@ std::string EquationSelection::Table() const {
     }
     t += "\n";
   }
+  if (!dependent.empty()) {
+    // Two splines of one equation both sum to one (a constant); the column
+    // that closes such a loop cannot change any RSS and is not searched.
+    t += "not searched, linearly dependent on the columns before them:";
+    for (const int c : dependent)
+      t += " " + (c < static_cast<int>(column_names.size()) ? column_names[c]
+                                                            : fmt::format("column {}", c));
+    t += "\n";
+  }
   const auto terms = RecommendedTerms();
   if (!terms.empty()) {
     t += "terms:";
@@ -196,6 +206,10 @@ SubsetSelectionSummary SelectSubsets(const std::vector<QrAccumulator>& maneuvers
     sel.not_excited_share = not_excited_share[e];
     sel.min_excitation = options.min_excitation;
     sel.search = FindBestSubsets(total, excited[e].columns, held, options.search);
+    for (const int c : sel.search.excluded_dependent)
+      if (std::find(excited[e].columns.begin(), excited[e].columns.end(), c) !=
+          excited[e].columns.end())
+        sel.dependent.push_back(c);
     ColoredInformation colour;
     if (colored_middle.size() > 0) {
       colour.total = &total;

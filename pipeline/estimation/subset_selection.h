@@ -73,6 +73,9 @@ struct EquationSelection {
   std::vector<int> not_excited;
   std::vector<double> not_excited_share;
   double min_excitation = 0.0;
+  // The group's candidates left out as linearly dependent on the columns
+  // before them (search.excluded_dependent also names held-in columns).
+  std::vector<int> dependent;
 
   // Names of the recommended subset's candidates.
   std::vector<std::string> RecommendedTerms() const;

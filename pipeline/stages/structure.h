@@ -96,13 +96,13 @@ struct StructureOptions {
   // zero: the Morelli-Klein bound of the residuals' full auto- and
   // cross-correlation plus the calibration's share) is the default. On the
   // twin-jet archives of `aeroid simulate` in calm air, light and strong
-  // turbulence, two seeds each (table in workflows/structure/twinjet.toml),
-  // it found 46 of the 48 true terms with 14 spurious ones and gave the exact
-  // true set in both light-turbulence runs; BICe found 47 with 33 spurious,
-  // BIC 47 and 34, CV 47 and 29, PSE 47 and 46, the knee 41 and 12, none
-  // exact. The spurious terms BICe kept are 7-23 white bounds from zero but
-  // about one coloured bound: what the calibration's uncertainty and the
-  // residuals' colour leave in the data, not aerodynamics.
+  // turbulence, four seeds each (table in workflows/structure/twinjet.toml),
+  // it found 90 of the 96 true terms with 20 spurious ones and gave the exact
+  // true set in all four light-turbulence runs; BICe found 93 with 54
+  // spurious, BIC 95 and 60, CV 95 and 53, PSE 95 and 82, the knee 81 and
+  // 24, none exact. The spurious terms BICe kept in light turbulence are many
+  // white bounds from zero but about one coloured bound: what the
+  // calibration's uncertainty and the residuals' colour leave in the data.
   std::string recommend = "colored_t";
   // colored_t: every candidate of the chosen subset at least this many
   // coloured bounds from zero, > 0.

@@ -198,5 +198,23 @@ TEST(SelectSubsets, FallsBackToBicWithASingleManeuver) {
   EXPECT_NE(eq.choice.reason.find("no cross-validation"), std::string::npos);
 }
 
+// Two splines of one equation (alpha and Mach) both sum to one: the column
+// that closes the loop is left out of the search, and the table says which.
+TEST(SelectSubsets, NamesTheColumnLeftOutAsLinearlyDependent) {
+  auto problem = testing::RandomProblem(200, 5, 13);
+  problem.x.col(4) = problem.x.col(0) + problem.x.col(1) - problem.x.col(3);
+  QrAccumulator acc(5);
+  acc.AddRows(problem.x, problem.y);
+  const std::vector<std::string> names = {"CL.alpha[0]", "CL.alpha[1]", "CL.mach[0]",
+                                          "CL.mach[1]", "CL.mach[2]"};
+  const auto summary = SelectSubsets({acc}, names, {{"CL", {0, 1, 2, 3, 4}}}, {}, {});
+  const auto& eq = summary.equations[0];
+  EXPECT_EQ(eq.search.excluded_dependent, std::vector<int>{4});
+  const std::string table = eq.Table();
+  const auto line = table.find("linearly dependent");
+  ASSERT_NE(line, std::string::npos) << table;
+  EXPECT_NE(table.find("CL.mach[2]", line), std::string::npos) << table;
+}
+
 }  // namespace
 }  // namespace aeroid

@@ -7,7 +7,8 @@
 # the size tables (--tables) and compared with the truth increment.
 #   bash workflows/structure/twinjet_criteria.sh [OUT] [extra aeroid-structure options]
 # From the checkout, after building aeroid, aeroid-ingest, aeroid-kinematic
-# and aeroid-structure. OUT (default /tmp/twinjet-criteria) holds the runs.
+# and aeroid-structure. OUT (default /tmp/twinjet-criteria) holds the runs;
+# SEEDS="3 4 5 6" (the default) sets the archives' seeds.
 set -euo pipefail
 SRC=$(cd "$(dirname "$0")/../.." && pwd)
 B=$SRC/build/stages
@@ -15,7 +16,7 @@ OUT=${1:-/tmp/twinjet-criteria}
 shift || true
 mkdir -p "$OUT"
 runs=()
-for seed in 3 4; do
+for seed in ${SEEDS:-3 4 5 6}; do
   for turb in calm demo strong; do
     d=$OUT/$turb-s$seed
     runs+=("$d/structure.txt")
@@ -70,18 +71,22 @@ for r in runs:
     sel[r] = s
 names = [os.path.basename(os.path.dirname(r)) for r in runs]
 print(f"truth: {len(truth)} nonzero: {' '.join(sorted(truth))}")
-print("lag-1 autocorrelation: " + ", ".join(f"{n} {rho.get(r, '?')}" for n, r in zip(names, runs)))
-print(f"{'criterion':14s} " + " ".join(f"{n:>9s}" for n in names) + "  found  spurious  exact")
-for c in crits:
-    f_all = sp_all = exact = 0
+print("per run: true terms found + spurious terms; rho = the residuals' lag-1 autocorrelation")
+print(f"{'run':10s} {'rho':>5s} " + " ".join(f"{label[c]:>13s}" for c in crits))
+totals = {c: [0, 0, 0] for c in crits}
+for n, r in zip(names, runs):
     cells = []
-    for r in runs:
+    for c in crits:
         s = sel[r][c]
         f, sp = len(s & truth), len(s - truth)
-        f_all, sp_all, exact = f_all + f, sp_all + sp, exact + (s == truth)
+        totals[c][0] += f
+        totals[c][1] += sp
+        totals[c][2] += s == truth
         cells.append(f"{f} +{sp}")
-    print(f"{label[c]:14s} " + " ".join(f"{x:>9s}" for x in cells) +
-          f"  {f_all:5d}  {sp_all:8d}  {exact:5d}")
+    print(f"{n:10s} {rho.get(r, '?'):>5s} " + " ".join(f"{x:>13s}" for x in cells))
+print(f"{'found':16s} " + " ".join(f"{totals[c][0]:>13d}" for c in crits))
+print(f"{'spurious':16s} " + " ".join(f"{totals[c][1]:>13d}" for c in crits))
+print(f"{'exact':16s} " + " ".join(f"{totals[c][2]:>13d}" for c in crits))
 for c in crits:
     for n, r in zip(names, runs):
         miss, extra = truth - sel[r][c], sel[r][c] - truth
