@@ -235,7 +235,6 @@ struct LinearisedArchive {
   // problem's calibration directions (zero without any).
   Eigen::MatrixXd colored_middle, calibration_middle;
   int calibration_directions = 0;
-  long num_residuals = 0;  // measured rows, all maneuvers
   BatchOutcome outcome;
 };
 LinearisedArchive LineariseArchive(const AeroProblem& problem, const MultiManeuverEstimate& at,

@@ -33,7 +33,6 @@ LinearisedArchive LineariseArchive(const AeroProblem& problem, const MultiManeuv
   std::vector<QrAccumulator> parts(num, QrAccumulator(p));
   std::vector<double> cost(num, 0.0), lag_sum(num, 0.0), square_sum(num, 0.0);
   std::vector<Eigen::MatrixXd> middle(num), calibration_gradient(num);
-  std::vector<int> measured(num, 0);
   const int directions = problem.num_data_perturbations();
   std::vector<std::string> failure(num);
   Progress progress("structure: linearising", num, "maneuvers");
@@ -69,7 +68,6 @@ LinearisedArchive LineariseArchive(const AeroProblem& problem, const MultiManeuv
         jg = qr.householderQ().adjoint() * jg;
         y = qr.householderQ().adjoint() * y;
       }
-      measured[k] = res.num_measured();
       middle[k] =
           ColoredResidualMiddle(res.residuals, res.channels_per_sample, res.measured, projected);
       if (directions > 0) {
@@ -108,7 +106,6 @@ LinearisedArchive LineariseArchive(const AeroProblem& problem, const MultiManeuv
     out.cost += cost[k];
     out.colored_middle += middle[k];
     if (directions > 0) gradient += calibration_gradient[k];
-    out.num_residuals += measured[k];
     out.ids.push_back(problem.data(k).id);
     out.maneuvers.push_back(std::move(parts[k]));
   }
