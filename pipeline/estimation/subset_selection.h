@@ -73,6 +73,9 @@ struct EquationSelection {
   std::vector<int> not_excited;
   std::vector<double> not_excited_share;
   double min_excitation = 0.0;
+  // The group's candidates left out as linearly dependent on the columns
+  // before them (search.excluded_dependent also names held-in columns).
+  std::vector<int> dependent;
 
   // Names of the recommended subset's candidates.
   std::vector<std::string> RecommendedTerms() const;
@@ -98,10 +101,13 @@ std::vector<double> ExcitationShares(const QrAccumulator& total, const Candidate
 // no cross-validation). `column_names`: p names (or empty). `equations`: the
 // candidate groups searched one after another. `forced`: columns always in the
 // model (intercepts, nuisance parameters). Bad indices are InputErrors.
+// `colored_middle`: the Morelli-Klein middle matrix over all p columns
+// (ColoredInformation), or empty: no colored_t criterion.
 SubsetSelectionSummary SelectSubsets(const std::vector<QrAccumulator>& maneuvers,
                                      const std::vector<std::string>& column_names,
                                      const std::vector<CandidateGroup>& equations,
                                      const std::vector<int>& forced,
-                                     const SubsetSelectionOptions& options);
+                                     const SubsetSelectionOptions& options,
+                                     const Eigen::MatrixXd& colored_middle = {});
 
 }  // namespace aeroid
