@@ -2,6 +2,9 @@
 // kinematic_problem.h).
 #include "estimation/kinematic_problem.h"
 
+#include <cmath>
+#include <limits>
+
 #include <algorithm>
 
 #include "core/error.h"
@@ -29,6 +32,16 @@ MultiManeuverEstimate KinematicProblem::InitialEstimate() const {
   MultiManeuverEstimate est;
   est.global.resize(num_global());
   for (int m = 0; m < num_global(); ++m) est.global[m] = layout_.global[layout_.free_global[m]];
+  if (std::isfinite(layout_.max_delay_s)) {
+    est.global_lower.setConstant(num_global(), -std::numeric_limits<double>::infinity());
+    est.global_upper.setConstant(num_global(), std::numeric_limits<double>::infinity());
+    for (int m = 0; m < num_global(); ++m) {
+      const int j = layout_.free_global[m];
+      if (j < kin::kDelayOut || j >= kin::kDelayOut + kKinOutputs) continue;
+      est.global_lower[m] = -layout_.max_delay_s;
+      est.global_upper[m] = layout_.max_delay_s;
+    }
+  }
   for (int k = 0; k < num_maneuvers(); ++k) {
     Eigen::VectorXd l(num_local(k));
     for (int m = 0; m < num_local(k); ++m) l[m] = layout_.local[k][layout_.free_local[m]];

@@ -15,6 +15,8 @@
 //   SolveMultiManeuver(problem, lm_options, &est);
 #pragma once
 
+#include <limits>
+
 #include <array>
 #include <vector>
 
@@ -32,6 +34,9 @@ struct KinematicLayout {
   std::vector<int> free_local;         // indices into the kin::kNumLocal locals, ascending
   Eigen::VectorXd global;              // kin::kNumGlobal values
   std::vector<Eigen::VectorXd> local;  // per maneuver, kin::kNumLocal values
+  // Bound on the free output delays, |tau| <= max_delay_s (the comparison
+  // window's margin; the aerodynamic mode reads at most 16 samples back).
+  double max_delay_s = std::numeric_limits<double>::infinity();
 };
 
 class KinematicProblem : public MultiManeuverProblem {

@@ -128,6 +128,7 @@ KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
     layout.global[FindKinematicGlobal(v.substr(0, eq))] = std::stod(v.substr(eq + 1));
   }
   layout.free_global = Indices(options.free, FindKinematicGlobal);
+  layout.max_delay_s = options.max_delay;
   layout.free_local = Indices(options.free_local, FindKinematicLocal);
   // Delayed channels: a fixed comparison window (see KinematicData::delayed).
   std::array<bool, kKinOutputs> delayed{};

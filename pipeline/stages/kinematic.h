@@ -70,7 +70,9 @@ struct KinematicOptions {
     v("use_angular_accelerations", use_angular_accelerations,
       "use recorded pdot qdot rdot (else differentiate the rates)", "");
     v("max_delay", max_delay,
-      "largest output delay, > 0; delayed channels skip this much at the ends", "s");
+      "largest output delay, > 0: free delays stay within +-max_delay, and delayed channels skip "
+      "this much at the ends",
+      "s");
     v("noise_cycles", noise_cycles, "noise-likelihood updates between fits, >= 0", "");
     v("noise_sweeps", noise_sweeps, "golden-section sweeps per noise update, >= 1", "");
     v("initial_velocity_sigma", initial_velocity_sigma, "initial std of u v w, > 0", "m/s");
