@@ -150,17 +150,16 @@ EstimateSummary RunEstimate(const EstimateOptions& options, const Aircraft& airc
   if (in.calibration && run.sensor_model == "instruments" && run.air_data_delays_s.empty()) {
     const std::array<double, 3> d = AirDataDelays(*in.calibration);
     run.air_data_delays_s.assign(d.begin(), d.end());
-    // A delay estimated here starts from 0, not from a calibration made in
-    // turbulence: those are late, and from a far one the fit stays in a
-    // false minimum (demo seed 1: tau_V 0.625 s stayed at 0.52 s; from 0 it
-    // came to 0.023 +- 0.007 s for a true 0.04 s).
+    // A calibration made in turbulence has its delays late (the kinematic
+    // summary flags them): none is used. A delay estimated here starts from
+    // 0 (from a far one the fit stays in a false minimum: demo seed 1, tau_V
+    // 0.625 s stayed at 0.52 s), the others are held at 0 (on the demo a
+    // tau_V of 0.475 s put CL and CD knots 6-7 bounds off; held at 0, 19 of
+    // 19 estimates within 2 bounds; estimated, it came out 0.023 +- 0.004 s
+    // for a true 0.04 s, and 6 of 20 seeds within 2 bounds).
     if (CalibrationSawTurbulence(*in.calibration)) {
-      delays_from_zero = !run.instrument_delays.empty();
-      const char* channels[3] = {"airspeed", "alpha", "beta"};
-      for (int k = 0; k < 3; ++k)
-        if (std::find(run.instrument_delays.begin(), run.instrument_delays.end(), channels[k]) !=
-            run.instrument_delays.end())
-          run.air_data_delays_s[k] = 0.0;
+      delays_from_zero = true;
+      run.air_data_delays_s.assign(3, 0.0);
     }
   }
   if (run.velocity_tau_s == 0.0)
@@ -182,9 +181,11 @@ EstimateSummary RunEstimate(const EstimateOptions& options, const Aircraft& airc
   for (EstimateWeight& w : s.weights)
     if (from_calibration.count(w.channel)) w.source = "calibration";
   if (delays_from_zero)
-    s.delay_start = "from 0: the calibration's delays were made in turbulence and are late";
+    s.delay_start =
+        "the calibration's were made in turbulence and are late: not used; those estimated "
+        "start from 0, the others are held at 0";
   else if (!run.instrument_delays.empty())
-    s.delay_start = "from the calibration's (or air_data_delays_s)";
+    s.delay_start = "estimated from the calibration's (or air_data_delays_s)";
   s.outcome.items += read.failures.size();
   s.outcome.failures.insert(s.outcome.failures.begin(), read.failures.begin(), read.failures.end());
   return s;

@@ -185,7 +185,8 @@ struct EstimateSummary {
   // (0 = the calibration taken as exact, or none given).
   int calibration_directions = 0;
   double velocity_tau_s = 0.0;  // the velocity states' time constant used (s, inf = the case's)
-  // Where the estimated air-data delays (instrument_delays) started; "" = none estimated.
+  // Where the air-data delays came from when the calibration's were not
+  // used as they are ("" = the calibration's or air_data_delays_s, none estimated).
   std::string delay_start;
   // Output-error (tau = inf) cost over the maneuvers whose simulation did not
   // diverge, and how many did diverge (an a priori model that departs in

@@ -34,7 +34,7 @@ std::string EstimateSummary::Report(bool console) const {
            : fmt::format("\n  velocity states: tau {:.3g} s (from the calibration's gust estimate "
                          "or velocity_tau_s), the other states the case's",
                          velocity_tau_s);
-  if (!delay_start.empty()) s += "\n  air-data delays estimated, started " + delay_start;
+  if (!delay_start.empty()) s += "\n  air-data delays: " + delay_start;
   s += calibration_directions > 0
            ? fmt::format("\n  calibration uncertainty counted in the colored bounds ({} directions of "
                          "its covariance)",
