@@ -105,27 +105,31 @@ int RemoveLeftovers(const std::string& dir) {
 TEST(AtomicArtifactWrite, LeavesTheOldOrTheNewArtifactWheneverTheWriterIsKilled) {
   const std::string dir = testing::ScratchDir();
   const std::string path = dir + "/artifact.h5";
-  WriteGeneration(path, 1);
-  const double full = RunChild(path, std::chrono::microseconds(-1));
-  ASSERT_EQ(CheckComplete(path), 2);
-  std::printf("full write by the child: %.1f ms\n", full * 1e3);
-
   const int moments = 12;
   int old_kept = 0, new_found = 0, killed_mid_write = 0;
-  for (int k = 0; k < moments; ++k) {
+  // Up to three sweeps, each timed afresh: on a loaded machine one write's
+  // time can be far from the next ones', and a sweep then misses the short
+  // window in which the temporary file exists. Every kill is checked.
+  for (int sweep = 0; sweep < 3 && killed_mid_write == 0; ++sweep) {
     WriteGeneration(path, 1);
-    const auto delay =
-        std::chrono::microseconds(static_cast<long>(full * 1e6 * KillMoment(k, moments)));
-    RunChild(path, delay);
-    killed_mid_write += RemoveLeftovers(dir) > 0;
-    const int generation = CheckComplete(path);
-    ASSERT_TRUE(generation == 1 || generation == 2) << "kill after " << delay.count() << " us";
-    (generation == 1 ? old_kept : new_found)++;
+    const double full = RunChild(path, std::chrono::microseconds(-1));
+    ASSERT_EQ(CheckComplete(path), 2);
+    std::printf("sweep %d: full write by the child: %.1f ms\n", sweep + 1, full * 1e3);
+    for (int k = 0; k < moments; ++k) {
+      WriteGeneration(path, 1);
+      const auto delay =
+          std::chrono::microseconds(static_cast<long>(full * 1e6 * KillMoment(k, moments)));
+      RunChild(path, delay);
+      killed_mid_write += RemoveLeftovers(dir) > 0;
+      const int generation = CheckComplete(path);
+      ASSERT_TRUE(generation == 1 || generation == 2) << "kill after " << delay.count() << " us";
+      (generation == 1 ? old_kept : new_found)++;
+    }
   }
   std::printf(
       "kills: %d, old artifact kept: %d, new artifact complete: %d, killed while the "
       "temporary file existed: %d\n",
-      moments, old_kept, new_found, killed_mid_write);
+      old_kept + new_found, old_kept, new_found, killed_mid_write);
   EXPECT_GE(old_kept, 1);
   EXPECT_GE(killed_mid_write, 1) << "no kill landed inside the write; the test proved little";
 }
