@@ -129,6 +129,22 @@ const std::vector<std::string> kTrueTerms = {"CL.alpha[0]", "CL.alpha[1]", "CL.a
 
 // The artifact, its read-back and the estimate stage's use of it, whatever
 // the selection.
+// The estimate stage's options on the selection `options` wrote: one tau
+// case, a few iterations, the structure run's initial states and biases.
+EstimateOptions EstimateOnSelection(const Case& c, const StructureOptions& options,
+                                    int max_iterations) {
+  EstimateOptions estimate;
+  estimate.structure = c.structure;
+  estimate.structure_selection = options.output;
+  estimate.taus_s = {0.05};
+  estimate.max_iterations = max_iterations;
+  estimate.initial_states = options.initial_states;
+  estimate.output_biases = options.output_biases;
+  estimate.num_threads = 2;
+  estimate.output = c.dir + "/model.h5";
+  return estimate;
+}
+
 TEST(Structure, WritesASelectionThatFollowsItsSchemaReadsBackAndFeedsTheEstimate) {
   Case c = MakeCase();
   StructureOptions options = Options(c);
@@ -144,15 +160,7 @@ TEST(Structure, WritesASelectionThatFollowsItsSchemaReadsBackAndFeedsTheEstimate
   const StructureArtifact a = ReadStructureArtifact(options.output);
   EXPECT_EQ(a.selected, s.selected);
   EXPECT_EQ(a.maneuvers, 4);
-  EstimateOptions estimate;
-  estimate.structure = c.structure;
-  estimate.structure_selection = options.output;
-  estimate.taus_s = {0.05};
-  estimate.max_iterations = 2;
-  estimate.initial_states = options.initial_states;
-  estimate.output_biases = options.output_biases;
-  estimate.num_threads = 2;
-  estimate.output = c.dir + "/model.h5";
+  const EstimateOptions estimate = EstimateOnSelection(c, options, 2);
   const EstimateSummary e = RunEstimateOnManeuvers(
       estimate, testing_aero::Baseline(), testing_aero::SyntheticArchive(TruthModel(), 2, 10.0));
   ASSERT_EQ(e.parameters.size(), s.selected.size() + 1);  // and K_e
@@ -218,15 +226,7 @@ TEST(Structure, RecoversWhichTermsOfASyntheticIncrementArePresent) {
   EXPECT_NE(a.report.find("recommended"), std::string::npos);
 
   // The estimate stage takes the selection as its free-parameter set.
-  EstimateOptions estimate;
-  estimate.structure = c.structure;
-  estimate.structure_selection = options.output;
-  estimate.taus_s = {0.05};
-  estimate.max_iterations = 3;
-  estimate.initial_states = options.initial_states;
-  estimate.output_biases = options.output_biases;
-  estimate.num_threads = 2;
-  estimate.output = c.dir + "/model.h5";
+  const EstimateOptions estimate = EstimateOnSelection(c, options, 3);
   ASSERT_TRUE(estimate.IsValid(&error)) << error;
   const EstimateSummary e =
       RunEstimateOnManeuvers(estimate, testing_aero::Baseline(),
