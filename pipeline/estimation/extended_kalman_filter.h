@@ -21,8 +21,10 @@
 // and the output rows, which is 3x cheaper on Jets than dense products),
 // predict the outputs, form the innovations v_i = y_i - yhat_i (for a channel
 // with delay tau_j: the sample that measured the truth at t_i + offset, offset
-// in (-dt, 0], against the model output interpolated there between the
-// previous sample's updated state and the prediction; psi wrapped to +-pi),
+// in [-dt/2, dt/2), against the model output carried there along the model's
+// own path from the previous sample's updated state to the prediction: the
+// cubic Hermite through both ends with their output rates; psi wrapped to
+// +-pi),
 // then update with the channels present one at a time (exact for diagonal
 // R = diag(output_rms^2)).
 //   KinematicFilterOutput<double> out;
@@ -258,9 +260,29 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
   bool any_delay = false;
   for (int j = 0; j < kKinOutputs; ++j)
     any_delay |= d.has_output[j] && !IsConstantZero(g[kin::kDelayOut + j]);
-  KinOutputVec<T> yhat_after_prev;
+  // The output after the last update, its Jacobians there (for its rate
+  // along the model's path) and that rate.
+  KinOutputVec<T> yhat_after_prev, ydot_after_prev;
+  Eigen::Matrix<T, 7, 7> c7_prev;
+  Eigen::Matrix<T, 7, kKinGusts> cg_prev, cw_prev;
+  Vec3<T> gust_prev = Vec3<T>::Zero(), omega_dot_prev = Vec3<T>::Zero();
+  std::array<double, kKinGusts> gust_tc{};
+  if (gusts) gust_tc = GustTimeConstants(d, noise);
+  // Output rate dy/dt along the model's path: C xdot + C_gust gustdot +
+  // C_omega omegadot (the gusts decay as -gust / T_a).
+  auto output_rate = [&](const Eigen::Matrix<T, 7, 7>& cx, const Eigen::Matrix<T, 7, 3>& cgu,
+                         const Eigen::Matrix<T, 7, 3>& cw, const KinState<T>& xdot,
+                         const Vec3<T>& gust_now, const Vec3<T>& omega_dot) {
+    KinOutputVec<T> r = cx * xdot + cw * omega_dot;
+    if (gusts) {
+      Vec3<T> gdot;
+      for (int a = 0; a < kKinGusts; ++a) gdot[a] = -gust_now[a] / T(gust_tc[a]);
+      r += cgu * gdot;
+    }
+    return r;
+  };
   Eigen::Matrix<T, 7, 7> c7;
-  Eigen::Matrix<T, 7, kKinGusts> cg;
+  Eigen::Matrix<T, 7, kKinGusts> cg, cw;
   Eigen::Matrix<T, 7, N> c = Eigen::Matrix<T, 7, N>::Zero();
   for (int i = 0; i < n; ++i) {
     const KinInputs<T> u = i == 0 ? u_prev : CorrectedInputs(d, i, g);
@@ -270,6 +292,8 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
       const KinState<T> xk = x.template head<kKinStates>();
       const KinState<T> k1 = KinematicDerivative(xk, u_prev, &a, &gm);
       const KinState<T> k2 = KinematicDerivative<T>(xk + dt * k1, u, nullptr, nullptr);
+      if (any_delay)
+        ydot_after_prev = output_rate(c7_prev, cg_prev, cw_prev, k1, gust_prev, omega_dot_prev);
       x.template head<kKinStates>() += T(0.5) * dt * (k1 + k2);
       internal::PropagateCovariance<T, N>((a * dt).eval(), gm, input_sigma, dt, &p, ns);
       if (gusts) {
@@ -289,7 +313,15 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
     const Vec3<T> gust = x.template tail<kKinGusts>();
     const KinOutputVec<T> yhat =
         KinematicOutputs(d, KinState<T>(x.template head<kKinStates>()), u.omega, wind, g, &c7,
-                         gusts ? &gust : nullptr, gusts ? &cg : nullptr);
+                         gusts ? &gust : nullptr, gusts ? &cg : nullptr, any_delay ? &cw : nullptr);
+    // The output rate at the prediction, for the delayed channels' Hermite.
+    KinOutputVec<T> ydot;
+    if (any_delay && i > 0) {
+      if (!gusts) cg.setZero();
+      const KinState<T> xk = x.template head<kKinStates>();
+      ydot = output_rate(c7, cg, cw, KinematicDerivative<T>(xk, u, nullptr, nullptr), gust,
+                         u.omega_dot);
+    }
     c.template leftCols<7>() = c7;
     if (gusts) c.template rightCols<kKinGusts>() = cg;
     const VecN x_prior = x;
@@ -303,10 +335,21 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
       T offset;
       if (!DelayedMeasurement(d, j, i, g[kin::kDelayOut + j], &y, &offset)) continue;
       T v = T(y) - yhat[j];
-      // The model output at t_i + offset: on the line through the output after
-      // the last update and the prediction now (the model's own path,
-      // noise-free), back for offset < 0, on for offset > 0.
-      if (!IsConstantZero(offset) && i > 0) v -= offset / dt * (yhat[j] - yhat_after_prev[j]);
+      // The model output at t_i + offset, on the model's own (noise-free)
+      // path from the output after the last update (s = 0) to the prediction
+      // now (s = 1): the cubic Hermite through both with their output rates,
+      // back for offset < 0, on (s < 1.5) for offset > 0. A straight line
+      // through the two ends instead scaled a signal of frequency w by
+      // 1 + f (1 + f) (w dt)^2 / 2 at f = offset / dt and biased the flow
+      // angles' scale factors by whole bounds (k_beta -2.4 bounds on every
+      // calm demo seed at a 0.04 s delay and 20 Hz, +3.7 at 0.025 s).
+      if (!IsConstantZero(offset) && i > 0) {
+        const T sh = T(1.0) + offset / dt, s2 = sh * sh, s3 = s2 * sh;
+        const T h00 = T(2.0) * s3 - T(3.0) * s2 + T(1.0), h10 = s3 - T(2.0) * s2 + sh;
+        const T h01 = T(3.0) * s2 - T(2.0) * s3, h11 = s3 - s2;
+        v = T(y) - (h00 * yhat_after_prev[j] + h10 * dt * ydot_after_prev[j] + h01 * yhat[j] +
+                    h11 * dt * ydot[j]);
+      }
       if (j == 5) v -= T(2.0 * M_PI * std::round(ValueOf(v) / (2.0 * M_PI)));
       // The output row is sparse (an attitude or altitude output is one
       // state): work on its non-zero entries only.
@@ -343,8 +386,13 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
     }
     if (any_delay) {
       const Vec3<T> gust_upd = x.template tail<kKinGusts>();
-      yhat_after_prev = KinematicOutputs<T>(d, KinState<T>(x.template head<kKinStates>()), u.omega,
-                                            wind, g, nullptr, gusts ? &gust_upd : nullptr, nullptr);
+      yhat_after_prev =
+          KinematicOutputs<T>(d, KinState<T>(x.template head<kKinStates>()), u.omega, wind, g,
+                              &c7_prev, gusts ? &gust_upd : nullptr, gusts ? &cg_prev : nullptr,
+                              &cw_prev);
+      if (!gusts) cg_prev.setZero();
+      gust_prev = gust_upd;
+      omega_dot_prev = u.omega_dot;
     }
     if (want_states) {
       for (int s = 0; s < kKinStates; ++s) out->state(i, s) = ValueOf(x[s]);

@@ -104,8 +104,9 @@ using KinOutputVec = Eigen::Matrix<T, kKinOutputs, 1>;
 // Corrected inputs at one sample: specific force at the CG and body rates.
 template <typename T>
 struct KinInputs {
-  Vec3<T> force_cg;  // m/s^2, body axes
-  Vec3<T> omega;     // rad/s, body axes
+  Vec3<T> force_cg;                          // m/s^2, body axes
+  Vec3<T> omega;                             // rad/s, body axes
+  Vec3<T> omega_dot = Vec3<T>::Zero();       // rad/s^2, body axes
 };
 
 template <typename T>
@@ -122,7 +123,7 @@ KinInputs<T> CorrectedInputs(const KinematicData& d, int i, const T* g) {
   // the offset part by the same rigid-body terms.
   Vec3<T> f = SpecificForceAtCg(acc, omega, omega_dot, d.r_acc);
   f -= omega_dot.cross(delta) + omega.cross(omega.cross(delta));
-  return {f, omega};
+  return {f, omega, omega_dot};
 }
 
 // xdot = f(x, u); A = df/dx (7x7), G = df/d(force_cg, omega) (7x6) if non-null.
@@ -188,12 +189,14 @@ void AirDataGradients(const Vec3<T>& va, Eigen::Matrix<T, 3, 3>* d) {
 // Model outputs (as the instruments read them, before the delay) and
 // C = dy/dx (7x7) if non-null. `wind_ned` in m/s; `gust_body` (m/s, body
 // axes; null = none) moves the air like the wind, and c_gust = dy/d gust_body
-// (7x3) if non-null.
+// (7x3) if non-null; c_omega = dy/d omega (7x3: the rate-induced flow at
+// sensors off the CG) if non-null.
 template <typename T>
 KinOutputVec<T> KinematicOutputs(const KinematicData& d, const KinState<T>& x, const Vec3<T>& omega,
                                  const Vec3<T>& wind_ned, const T* g, Eigen::Matrix<T, 7, 7>* c_out,
                                  const Vec3<T>* gust_body = nullptr,
-                                 Eigen::Matrix<T, 7, 3>* c_gust = nullptr) {
+                                 Eigen::Matrix<T, 7, 3>* c_gust = nullptr,
+                                 Eigen::Matrix<T, 7, 3>* c_omega = nullptr) {
   using namespace kin;
   using std::cos;
   using std::sin;
@@ -214,12 +217,13 @@ KinOutputVec<T> KinematicOutputs(const KinematicData& d, const KinState<T>& x, c
     c_out->setZero();
   }
   if (c_gust) c_gust->setZero();
+  if (c_omega) c_omega->setZero();
   for (int j = 0; j < 3; ++j) {
     const AirAngles<T> at = AirDataAtSensor(va_cg, omega, *pos[j]);
     const T truth = j == 0 ? at.airspeed : (j == 1 ? at.alpha : at.beta);
     const T scale = T(1.0) + g[kScaleOut + j];
     y[j] = scale * truth + g[kBiasOut + j];
-    if (c_out || c_gust) {
+    if (c_out || c_gust || c_omega) {
       const Vec3<T> va = va_cg + omega.cross(pos[j]->cast<T>());
       Eigen::Matrix<T, 3, 3> grad;
       internal::AirDataGradients(va, &grad);
@@ -228,6 +232,13 @@ KinOutputVec<T> KinematicOutputs(const KinematicData& d, const KinState<T>& x, c
         c_out->template block<1, 3>(j, 3) = scale * grad.row(j) * dva_dangles;
       }
       if (c_gust) c_gust->row(j) = -scale * grad.row(j);
+      if (c_omega) {
+        // d(omega x r)/d omega = -[r x], r = sensor position + air-data offset.
+        const Vec3<T> rr = pos[j]->cast<T>() + delta;
+        Eigen::Matrix<T, 3, 3> skew;
+        skew << T(0.0), -rr[2], rr[1], rr[2], T(0.0), -rr[0], -rr[1], rr[0], T(0.0);
+        c_omega->row(j) = -scale * grad.row(j) * skew;
+      }
     }
   }
   for (int j = 3; j < 7; ++j) {

@@ -59,6 +59,24 @@ TEST(KinematicModel, OutputJacobianMatchesCentralDifferencesWithWindAndOffsets) 
   EXPECT_LT(MaxRelativeError(c, CentralDifferenceJacobian(h, x)), 1e-7);
 }
 
+TEST(KinematicModel, RateOutputJacobianMatchesCentralDifferences) {
+  // dy/d omega: the rate-induced flow at the vanes and the probe off the CG
+  // (and at the air-data offset), which the delayed channels' output rate uses.
+  const KinematicData d = SomeData();
+  const Eigen::VectorXd g = SomeGlobals();
+  const Eigen::Vector3d omega(0.3, -0.2, 0.25), wind(8.0, -5.0, 1.0), gust(1.5, -2.0, 3.0);
+  KinState<double> x;
+  x << 95.0, 3.0, 7.0, 0.4, 0.2, 1.1, 2500.0;
+  Eigen::Matrix<double, 7, 3> cw;
+  KinematicOutputs<double>(d, x, omega, wind, g.data(), nullptr, &gust, nullptr, &cw);
+  auto h = [&](const Eigen::VectorXd& w) -> Eigen::VectorXd {
+    return KinematicOutputs<double>(d, x, Eigen::Vector3d(w), wind, g.data(), nullptr, &gust);
+  };
+  const Eigen::MatrixXd fd = CentralDifferenceJacobian(h, omega);
+  ASSERT_GT(fd.topRows<3>().cwiseAbs().maxCoeff(), 1e-3);  // the sensors are off the CG
+  EXPECT_LT(MaxRelativeError(cw, fd), 1e-7);
+}
+
 TEST(KinematicModel, GustOutputJacobianMatchesCentralDifferences) {
   const KinematicData d = SomeData();
   const Eigen::VectorXd g = SomeGlobals();
@@ -129,6 +147,81 @@ TEST(KinematicModel, FilterReproducesASimulatedFlightWithTrueSensorErrors) {
   EXPECT_LT(inn.col(2).cwiseAbs().maxCoeff(), 5e-4);  // rad
   EXPECT_LT(inn.col(6).cwiseAbs().maxCoeff(), 0.05);  // m (filter: 0.5)
   EXPECT_LT((out.state - truth).cwiseAbs().col(4).maxCoeff(), 2e-4);
+}
+
+// Least-squares scale error of the innovations of output j of a noise-free
+// filter run: sum v (y - mean y) / sum (y - mean y)^2 over compared samples.
+double InnovationScaleError(const KinematicData& d, const KinematicFilterOutput<double>& out,
+                            int j) {
+  double mean = 0.0;
+  int count = 0;
+  for (int i = 0; i < d.n; ++i)
+    if (out.variance(i, j) > 0.0) mean += d.outputs(i, j), ++count;
+  mean /= count;
+  double num = 0.0, den = 0.0;
+  for (int i = 0; i < d.n; ++i) {
+    if (!(out.variance(i, j) > 0.0)) continue;
+    const double y = d.outputs(i, j) - mean;
+    num += out.innovation(i, j) * y;
+    den += y * y;
+  }
+  return num / den;
+}
+
+// The scale errors of alpha and beta (rad/rad) on a noise-free calm flight
+// whose air data lag `delay_s`, the filter given the true delays.
+std::array<double, 2> FlowAngleScaleErrors(double delay_s) {
+  toml::table c = testing_kin::Config(1);
+  testing::ClearConfig(&c, "noise");
+  testing::SetConfig(&c, "turbulence", "enabled", toml::value<bool>(false));
+  testing::SetConfig(&c, "sensors", "air_data_delay", toml::value<double>(delay_s));
+  const Maneuver m = testing_kin::Maneuvers(c, 0.0)[0];
+  const KinematicData d = KinematicDataFromManeuver(
+      m, {"airspeed", "alpha", "beta", "phi", "theta", "psi", "altitude"}, false);
+  Eigen::VectorXd errors = Eigen::VectorXd::Zero(kin::kNumGlobal);
+  for (const char* tau : {"tau_V", "tau_alpha", "tau_beta"})
+    errors[FindKinematicGlobal(tau)] = delay_s;
+  const auto truth = testing_kin::TrueKinematicStates(
+      testing_kin::Maneuvers(testing_kin::PerfectInstruments(c), 0.0)[0]);
+  Eigen::VectorXd l(kin::kNumLocal);
+  l << truth.row(0).transpose(), Eigen::Vector3d::Zero();
+  KinematicNoise noise;
+  noise.output_rms = {0.1, 0.001, 0.001, 0.001, 0.001, 0.001, 0.5};
+  noise.input_rms = {0.02, 0.02, 0.02, 0.0005, 0.0005, 0.0005};
+  noise.initial_sigma = {0.1, 0.1, 0.1, 1e-3, 1e-3, 1e-3, 0.1};
+  KinematicFilterOutput<double> out;
+  EXPECT_TRUE(RunKinematicFilter(d, errors.data(), l.data(), noise, false, &out));
+  EXPECT_NEAR(d.dt, 0.05, 1e-9);
+  return {InnovationScaleError(d, out, 1), InnovationScaleError(d, out, 2)};
+}
+
+TEST(KinematicFilter, CarriesADelayBetweenSamplesWithoutScalingTheFlowAngles) {
+  // The model output at a delay between samples is carried along the model's
+  // path from the last update to the prediction. A straight line through the
+  // two ends scaled a signal of frequency w by about 1 - f (1 - f) (w dt)^2 / 2
+  // back (f of a step) and 1 + f (1 + f) (w dt)^2 / 2 on, and the flow
+  // angles' scale factors came out biased by whole bounds (calm demo seed 1,
+  // 20 Hz: k_beta +3.7 bounds at 0.025 s, -1.3 at 0.04 s, unbiased at 0 and
+  // 0.05 s). Noise-free flight, the filter given the true errors: the part of
+  // the innovations proportional to the signal (the scale error a fit of k
+  // would take from them) must not depend on where between samples the delay
+  // falls. Whole samples (0, 0.05 s) give the floor of the model's other
+  // approximations (Heun at 20 Hz, differentiated rates): 7.0e-4 and 6.5e-4
+  // for alpha. The straight line gave 1.5e-3, -2.7e-3 and -4.0e-4 at 0.0125,
+  // 0.025 and 0.04 s; the Hermite 7.0e-4, 7.5e-4 and 6.8e-4.
+  const std::array<double, 2> whole0 = FlowAngleScaleErrors(0.0);
+  const std::array<double, 2> whole1 = FlowAngleScaleErrors(0.05);
+  for (double delay : {0.0125, 0.025, 0.04}) {
+    const std::array<double, 2> e = FlowAngleScaleErrors(delay);
+    for (int a = 0; a < 2; ++a) {
+      const double lo = std::min(whole0[a], whole1[a]), hi = std::max(whole0[a], whole1[a]);
+      const double spread = std::max(hi - lo, 1e-5);
+      std::printf("delay %.4f s, %s: scale error %.3g (whole samples %.3g, %.3g)\n", delay,
+                  a == 0 ? "alpha" : "beta", e[a], whole0[a], whole1[a]);
+      EXPECT_GT(e[a], lo - spread) << "delay " << delay << " channel " << a;
+      EXPECT_LT(e[a], hi + spread) << "delay " << delay << " channel " << a;
+    }
+  }
 }
 
 TEST(KinematicFilter, SparseCovariancePropagationEqualsTheDenseFormula) {
