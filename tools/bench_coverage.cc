@@ -42,7 +42,14 @@ struct Grade {
   // Signed error / coloured bound: its mean says bias, its spread whether
   // the bound is too small (1 when the bound is right and unbiased).
   double sum_signed = 0.0, sum_signed_sq = 0.0;
-  void Add(double error, double white, double colored) {
+  // Runs the stage itself flagged as biased (its bound does not hold), and
+  // how many of them the coloured 2-bound interval covered.
+  int flagged = 0, flagged_covered = 0;
+  void Add(double error, double white, double colored, bool is_flagged) {
+    if (is_flagged) {
+      ++flagged;
+      flagged_covered += colored > 0.0 && std::abs(error) <= 2.0 * colored;
+    }
     ++runs;
     if (std::abs(error) <= 2.0 * white) ++covered_white;
     sum_ratio_white += std::abs(error) / white;
@@ -108,6 +115,8 @@ void Print(const char* title, const std::map<std::string, Grade>& grades) {
     pooled.sum_ratio_white += g.sum_ratio_white;
     pooled.sum_ratio_colored += g.sum_ratio_colored;
     pooled.sum_signed_sq += g.sum_signed_sq;
+    pooled.flagged += g.flagged;
+    pooled.flagged_covered += g.flagged_covered;
   }
   if (pooled.runs == 0) return;
   std::printf("%-26s %5d %13.1f%% %13s %12.2f %12s %11s %11s\n", "POOLED", pooled.runs,
@@ -124,6 +133,17 @@ void Print(const char* title, const std::map<std::string, Grade>& grades) {
                       ? fmt::format("{:.2f}", std::sqrt(pooled.sum_signed_sq / pooled.colored_runs))
                             .c_str()
                       : "-");
+  if (pooled.flagged > 0) {
+    std::string which;
+    for (const auto& [name, g] : grades)
+      if (g.flagged) which += fmt::format("{}{} {}", which.empty() ? "" : ", ", name, g.flagged);
+    const int rest = pooled.colored_runs - pooled.flagged;
+    std::printf("flagged by the stage as biased (their bounds do not hold): %d runs (%s), %d of "
+                "them covered; pooled without them: %.1f%% of %d\n",
+                pooled.flagged, which.c_str(), pooled.flagged_covered,
+                rest > 0 ? 100.0 * (pooled.covered_colored - pooled.flagged_covered) / rest : 0.0,
+                rest);
+  }
 }
 
 }  // namespace
@@ -157,12 +177,12 @@ int main(int argc, char** argv) {
   std::ofstream csv;
   if (!csv_path.empty()) {
     csv.open(csv_path);
-    csv << "seed,stage,name,value,truth,bound_white,bound_colored\n";
+    csv << "seed,stage,name,value,truth,bound_white,bound_colored,flagged\n";
   }
   const auto write_csv = [&](int seed, const char* stage, const GradedEstimate& g) {
     if (csv.is_open())
-      csv << fmt::format("{},{},{},{:.10g},{:.10g},{:.6g},{:.6g}\n", seed, stage, g.name, g.value,
-                         g.truth, g.bound_white, g.bound_colored);
+      csv << fmt::format("{},{},{},{:.10g},{:.10g},{:.6g},{:.6g},{}\n", seed, stage, g.name,
+                         g.value, g.truth, g.bound_white, g.bound_colored, g.flagged ? 1 : 0);
   };
   for (int seed = first_seed; seed < first_seed + seeds; ++seed) {
     const fs::path dir = fs::path(work) / fmt::format("seed_{:03d}", seed);
@@ -229,12 +249,13 @@ int main(int argc, char** argv) {
       int within3 = 0;
       const std::vector<GradedEstimate> graded = GradeModelAgainstTruth(eo.output, truth_dir, eo.calibration);
       for (const GradedEstimate& g : graded) {
-        estimate_grades[g.name].Add(g.value - g.truth, g.bound_white, g.bound_colored);
+        estimate_grades[g.name].Add(g.value - g.truth, g.bound_white, g.bound_colored, g.flagged);
         write_csv(seed, "estimate", g);
         within3 += g.off_by() <= 3.0;
       }
       for (const GradedEstimate& g : GradeCalibrationAgainstTruth(ko.output, truth_dir)) {
-        calibration_grades[g.name].Add(g.value - g.truth, g.bound_white, g.bound_colored);
+        calibration_grades[g.name].Add(g.value - g.truth, g.bound_white, g.bound_colored,
+                                       g.flagged);
         write_csv(seed, "kinematic", g);
       }
       const int n_graded = static_cast<int>(graded.size());

@@ -77,6 +77,15 @@ bool CalibrationSawTurbulence(const Calibration& cal) {
   return false;
 }
 
+void MarkKnownBiases(Calibration* cal) {
+  cal->biased.assign(kin::kNumGlobal, 0);
+  if (!CalibrationSawTurbulence(*cal)) return;
+  for (const char* name : {"tau_V", "tau_alpha", "tau_beta"}) {
+    const int g = FindKinematicGlobal(name);
+    cal->biased[g] = cal->free[g] && cal->identifiable[g] ? 1 : 0;
+  }
+}
+
 std::array<double, 3> AirDataDelays(const Calibration& cal) {
   return {std::max(0.0, cal.Value("tau_V")), std::max(0.0, cal.Value("tau_alpha")),
           std::max(0.0, cal.Value("tau_beta"))};

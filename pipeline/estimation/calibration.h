@@ -51,6 +51,9 @@ struct Calibration {
   Eigen::VectorXd crlb_colored = Eigen::VectorXd::Zero(kin::kNumGlobal);
   std::vector<int> free = std::vector<int>(kin::kNumGlobal, 0);          // 1 = estimated
   std::vector<int> identifiable = std::vector<int>(kin::kNumGlobal, 1);  // 0 = data cannot tell
+  // 1 = known to be biased beyond its bound on these data (MarkKnownBiases):
+  // the bound does not hold, and downstream stages do not use the value.
+  std::vector<int> biased = std::vector<int>(kin::kNumGlobal, 0);
   Eigen::MatrixXd correlation = Eigen::MatrixXd::Zero(kin::kNumGlobal, kin::kNumGlobal);
   int rank = 0;  // of the reduced information matrix of the free globals
   std::array<double, kKinOutputs> output_noise{};  // measurement noise rms (channel units)
@@ -112,6 +115,15 @@ double VelocityTauFromGusts(const Calibration& calibration, double airspeed_mps,
 // correlated with the gust the vanes see.
 inline constexpr double kTurbulentGustRms = 0.3;  // m/s
 bool CalibrationSawTurbulence(const Calibration& calibration);
+
+// Marks the estimates the kinematic mode is known to bias on these data:
+// in turbulence (CalibrationSawTurbulence) the free air-data delays tau_V,
+// tau_alpha and tau_beta come out late by several bounds (the aircraft's
+// response to a gust, in the accelerometers and rates the kinematic mode
+// takes as inputs, is correlated with the gust the vanes see; BENCHMARKS.md,
+// "Why the kinematic stage takes the air data for late in turbulence").
+// Sets calibration->biased; the others 0.
+void MarkKnownBiases(Calibration* calibration);
 
 // tau_V, tau_alpha, tau_beta, s, as the aerodynamic mode's delay line takes
 // them. A delay cannot be negative: an estimate below zero (on undelayed air

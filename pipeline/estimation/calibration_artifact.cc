@@ -53,6 +53,7 @@ void WriteCalibrationArtifact(const std::string& path, const Calibration& cal,
   w.WriteVector("/parameters/crlb_colored", cal.crlb_colored, "1");
   w.WriteIntVector("/parameters/free", cal.free, "1");
   w.WriteIntVector("/parameters/identifiable", cal.identifiable, "1");
+  w.WriteIntVector("/parameters/biased", cal.biased, "1");
   w.WriteMatrix("/parameters/correlation", cal.correlation, "1");
   w.SetAttribute("/parameters", "rank", cal.rank);
   std::vector<std::string> outs(kKinOutputChannels.begin(), kKinOutputChannels.end());
@@ -121,6 +122,12 @@ Calibration ReadCalibrationArtifact(const std::string& path) {
   }
   cal.free = r.ReadIntVector("/parameters/free", "1");
   cal.identifiable = r.ReadIntVector("/parameters/identifiable", "1");
+  if (r.Has("/parameters/biased")) {  // files before 2026-12-17 have none
+    cal.biased = r.ReadIntVector("/parameters/biased", "1");
+    if (static_cast<int>(cal.biased.size()) != kin::kNumGlobal)
+      throw InputError(ArtifactWhere(path, "/parameters/biased"), "has the wrong length",
+                       "Rewrite the calibration with this version of aeroid_kinematic");
+  }
   cal.correlation = r.ReadMatrix("/parameters/correlation", "1");
   cal.rank = r.ReadIntAttribute("/parameters", "rank");
   cal.output_noise = ToArray<kKinOutputs>(r.ReadVector("/noise/output_rms", "1"),

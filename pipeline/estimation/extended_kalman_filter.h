@@ -14,7 +14,10 @@
 // relative to the aircraft: air velocity = ground velocity - wind - gust.
 //
 // Per sample i: propagate from i-1 (Heun step of the kinematics with the
-// corrected inputs of samples i-1 and i, and of the gust decay; transition
+// corrected inputs of samples i-1 and i, each moved by
+// (-u_{i-2} + u_{i-1} + u_i - u_{i+1}) / 24 so that the step integrates the
+// inputs as the cubic through the four samples, not the straight line
+// between two; and of the gust decay; transition
 // I + A dt + (A dt)^2 / 2; process noise dt^2 G diag(input_rms^2) G' on the
 // kinematic states and rms^2 (1 - phi^2) on each gust state, phi its own
 // transition, so the gusts keep their rms; all on the non-zero structure of A
@@ -256,6 +259,8 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
   const T dt(d.dt);
 
   KinInputs<T> u_prev = CorrectedInputs(d, 0, g);
+  // The samples around the step i-1 -> i: u_before = i-2, u_next = i+1.
+  KinInputs<T> u_before = u_prev, u_next = n > 1 ? CorrectedInputs(d, 1, g) : u_prev;
   // Outputs at the updated state of the previous sample, for delayed channels.
   bool any_delay = false;
   for (int j = 0; j < kKinOutputs; ++j)
@@ -285,13 +290,26 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
   Eigen::Matrix<T, 7, kKinGusts> cg, cw;
   Eigen::Matrix<T, 7, N> c = Eigen::Matrix<T, 7, N>::Zero();
   for (int i = 0; i < n; ++i) {
-    const KinInputs<T> u = i == 0 ? u_prev : CorrectedInputs(d, i, g);
+    const KinInputs<T> u = i == 0 ? u_prev : u_next;
     if (i > 0) {
+      if (i + 1 < n) u_next = CorrectedInputs(d, i + 1, g);
       Eigen::Matrix<T, 7, 7> a;
       Eigen::Matrix<T, 7, 6> gm;
       const KinState<T> xk = x.template head<kKinStates>();
-      const KinState<T> k1 = KinematicDerivative(xk, u_prev, &a, &gm);
-      const KinState<T> k2 = KinematicDerivative<T>(xk + dt * k1, u, nullptr, nullptr);
+      // The straight line between two samples integrates a signal of
+      // frequency w to 1 - (w dt)^2 / 12 of its amplitude, and the flow
+      // angles' scale factors took that up (k_beta +1.2 to +1.6 bounds on
+      // calm demo seeds at 20 Hz); the cubic through four samples to
+      // 1 - O((w dt)^4). Not at the first and last step.
+      KinInputs<T> ua = u_prev, ub = u;
+      if (i >= 2 && i + 1 < n) {
+        const Vec3<T> df = (u_prev.force_cg + u.force_cg - u_before.force_cg - u_next.force_cg) / T(24.0);
+        const Vec3<T> dw = (u_prev.omega + u.omega - u_before.omega - u_next.omega) / T(24.0);
+        ua.force_cg += df, ub.force_cg += df;
+        ua.omega += dw, ub.omega += dw;
+      }
+      const KinState<T> k1 = KinematicDerivative(xk, ua, &a, &gm);
+      const KinState<T> k2 = KinematicDerivative<T>(xk + dt * k1, ub, nullptr, nullptr);
       if (any_delay)
         ydot_after_prev = output_rate(c7_prev, cg_prev, cw_prev, k1, gust_prev, omega_dot_prev);
       x.template head<kKinStates>() += T(0.5) * dt * (k1 + k2);
@@ -300,6 +318,7 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
         for (int ga = 0; ga < kKinGusts; ++ga) x[kKinStates + ga] *= decay[ga];
         internal::PropagateGustCovariance(decay, gust_q, &p);
       }
+      u_before = u_prev;
       u_prev = u;
     }
     const double airspeed =

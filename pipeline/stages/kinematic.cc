@@ -325,6 +325,8 @@ KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
     cal.gust_rms = problem.noise().gust_rms;
     cal.gust_scale_length = problem.noise().gust_length;
   }
+  MarkKnownBiases(&cal);
+  for (KinematicEstimateLine& e : s.estimates) e.biased = cal.biased[FindKinematicGlobal(e.name)];
   cal.output_noise = problem.noise().output_rms;
   cal.input_noise = problem.noise().input_rms;
   cal.weights = problem.weights();

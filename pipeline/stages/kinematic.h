@@ -96,6 +96,7 @@ struct KinematicEstimateLine {
   // fit, and coloured residuals (Morelli-Klein, the one to compare with).
   double crlb_white = 0.0, crlb_colored = 0.0;
   bool identifiable = true;
+  bool biased = false;  // known biased on these data (MarkKnownBiases): the bound does not hold
 };
 
 struct KinematicSummary {

@@ -68,15 +68,10 @@ std::string KinematicSummary::Report(bool console) const {
        "(Morelli-Klein), white = assuming white residuals, scaled by the fit's residual "
        "variance:\n";
   s += fmt::format("  {:<10} {:>13} {:>11} {:>11}\n", "", "value", "colored", "white");
-  // In turbulence the air-data delays are biased late (see below).
-  const bool turbulent = std::isfinite(gust_rms[0]) &&
-                         std::max({gust_rms[0], gust_rms[1], gust_rms[2]}) > kTurbulentGustRms;
-  auto air_delay = [](const std::string& n) {
-    return n == "tau_V" || n == "tau_alpha" || n == "tau_beta";
-  };
+  // In turbulence the air-data delays are biased late (MarkKnownBiases; see below).
   bool late = false;
   for (const auto& e : estimates) {
-    const bool biased = turbulent && e.identifiable && air_delay(e.name);
+    const bool biased = e.biased;
     late |= biased;
     s += fmt::format("  {:<10} {:>13.6g} {:>11.4g} {:>11.4g} {:<6}{}\n", e.name, e.value,
                      e.crlb_colored, e.crlb_white, e.unit,

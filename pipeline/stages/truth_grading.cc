@@ -116,6 +116,7 @@ std::vector<GradedEstimate> GradeCalibrationAgainstTruth(const std::string& cali
     g.value = cal.value[j];
     g.bound_white = cal.crlb_white[j];
     g.bound_colored = std::isfinite(cal.crlb_colored[j]) ? cal.crlb_colored[j] : 0.0;
+    g.flagged = cal.biased[j] != 0;
     out.push_back(g);
   }
   return out;
@@ -124,18 +125,23 @@ std::vector<GradedEstimate> GradeCalibrationAgainstTruth(const std::string& cali
 std::string GradingReport(const std::string& title, const std::vector<GradedEstimate>& graded) {
   std::string s = fmt::format("{} against the archive's truth:\n  {:<24} {:>12} {:>13}   {:<10} {:>8}\n",
                               title, "estimate", "truth", "identified", "bound", "off by");
-  int within2 = 0, within3 = 0;
+  int within2 = 0, within3 = 0, flagged = 0;
   for (const GradedEstimate& g : graded) {
     const double off = g.off_by();
     within2 += off <= 2.0;
     within3 += off <= 3.0;
-    s += fmt::format("  {:<24} {:>12.6g} {:>13.6g} +- {:<10.3g} {:>7.1f}{}\n", g.name, g.truth,
-                     g.value, g.bound(), off, off > 3.0 ? "  <-- outside 3 bounds" : "");
+    flagged += g.flagged;
+    s += fmt::format("  {:<24} {:>12.6g} {:>13.6g} +- {:<10.3g} {:>7.1f}{}{}\n", g.name, g.truth,
+                     g.value, g.bound(), off, off > 3.0 ? "  <-- outside 3 bounds" : "",
+                     g.flagged ? " (flagged BIASED by the stage)" : "");
   }
   s += fmt::format("  {} of {} within 2 bounds, {} of {} within 3 ({} bounds)\n", within2,
                    graded.size(), within3, graded.size(),
                    !graded.empty() && graded.front().bound_colored > 0 ? "coloured-residual"
                                                                        : "white-residual");
+  if (flagged > 0)
+    s += fmt::format("  {} of them flagged by the stage as biased (their bounds do not hold)\n",
+                     flagged);
   return s;
 }
 

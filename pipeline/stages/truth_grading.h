@@ -16,6 +16,7 @@ struct GradedEstimate {
   double truth = 0.0, value = 0.0;
   double bound_white = 0.0;    // the white-residual Cramer-Rao bound the artifact reports
   double bound_colored = 0.0;  // the coloured-residual one, 0 where the artifact has none
+  bool flagged = false;        // the stage flagged it as biased: its bound does not hold
   // The bound a user compares with: the coloured one when there is one.
   double bound() const { return bound_colored > 0.0 ? bound_colored : bound_white; }
   double off_by() const;  // |value - truth| / bound

@@ -93,6 +93,27 @@ TEST(Calibration, UndoesAnAirDataDelayToWellBelowTheNoise) {
   EXPECT_LT(w.altitude, 5e-3);
 }
 
+TEST(Calibration, FlagsTheFreeAirDataDelaysAsBiasedOnlyInTurbulence) {
+  Calibration cal;
+  for (const char* name : {"tau_V", "tau_alpha", "tau_beta", "b_alpha"})
+    cal.free[FindKinematicGlobal(name)] = 1;
+  cal.identifiable[FindKinematicGlobal("tau_beta")] = 0;  // held: nothing to flag
+  auto flagged = [&] {
+    std::vector<std::string> out;
+    for (int g = 0; g < kin::kNumGlobal; ++g)
+      if (cal.biased[g]) out.push_back(KinematicGlobalNames()[g]);
+    return out;
+  };
+  MarkKnownBiases(&cal);  // no gust states: NaN gust rms
+  EXPECT_TRUE(flagged().empty());
+  cal.gust_rms = {0.05, 0.04, 0.04};  // calm air
+  MarkKnownBiases(&cal);
+  EXPECT_TRUE(flagged().empty());
+  cal.gust_rms = {0.8, 0.7, 0.7};  // the demo's light turbulence
+  MarkKnownBiases(&cal);
+  EXPECT_EQ(flagged(), (std::vector<std::string>{"tau_V", "tau_alpha"}));
+}
+
 TEST(Calibration, ArtifactRoundTripsAndConformsToItsSchema) {
   Calibration cal;
   for (int i = 0; i < kin::kNumGlobal; ++i) cal.value[i] = 0.001 * i;
@@ -100,6 +121,7 @@ TEST(Calibration, ArtifactRoundTripsAndConformsToItsSchema) {
   cal.crlb_white[kin::kBiasIn] = 0.008;
   cal.crlb_colored[kin::kBiasIn] = 0.01;
   cal.identifiable[kin::kBiasOut + 5] = 0;
+  cal.biased[kin::kDelayOut + 1] = 1;
   cal.correlation.setIdentity();
   cal.rank = 1;
   cal.output_noise = {0.1, 0.001, 0.001, 0.001, 0.001, 0.001, 0.5};
@@ -130,6 +152,7 @@ TEST(Calibration, ArtifactRoundTripsAndConformsToItsSchema) {
   EXPECT_EQ(back.crlb_colored, cal.crlb_colored);
   EXPECT_EQ(back.free, cal.free);
   EXPECT_EQ(back.identifiable, cal.identifiable);
+  EXPECT_EQ(back.biased, cal.biased);
   EXPECT_EQ(back.correlation, cal.correlation);
   EXPECT_EQ(back.output_noise, cal.output_noise);
   EXPECT_EQ(back.input_noise, cal.input_noise);

@@ -195,31 +195,30 @@ std::array<double, 2> FlowAngleScaleErrors(double delay_s) {
   return {InnovationScaleError(d, out, 1), InnovationScaleError(d, out, 2)};
 }
 
-TEST(KinematicFilter, CarriesADelayBetweenSamplesWithoutScalingTheFlowAngles) {
-  // The model output at a delay between samples is carried along the model's
-  // path from the last update to the prediction. A straight line through the
-  // two ends scaled a signal of frequency w by about 1 - f (1 - f) (w dt)^2 / 2
-  // back (f of a step) and 1 + f (1 + f) (w dt)^2 / 2 on, and the flow
-  // angles' scale factors came out biased by whole bounds (calm demo seed 1,
-  // 20 Hz: k_beta +3.7 bounds at 0.025 s, -1.3 at 0.04 s, unbiased at 0 and
-  // 0.05 s). Noise-free flight, the filter given the true errors: the part of
-  // the innovations proportional to the signal (the scale error a fit of k
-  // would take from them) must not depend on where between samples the delay
-  // falls. Whole samples (0, 0.05 s) give the floor of the model's other
-  // approximations (Heun at 20 Hz, differentiated rates): 7.0e-4 and 6.5e-4
-  // for alpha. The straight line gave 1.5e-3, -2.7e-3 and -4.0e-4 at 0.0125,
-  // 0.025 and 0.04 s; the Hermite 7.0e-4, 7.5e-4 and 6.8e-4.
-  const std::array<double, 2> whole0 = FlowAngleScaleErrors(0.0);
-  const std::array<double, 2> whole1 = FlowAngleScaleErrors(0.05);
-  for (double delay : {0.0125, 0.025, 0.04}) {
+TEST(KinematicFilter, NeitherItsStepNorItsDelayLineScalesTheFlowAngles) {
+  // Two approximations of the filter scaled the flow angles, and the flow
+  // angles' scale factors came out biased by whole bounds on the calm demo
+  // (20 Hz):
+  // - the Heun step with the inputs on a straight line between two samples
+  //   integrates a signal of frequency w to 1 - (w dt)^2 / 12 of its
+  //   amplitude (k_beta +1.2 to +1.6 bounds); now the cubic through four;
+  // - a delayed channel's model output carried between samples on a straight
+  //   line through the two ends of the step scaled it by about
+  //   1 - f (1 - f) (w dt)^2 / 2 back (f of a step) and 1 + f (1 + f)
+  //   (w dt)^2 / 2 on (k_beta +3.7 bounds at 0.025 s, -1.3 at 0.04 s); now
+  //   the cubic Hermite through both ends' output rates.
+  // Noise-free flight, the filter given the true errors: the part of the
+  // innovations proportional to the signal (the scale error a fit of k would
+  // take from them) must be small at whole samples and between them. With
+  // both straight lines, alpha's was 7.0e-4 and 6.5e-4 at 0 and 0.05 s and
+  // 1.5e-3, -2.7e-3, -4.0e-4 at 0.0125, 0.025, 0.04 s (beta 4.7e-4 .. -2.0e-3);
+  // with the Hermite alone 6.5e-4 .. 7.5e-4; with both cubics all within
+  // 4e-5 (the demo's k_beta bound: 4e-4).
+  for (double delay : {0.0, 0.0125, 0.025, 0.04, 0.05}) {
     const std::array<double, 2> e = FlowAngleScaleErrors(delay);
     for (int a = 0; a < 2; ++a) {
-      const double lo = std::min(whole0[a], whole1[a]), hi = std::max(whole0[a], whole1[a]);
-      const double spread = std::max(hi - lo, 1e-5);
-      std::printf("delay %.4f s, %s: scale error %.3g (whole samples %.3g, %.3g)\n", delay,
-                  a == 0 ? "alpha" : "beta", e[a], whole0[a], whole1[a]);
-      EXPECT_GT(e[a], lo - spread) << "delay " << delay << " channel " << a;
-      EXPECT_LT(e[a], hi + spread) << "delay " << delay << " channel " << a;
+      std::printf("delay %.4f s, %s: scale error %.3g\n", delay, a == 0 ? "alpha" : "beta", e[a]);
+      EXPECT_LT(std::abs(e[a]), 1e-4) << "delay " << delay << (a == 0 ? " alpha" : " beta");
     }
   }
 }
