@@ -93,6 +93,10 @@ void ValidateAeroProblemConfig(const AeroProblemConfig& config, const std::strin
   if (config.prediction != "euler" && config.prediction != "heun" && config.prediction != "rk4")
     throw InputError(where + ": prediction", "'" + config.prediction + "' is not a prediction",
                      "Use \"euler\" (the paper's), \"heun\" or \"rk4\"");
+  if (config.input_interpolation != "cubic" && config.input_interpolation != "linear")
+    throw InputError(where + ": input_interpolation",
+                     "'" + config.input_interpolation + "' is not an input interpolation",
+                     "Use \"cubic\" (through four samples) or \"linear\" (FVSysID's, SIDPAC's)");
 }
 
 std::map<std::string, double> ChannelWeights(const std::vector<Maneuver>& maneuvers,
@@ -222,6 +226,7 @@ AeroProblem::AeroProblem(Aircraft aircraft, IncrementModel model, std::vector<Fi
       config.prediction == "heun"  ? FilterPrediction::kHeun
       : config.prediction == "rk4" ? FilterPrediction::kRk4
                                    : FilterPrediction::kEuler;
+  settings_.cubic_inputs = config.input_interpolation == "cubic";
   double jacobian_bytes = 0.0;
   for (const FilterData& d : data_)
     jacobian_bytes += 8.0 * d.num_samples() * d.fitted.size() * (num_global() + num_local(0));

@@ -83,6 +83,9 @@ struct AeroProblemConfig {
   std::vector<std::string> clamped_states;  // states replaced by their measurement
   bool estimate_engine_scale = true;        // K_e free in (0, 1]
   std::string prediction = "rk4";         // filter prediction: "rk4", "heun" or "euler" (the paper's)
+  // RK4's inputs between samples: "cubic" (through four samples) or "linear"
+  // (FVSysID's and SIDPAC's); FilterSettings::cubic_inputs.
+  std::string input_interpolation = "cubic";
   // Time constant of the velocity states u, v, w, s, > 0: they take
   // min(case tau, velocity_tau_s), so that in turbulence the filter follows
   // the air-relative velocity the air data measure (the gusts) while the

@@ -37,6 +37,7 @@ bool EvaluationMemo::Matches(const Eigen::VectorXd& global_values,
                              const FilterSettings& filter_settings, bool want_jacobians) const {
   return valid && (jacobians || !want_jacobians) &&
          settings.prediction == filter_settings.prediction &&
+         settings.cubic_inputs == filter_settings.cubic_inputs &&
          settings.tau == filter_settings.tau && settings.clamped == filter_settings.clamped &&
          settings.unit_weights == filter_settings.unit_weights &&
          SameBits(global, global_values) && SameBits(local, local_values);

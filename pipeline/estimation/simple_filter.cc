@@ -358,13 +358,19 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
         x += 0.5 * data.dt * (xdot + xdot_mid);
         if (want_jacobians) sens += 0.5 * data.dt * (a_sens + b_sens);
       } else {
-        // Classical RK4, inputs linear between the samples (their mean at the
-        // half step). The sensitivities take the same four stages, so the
+        // Classical RK4, the inputs at the half step the cubic through the
+        // four samples around it (FilterSettings::cubic_inputs) or the mean
+        // of its two. The sensitivities take the same four stages, so the
         // Jacobian stays exact for the discrete filter.
         const double h2 = 0.5 * data.dt;
         StateVector k_sum = xdot, k_stage;
         if (want_jacobians) rk_sum = a_sens;
-        u = 0.5 * (data.inputs.col(i) + data.inputs.col(i + 1));
+        if (settings.cubic_inputs && i >= 1 && i + 2 < n)
+          u = (9.0 * (data.inputs.col(i) + data.inputs.col(i + 1)) - data.inputs.col(i - 1) -
+               data.inputs.col(i + 2)) /
+              16.0;
+        else
+          u = 0.5 * (data.inputs.col(i) + data.inputs.col(i + 1));
         const StateVector* k_prev = &xdot;
         const Sens* sk_prev = &a_sens;
         for (int stage = 1; stage <= 3; ++stage) {

@@ -80,6 +80,13 @@ enum class FilterPrediction { kEuler, kHeun, kRk4 };
 
 struct FilterSettings {
   FilterPrediction prediction = FilterPrediction::kEuler;
+  // RK4's inputs at the half step: the cubic through samples i-1 .. i+2
+  // (true) or the mean of i and i+1 (false, as FVSysID's and SIDPAC's RK4).
+  // The mean integrates an input of frequency w over the step to
+  // 1 - (w dt)^2 / 12 of its amplitude (the trapezoid), which the control
+  // derivatives take up; the cubic to 1 - O((w dt)^4). The first and last
+  // steps take the mean.
+  bool cubic_inputs = true;
   // Time constant per state element, s, > 0; +inf = no update (output error).
   std::array<double, kStateSize> tau;
   // States replaced by their measurement at every sample (kappa = 0), e.g.

@@ -58,6 +58,7 @@ struct EstimateOptions {
   bool estimate_engine_scale = true;         // K_e free in (0, 1]
   double engine_scale_start = 1.0;           // K_e start, (0, 1]
   std::string prediction = "rk4";          // filter prediction: "rk4", "heun" or "euler" (the paper's)
+  std::string input_interpolation = "cubic";  // rk4's inputs between samples: cubic or linear
   // Where the outputs are modelled: "instruments" (the default: air data at
   // their probe and vanes with their delays, accelerations at the
   // accelerometer; the calibration only removes biases and scale factors)
@@ -124,6 +125,10 @@ struct EstimateOptions {
     v("estimate_engine_scale", estimate_engine_scale, "estimate K_e in (0, 1]", "");
     v("engine_scale_start", engine_scale_start, "start value of K_e, (0, 1]", "");
     v("prediction", prediction, "filter prediction: euler (the paper's), heun or rk4", "");
+    v("input_interpolation", input_interpolation,
+      "inputs between samples in the rk4 prediction: cubic (through four samples) or linear "
+      "(FVSysID's and SIDPAC's)",
+      "");
     v("velocity_tau_s", velocity_tau_s,
       "time constant of the velocity states in the filter-error cases, at most the case's tau, "
       ">= 0 (0 = from the calibration's gust estimate, inf = the case's, the paper's uniform tau)",

@@ -34,6 +34,7 @@ AeroProblemConfig ProblemConfig(const StructureOptions& o) {
   c.clamped_states = o.clamped_states;
   c.estimate_engine_scale = o.estimate_engine_scale;
   c.prediction = o.prediction;
+  c.input_interpolation = o.input_interpolation;
   c.model_sensors = o.sensor_model == "instruments";
   c.velocity_tau_s =
       o.velocity_tau_s > 0.0 ? o.velocity_tau_s : std::numeric_limits<double>::infinity();

@@ -63,6 +63,7 @@ struct StructureOptions {
   // the estimate stage's bounds count it (instruments sensor model only).
   bool calibration_uncertainty = true;
   std::string prediction = "rk4";         // filter prediction: "rk4", "heun" or "euler" (the paper's)
+  std::string input_interpolation = "cubic";  // rk4's inputs between samples: cubic or linear
   // Where the outputs are modelled: "instruments" (the default: air data at
   // their probe and vanes with their delays, accelerations at the
   // accelerometer; the calibration only removes biases and scale factors)
@@ -143,6 +144,10 @@ struct StructureOptions {
     v("calibration_uncertainty", calibration_uncertainty,
       "the calibration's covariance counts in the coloured t-ratios", "");
     v("prediction", prediction, "filter prediction: euler (the paper's), heun or rk4", "");
+    v("input_interpolation", input_interpolation,
+      "inputs between samples in the rk4 prediction: cubic (through four samples) or linear "
+      "(FVSysID's and SIDPAC's)",
+      "");
     v("velocity_tau_s", velocity_tau_s,
       "time constant of the velocity states in the filter-error cases, at most the case's tau, "
       ">= 0 (0 = from the calibration's gust estimate, inf = the case's, the paper's uniform tau)",

@@ -53,6 +53,7 @@ EstimationSetup ReadEstimationSetup(const std::string& path) {
   read("output_biases", &s.config.output_biases);
   read("clamped_states", &s.config.clamped_states);
   read("prediction", &s.config.prediction);
+  read("input_interpolation", &s.config.input_interpolation);
   s.config.estimate_engine_scale = false;  // K_e is the model's, not estimated here
   return s;
 }

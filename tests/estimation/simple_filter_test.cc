@@ -2,6 +2,7 @@
 // central differences on the whole residual vector.
 #include "estimation/simple_filter.h"
 
+#include <array>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -94,9 +95,10 @@ TEST(SimpleFilter, JacobianMatchesCentralDifferencesWithRk4Prediction) {
   ExpectJacobianMatchesCentralDifferences(s);
 }
 
-TEST(SimpleFilter, Rk4PredictionInOutputErrorIsTheIntegratorsRk4Step) {
-  // The independent reference: model/integrator.h's RK4 step of the same
-  // aircraft, inputs linear between the samples.
+TEST(SimpleFilter, Rk4PredictionWithTheCubicInputsIsTheGenericRk4OnTheLagrangeCubic) {
+  // The independent reference: model/integrator.h's generic RK4 of the
+  // equations of motion with the inputs u(t) the Lagrange cubic through the
+  // samples i-1 .. i+2 (the first and last steps: linear).
   Case c;
   c.columns = FilterColumns();
   std::vector<double> theta(c.model.parameter_count(), 0.0);
@@ -104,6 +106,54 @@ TEST(SimpleFilter, Rk4PredictionInOutputErrorIsTheIntegratorsRk4Step) {
   FilterValues v{theta, 0.9, {}, {}};
   FilterSettings s;
   s.prediction = FilterPrediction::kRk4;
+  ASSERT_TRUE(s.cubic_inputs);  // the default
+  ManeuverResiduals r;
+  FilterTrace trace;
+  ASSERT_TRUE(RunSimpleFilter(c.aircraft, c.model, c.data, s, c.columns, v, false, &r, &trace));
+  Aircraft ac = WithIncrement(c.aircraft, c.model, theta);
+  ac.engine_scale = 0.9;
+  const int n = static_cast<int>(c.data.inputs.cols());
+  const double dt = c.data.dt;
+  StateVector x = trace.states.col(0);
+  double largest_change = 0.0;
+  for (int i = 0; i + 1 < 20 && i + 1 < n; ++i) {
+    const bool cubic = i >= 1 && i + 2 < n;
+    auto u_at = [&](double t) -> InputVector {  // t in [0, dt] from sample i
+      if (!cubic) return c.data.inputs.col(i) + (t / dt) * (c.data.inputs.col(i + 1) - c.data.inputs.col(i));
+      InputVector u = InputVector::Zero(c.data.inputs.rows());
+      const double s = t / dt;  // nodes at -1, 0, 1, 2
+      const std::array<double, 4> nodes = {-1.0, 0.0, 1.0, 2.0};
+      for (int a = 0; a < 4; ++a) {
+        double l = 1.0;
+        for (int b = 0; b < 4; ++b)
+          if (b != a) l *= (s - nodes[b]) / (nodes[a] - nodes[b]);
+        u += l * c.data.inputs.col(i - 1 + a);
+      }
+      return u;
+    };
+    auto f = [&](double t, const StateVector& xs) { return StateDerivative(ac, xs, u_at(t)); };
+    x = Rk4Step(f, 0.0, x, dt);
+    const StateVector xf = trace.states.col(i + 1);
+    EXPECT_LT((x - xf).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + x.cwiseAbs().maxCoeff())) << i;
+    const StateVector x_linear = Rk4Step(ac, trace.states.col(i), c.data.inputs.col(i),
+                                         c.data.inputs.col(i + 1), dt);
+    largest_change = std::max(largest_change, (x_linear - xf).cwiseAbs().maxCoeff());
+  }
+  EXPECT_GT(largest_change, 1e-12);  // the inputs vary: the cubic is not the line
+}
+
+TEST(SimpleFilter, Rk4PredictionWithLinearInputsIsTheIntegratorsRk4Step) {
+  // The independent reference: model/integrator.h's RK4 step of the same
+  // aircraft, inputs linear between the samples (input_interpolation =
+  // "linear", FVSysID's).
+  Case c;
+  c.columns = FilterColumns();
+  std::vector<double> theta(c.model.parameter_count(), 0.0);
+  theta[4] = 0.004;
+  FilterValues v{theta, 0.9, {}, {}};
+  FilterSettings s;
+  s.prediction = FilterPrediction::kRk4;
+  s.cubic_inputs = false;
   ManeuverResiduals r;
   FilterTrace trace;
   ASSERT_TRUE(RunSimpleFilter(c.aircraft, c.model, c.data, s, c.columns, v, false, &r, &trace));
