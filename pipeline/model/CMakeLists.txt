@@ -17,6 +17,7 @@ add_library(aeroid_model
   daveml_xml.cc
   dryden_turbulence.cc
   equations_of_motion.cc
+  equations_of_motion_jacobian.cc
   frames.cc
   input_signals.cc
   integrator.cc

@@ -1,7 +1,9 @@
 // The 6-DOF equations, written once on a generic scalar: double for the
 // values, ceres::Jet for the exact derivatives (chunks of 12 variables). A
 // bound CoefficientModel is evaluated on the values and, for Jets, its exact
-// Jacobian carries the input tangents to the outputs.
+// Jacobian carries the input tangents to the outputs. The state Jacobian the
+// filters use is in closed form (equations_of_motion_jacobian.cc); the Jet
+// form here is its independent reference.
 #include "model/equations_of_motion.h"
 
 #include <array>
@@ -140,13 +142,6 @@ void Derivative(const Aircraft& ac, const T* x, const T* u, const T& ke, const T
   }
 }
 
-FlightCondition<double> ValuesOf(const FlightCondition<Jet>& fc) {
-  FlightCondition<double> out;
-  for (int i = 0; i < kFlightVariableCount; ++i) out.value[i] = fc.value[i].a;
-  for (int i = 0; i < 3; ++i) out.vel_air_body[i] = fc.vel_air_body[i].a;
-  return out;
-}
-
 void FillOutputs(const Core<double>& c, DynamicsOutputs* out) {
   out->flight_condition = c.fc;
   out->specific_force_body = c.specific_force;
@@ -209,63 +204,6 @@ StateVector StateDerivativeWithJacobian(const Aircraft& aircraft, const StateVec
     StateVector again;
     Derivative<double>(aircraft, x.data(), u.data(), aircraft.engine_scale, dc, again.data(), &cd);
     FillOutputs(cd, outputs);
-  }
-  return value;
-}
-
-StateVector StateDerivativeWithStateJacobian(const Aircraft& aircraft, const StateVector& x,
-                                             const InputVector& u, DynamicsJacobian* jacobian,
-                                             DynamicsOutputs* outputs) {
-  static_assert(kChunk == kStateSize, "one pass differentiates the whole state");
-  AEROID_CHECK(u.size() == aircraft.num_inputs());
-  const int nu = aircraft.num_inputs();
-  jacobian->num_inputs = nu;
-  jacobian->matrix.setZero(DynamicsJacobian::kRows, kStateSize + nu + 7);
-  std::array<Jet, kStateSize> xj, xdot;
-  for (int i = 0; i < kStateSize; ++i) xj[i] = Jet(x[i], i);
-  thread_local std::vector<Jet> uj;
-  uj.resize(nu);
-  for (int i = 0; i < nu; ++i) uj[i] = Jet(u[i]);
-  const Jet ke(aircraft.engine_scale);
-  const std::array<Jet, 6> dc{};
-  Core<Jet> c;
-  Derivative<Jet>(aircraft, xj.data(), uj.data(), ke, dc.data(), xdot.data(), &c);
-  Eigen::MatrixXd& jm = jacobian->matrix;
-  for (int r = 0; r < kStateSize; ++r) jm.block<1, kStateSize>(r, 0) = xdot[r].v.transpose();
-  for (int r = 0; r < 3; ++r)
-    jm.block<1, kStateSize>(kStateSize + r, 0) = c.specific_force[r].v.transpose();
-
-  // K_e and the six body coefficients enter force and moment linearly.
-  const MassProperties& mp = aircraft.mass;
-  const AircraftGeometry& g = aircraft.geometry;
-  auto vec = [](const Vec3<Jet>& v) { return Eigen::Vector3d(v[0].a, v[1].a, v[2].a); };
-  const Eigen::Vector3d eng_f = vec(c.eng_f), eng_m = vec(c.eng_m);
-  const int col_ke = kStateSize + nu;
-  jm.block<3, 1>(kStateU, col_ke) = eng_f / mp.mass_kg;
-  jm.block<3, 1>(kStateP, col_ke) = mp.inverse_inertia_body * eng_m;
-  jm.block<3, 1>(kStateSize, col_ke) = eng_f / mp.mass_kg;
-  const double qs = c.fc[FlightVariable::kQbar].a * g.wing_area_m2;
-  const double arm[3] = {g.span_m, g.chord_m, g.span_m};
-  for (int i = 0; i < 3; ++i) {
-    const Eigen::Vector3d f = qs * Eigen::Vector3d::Unit(i);  // force per unit C_i
-    const Eigen::Vector3d m = g.aero_reference_rel_cg_m.cross(f);
-    jm.block<3, 1>(kStateU, col_ke + 1 + i) = f / mp.mass_kg;
-    jm.block<3, 1>(kStateP, col_ke + 1 + i) = mp.inverse_inertia_body * m;
-    jm.block<3, 1>(kStateSize, col_ke + 1 + i) = f / mp.mass_kg;
-    const Eigen::Vector3d moment = qs * arm[i] * Eigen::Vector3d::Unit(i);  // per unit Cl, Cm, Cn
-    jm.block<3, 1>(kStateP, col_ke + 4 + i) = mp.inverse_inertia_body * moment;
-  }
-  StateVector value;
-  for (int i = 0; i < kStateSize; ++i) value[i] = xdot[i].a;
-  if (outputs) {
-    outputs->flight_condition = ValuesOf(c.fc);
-    outputs->specific_force_body = vec(c.specific_force);
-    outputs->omega_dot_body = vec(c.omega_dot);
-    outputs->aero_force_body = vec(c.aero_f);
-    outputs->aero_moment_body = vec(c.aero_m);
-    outputs->engine_force_body = eng_f;
-    outputs->engine_moment_body = eng_m;
-    for (int i = 0; i < 6; ++i) outputs->aero_coefficients_body[i] = c.coeff_body[i].a;
   }
   return value;
 }

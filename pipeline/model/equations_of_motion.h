@@ -11,7 +11,8 @@
 //   Eigen::MatrixXd a = jac.d_state();   // 12 x 12
 //
 // The derivatives are exact: forward-mode automatic differentiation of the
-// equations (ceres::Jet) chained through each model's own exact Jacobian.
+// equations (ceres::Jet) chained through each model's own exact Jacobian;
+// the state Jacobian the filters propagate is the same in closed form.
 #pragma once
 
 #include <Eigen/Core>
@@ -58,13 +59,32 @@ StateVector StateDerivativeWithJacobian(const Aircraft& aircraft, const StateVec
                                         const InputVector& u, DynamicsJacobian* jacobian,
                                         DynamicsOutputs* outputs = nullptr);
 
+// An increment the caller evaluates itself at each point, in place of the
+// aircraft's bound one: the filter's spline increment, whose parameter
+// gradients come from the same evaluation (one evaluation per point instead
+// of two).
+class PointIncrement {
+ public:
+  virtual ~PointIncrement() = default;
+  // Body-axis increment coefficients (CX CY CZ Cl Cm Cn) at the flight
+  // condition and inputs, and their derivatives with respect to the flight
+  // variables (columns by FlightVariable).
+  virtual void Evaluate(const FlightCondition<double>& fc, const InputVector& u,
+                        Eigen::Matrix<double, 6, 1>* coefficients,
+                        Eigen::Matrix<double, 6, kFlightVariableCount>* d_flight) = 0;
+};
+
 // The same Jacobian without its input columns (left zero), for filters that
-// propagate state sensitivities: one forward-mode pass over the 12 states
-// (instead of one per 12 of the 19 + num_inputs variables), and the K_e and
-// increment-coefficient columns in closed form, since force and moment are
-// linear in both. Every other entry equals StateDerivativeWithJacobian's.
+// propagate state sensitivities, in closed form (equations_of_motion_jacobian.cc):
+// the flight condition's d fc / d x by hand, each bound model's own input
+// Jacobian chained onto it, the rigid-body terms differentiated one by one;
+// the K_e and increment-coefficient columns too, since force and moment are
+// linear in both. Every other entry equals StateDerivativeWithJacobian's (its
+// Jet form is the reference the tests hold this to). With `increment`, that
+// replaces aircraft.increment.
 StateVector StateDerivativeWithStateJacobian(const Aircraft& aircraft, const StateVector& x,
                                              const InputVector& u, DynamicsJacobian* jacobian,
-                                             DynamicsOutputs* outputs = nullptr);
+                                             DynamicsOutputs* outputs = nullptr,
+                                             PointIncrement* increment = nullptr);
 
 }  // namespace aeroid

@@ -1,0 +1,330 @@
+// The 6-DOF equations' state Jacobian in closed form (StateDerivativeWithStateJacobian):
+// d fc / d x of the flight condition by hand, each bound model's own
+// d outputs / d inputs chained onto it once (6 x flight variables, then one
+// product with d fc / d x), and the rigid-body equations differentiated term
+// by term. It replaces 12-lane forward-mode autodiff (ceres::Jet), which
+// carried 12 tangents through every operation of the models' bindings;
+// StateDerivativeWithJacobian keeps the Jet form as the independent
+// reference (tests/model/equations_of_motion_jacobian_test.cc).
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "core/error.h"
+#include "model/equations_of_motion.h"
+
+namespace aeroid {
+namespace {
+
+constexpr int kMaxModelInputs = 256;
+constexpr int kMaxModelOutputs = 1024;
+using FlightJacobian = Eigen::Matrix<double, kFlightVariableCount, kStateSize>;  // d fc / d x
+using Row = Eigen::Matrix<double, 1, kStateSize>;
+using Block3 = Eigen::Matrix<double, 3, kStateSize>;
+constexpr int Fv(FlightVariable v) { return static_cast<int>(v); }
+
+Eigen::Matrix3d Cross(const Eigen::Vector3d& a) {  // [a]x: [a]x b = a x b
+  Eigen::Matrix3d m;
+  m << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;
+  return m;
+}
+
+// d / d z (geometric altitude) of the 1976 atmosphere's temperature,
+// pressure, density and speed of sound at `atm` (the values at z), with the
+// temperature held at a measurement when `measured_temperature` (then the
+// offset follows the standard temperature exactly and T does not move).
+struct AtmosphereRates {
+  double temperature = 0.0, pressure = 0.0, density = 0.0, speed_of_sound = 0.0;
+};
+AtmosphereRates AtmosphereAltitudeRates(double z, const FlightCondition<double>& fc,
+                                        bool measured_temperature) {
+  AtmosphereRates r;
+  if (z < kAtmosphereMinGeometricAltitude || z > kAtmosphereMaxGeometricAltitude) return r;
+  const double r0 = kEarthRadiusGeopotential;
+  const double h = GeopotentialAltitude(z), dh_dz = r0 * r0 / ((r0 + z) * (r0 + z));
+  int i = 0;
+  while (i + 1 < 7 && h >= kAtmosphereLayers[i + 1].base_geopotential_m) ++i;
+  const AtmosphereLayer& l = kAtmosphereLayers[i];
+  const double t_std = l.base_temperature_k + l.lapse_k_per_m * (h - l.base_geopotential_m);
+  const double p = fc[FlightVariable::kStaticPressure], t = fc[FlightVariable::kTemperature];
+  // Hydrostatic: dp/dH = -g0 p / (R T_std) in both kinds of layer.
+  r.pressure = -kAtmosphereG0 / kAtmosphereR * p / t_std * dh_dz;
+  r.temperature = measured_temperature ? 0.0 : l.lapse_k_per_m * dh_dz;
+  r.density = r.pressure / (kAtmosphereR * t) - p / (kAtmosphereR * t * t) * r.temperature;
+  r.speed_of_sound = kAtmosphereGamma * kAtmosphereR * r.temperature /
+                     (2.0 * std::sqrt(kAtmosphereGamma * kAtmosphereR * t));
+  return r;
+}
+
+// d R / d phi, d theta, d psi of BodyFromNed.
+std::array<Eigen::Matrix3d, 3> BodyFromNedRates(double phi, double theta, double psi) {
+  const double cf = std::cos(phi), sf = std::sin(phi), ct = std::cos(theta),
+               st = std::sin(theta), cp = std::cos(psi), sp = std::sin(psi);
+  std::array<Eigen::Matrix3d, 3> d;
+  d[0] << 0.0, 0.0, 0.0, cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct,
+      -sf * st * cp + cf * sp, -sf * st * sp - cf * cp, -sf * ct;
+  d[1] << -st * cp, -st * sp, -ct, sf * ct * cp, sf * ct * sp, -sf * st, cf * ct * cp,
+      cf * ct * sp, -cf * st;
+  d[2] << -ct * sp, ct * cp, 0.0, -sf * st * sp - cf * cp, sf * st * cp - cf * sp, 0.0,
+      -cf * st * sp + sf * cp, cf * st * cp + sf * sp, 0.0;
+  return d;
+}
+
+// d fc / d x at x (fc its flight condition).
+void FlightConditionStateJacobian(const Aircraft& ac, const StateVector& x,
+                                  const FlightCondition<double>& fc, FlightJacobian* d) {
+  d->setZero();
+  // d vel_air_body / d x: identity on u v w, and -dR/d(euler) wind in a wind.
+  Block3 dva = Block3::Zero();
+  dva.block<3, 3>(0, kStateU).setIdentity();
+  if (!ac.wind_ned.isZero()) {
+    const auto dr = BodyFromNedRates(x[kStatePhi], x[kStateTheta], x[kStatePsi]);
+    for (int k = 0; k < 3; ++k) dva.col(kStatePhi + k) = -dr[k] * ac.wind_ned;
+  }
+  const Eigen::Vector3d& va = fc.vel_air_body;
+  const double v = fc[FlightVariable::kAirspeed];
+  const double xz2 = va.x() * va.x() + va.z() * va.z(), xz = std::sqrt(xz2);
+  const Eigen::RowVector3d dv_dva = va.transpose() / v;
+  const Eigen::RowVector3d dalpha_dva(-va.z() / xz2, 0.0, va.x() / xz2);
+  const Eigen::RowVector3d dbeta_dva =
+      Eigen::RowVector3d(-va.y() * va.x(), xz2, -va.y() * va.z()) / (v * v * xz);
+  const Row dv = dv_dva * dva;
+  d->row(Fv(FlightVariable::kAirspeed)) = dv;
+  d->row(Fv(FlightVariable::kAlpha)) = dalpha_dva * dva;
+  d->row(Fv(FlightVariable::kBeta)) = dbeta_dva * dva;
+  const double half_b = ac.geometry.span_m / 2.0, half_c = ac.geometry.chord_m / 2.0;
+  const StateIndex rate[3] = {kStateP, kStateQ, kStateR};
+  const FlightVariable hat[3] = {FlightVariable::kPHat, FlightVariable::kQHat,
+                                 FlightVariable::kRHat};
+  const double half_len[3] = {half_b, half_c, half_b};
+  for (int k = 0; k < 3; ++k) {
+    (*d)(Fv(FlightVariable::kP) + k, rate[k]) = 1.0;
+    d->row(Fv(hat[k])) = -fc[hat[k]] / v * dv;
+    (*d)(Fv(hat[k]), rate[k]) += half_len[k] / v;
+  }
+  // Atmosphere: altitude = -down.
+  const double z = fc[FlightVariable::kAltitude];
+  const AtmosphereRates atm = AtmosphereAltitudeRates(z, fc, ac.temperature_input >= 0);
+  (*d)(Fv(FlightVariable::kAltitude), kStateDown) = -1.0;
+  (*d)(Fv(FlightVariable::kTemperature), kStateDown) = -atm.temperature;
+  (*d)(Fv(FlightVariable::kStaticPressure), kStateDown) = -atm.pressure;
+  const bool density_held = ac.density_input >= 0 || ac.fixed_density_kg_m3 > 0.0;
+  const double rho = fc[FlightVariable::kDensity];
+  const double drho_dz = density_held ? 0.0 : atm.density;
+  (*d)(Fv(FlightVariable::kDensity), kStateDown) = -drho_dz;
+  // Mach = V / a, with a = V / Mach.
+  const double a = v / fc[FlightVariable::kMach];
+  d->row(Fv(FlightVariable::kMach)) = dv / a;
+  (*d)(Fv(FlightVariable::kMach), kStateDown) += v / (a * a) * atm.speed_of_sound;
+  d->row(Fv(FlightVariable::kQbar)) = rho * v * dv;
+  (*d)(Fv(FlightVariable::kQbar), kStateDown) -= 0.5 * v * v * drho_dz;
+}
+
+// Evaluates the wanted outputs of a bound model (out[k] for b.outputs[k]) and
+// their derivatives with respect to the flight variables, row k of
+// `d_flight`, from the model's own Jacobian and the bindings' scales. Inputs
+// bound to input channels or constants do not move with the state.
+void EvaluateBoundWithFlightJacobian(const BoundModel& b, const FlightCondition<double>& fc,
+                                     const InputVector& u, double* out,
+                                     Eigen::Matrix<double, 6, kFlightVariableCount>* d_flight) {
+  const int ni = b.model->num_inputs(), no = b.model->num_outputs();
+  AEROID_CHECK(ni <= kMaxModelInputs && no <= kMaxModelOutputs);
+  std::array<double, kMaxModelInputs> in;
+  std::array<double, kMaxModelOutputs> all_out;
+  for (int i = 0; i < ni; ++i) {
+    const InputSource& s = b.sources[i];
+    in[i] = s.offset;
+    if (s.kind == InputSource::Kind::kFlightVariable) in[i] = s.scale * fc.value[s.index] + s.offset;
+    if (s.kind == InputSource::Kind::kAircraftInput) in[i] = s.scale * u[s.index] + s.offset;
+  }
+  thread_local std::vector<double> jac;
+  jac.resize(static_cast<size_t>(ni) * no);
+  b.model->EvaluateWithJacobian(in.data(), all_out.data(), jac.data());
+  d_flight->setZero();
+  for (size_t k = 0; k < b.outputs.size(); ++k) {
+    const int o = b.outputs[k];
+    out[k] = all_out[o];
+    for (int i = 0; i < ni; ++i) {
+      const InputSource& s = b.sources[i];
+      if (s.kind != InputSource::Kind::kFlightVariable) continue;
+      const double g = jac[static_cast<size_t>(o) * ni + i];
+      if (g != 0.0) (*d_flight)(static_cast<int>(k), s.index) += g * s.scale;
+    }
+  }
+}
+
+// Stability-axis coefficients (CD CY CL Cl_s Cm Cn_s) in body axes, in place,
+// with their flight-variable Jacobian.
+void StabilityToBody(double alpha, double* c, Eigen::Matrix<double, 6, kFlightVariableCount>* d) {
+  const double ca = std::cos(alpha), sa = std::sin(alpha);
+  // body = S^T (-CD, CY, -CL) for forces, S^T (Cl_s, Cm, Cn_s) for moments,
+  // S^T = [ca 0 -sa; 0 1 0; sa 0 ca].
+  const double f0 = -c[0], f2 = -c[2], m0 = c[3], m2 = c[5];
+  Eigen::Matrix<double, 6, kFlightVariableCount> in = *d;
+  in.row(0) *= -1.0;
+  in.row(2) *= -1.0;
+  c[0] = ca * f0 - sa * f2;
+  c[2] = sa * f0 + ca * f2;
+  c[3] = ca * m0 - sa * m2;
+  c[5] = sa * m0 + ca * m2;
+  d->row(0) = ca * in.row(0) - sa * in.row(2);
+  d->row(2) = sa * in.row(0) + ca * in.row(2);
+  d->row(3) = ca * in.row(3) - sa * in.row(5);
+  d->row(5) = sa * in.row(3) + ca * in.row(5);
+  const int al = Fv(FlightVariable::kAlpha);
+  (*d)(0, al) += -sa * f0 - ca * f2;
+  (*d)(2, al) += ca * f0 - sa * f2;
+  (*d)(3, al) += -sa * m0 - ca * m2;
+  (*d)(5, al) += ca * m0 - sa * m2;
+}
+
+}  // namespace
+
+StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVector& x,
+                                             const InputVector& u, DynamicsJacobian* jacobian,
+                                             DynamicsOutputs* outputs,
+                                             PointIncrement* increment) {
+  AEROID_CHECK(u.size() == ac.num_inputs());
+  const int nu = ac.num_inputs();
+  jacobian->num_inputs = nu;
+  jacobian->matrix.setZero(DynamicsJacobian::kRows, kStateSize + nu + 7);
+  Eigen::MatrixXd& jm = jacobian->matrix;
+
+  const FlightCondition<double> fc = AircraftFlightCondition(ac, x.data(), u.data());
+  FlightJacobian dfc;
+  FlightConditionStateJacobian(ac, x, fc, &dfc);
+  const double alpha = fc[FlightVariable::kAlpha];
+
+  // Aerodynamic coefficients, body axes, and d / d flight variables.
+  Eigen::Matrix<double, 6, 1> cb = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, kFlightVariableCount> dcb_dfc, part;
+  dcb_dfc.setZero();
+  auto add_model = [&](const BoundModel& b, CoefficientAxes axes) {
+    std::array<double, 6> c;
+    EvaluateBoundWithFlightJacobian(b, fc, u, c.data(), &part);
+    if (axes == CoefficientAxes::kStability) StabilityToBody(alpha, c.data(), &part);
+    for (int i = 0; i < 6; ++i) cb[i] += c[i];
+    dcb_dfc += part;
+  };
+  if (ac.baseline.bound()) add_model(ac.baseline, ac.baseline_axes);
+  if (increment) {
+    Eigen::Matrix<double, 6, 1> ci;
+    increment->Evaluate(fc, u, &ci, &part);
+    cb += ci;
+    dcb_dfc += part;
+  } else if (ac.increment.bound()) {
+    add_model(ac.increment, ac.increment_axes);
+  }
+  const Eigen::Matrix<double, 6, kStateSize> dcb = dcb_dfc.lazyProduct(dfc);
+
+  const AircraftGeometry& g = ac.geometry;
+  const double qs = fc[FlightVariable::kQbar] * g.wing_area_m2;
+  const Row dqs = g.wing_area_m2 * dfc.row(Fv(FlightVariable::kQbar));
+  const Eigen::Vector3d aero_f = qs * cb.head<3>();
+  const Eigen::Vector3d arm(g.span_m, g.chord_m, g.span_m);
+  const Eigen::Vector3d r_aero = g.aero_reference_rel_cg_m;
+  const Eigen::Vector3d aero_m =
+      Eigen::Vector3d(qs * g.span_m * cb[3], qs * g.chord_m * cb[4], qs * g.span_m * cb[5]) +
+      r_aero.cross(aero_f);
+  const Block3 daero_f = cb.head<3>() * dqs + qs * dcb.topRows<3>();
+  Block3 daero_m = arm.cwiseProduct(cb.tail<3>()) * dqs + qs * arm.asDiagonal() * dcb.bottomRows<3>();
+  if (!r_aero.isZero()) daero_m += Cross(r_aero) * daero_f;
+
+  // Engine, unscaled.
+  Eigen::Vector3d eng_f = Eigen::Vector3d::Zero(), eng_m = Eigen::Vector3d::Zero();
+  Block3 deng_f = Block3::Zero(), deng_m = Block3::Zero();
+  if (ac.engine.kind == EngineModel::Kind::kModel) {
+    std::array<double, 6> e;
+    EvaluateBoundWithFlightJacobian(ac.engine.model, fc, u, e.data(), &part);
+    const Eigen::Matrix<double, 6, kStateSize> de = part.lazyProduct(dfc);
+    const Eigen::Vector3d r_eng = ac.engine.model_reference_rel_cg_m;
+    eng_f = Eigen::Vector3d(e[0], e[1], e[2]);
+    eng_m = Eigen::Vector3d(e[3], e[4], e[5]) + r_eng.cross(eng_f);
+    deng_f = de.topRows<3>();
+    deng_m = de.bottomRows<3>() + Cross(r_eng) * deng_f;
+  } else if (ac.engine.kind == EngineModel::Kind::kMeasuredThrust) {
+    eng_f = ac.engine.thrust_axis_body * u[ac.engine.thrust_input];
+    eng_m = ac.engine.thrust_point_rel_cg_m.cross(eng_f);
+  }
+  const double ke = ac.engine_scale;
+  const Eigen::Vector3d force = aero_f + ke * eng_f, moment = aero_m + ke * eng_m;
+
+  // Rigid body.
+  const MassProperties& mp = ac.mass;
+  const double phi = x[kStatePhi], theta = x[kStateTheta], psi = x[kStatePsi];
+  const Eigen::Vector3d v = x.segment<3>(kStateU), w = x.segment<3>(kStateP);
+  const Eigen::Vector3d specific_force = force / mp.mass_kg;
+  const Eigen::Vector3d vdot = specific_force + GravityInBody(phi, theta, ac.gravity_mps2) - w.cross(v);
+  const Eigen::Vector3d iw = mp.inertia_body * w;
+  const Eigen::Vector3d omega_dot = mp.inverse_inertia_body * (moment - w.cross(iw));
+  const Eigen::Vector3d euler_dot = EulerRates(phi, theta, w);
+  const Eigen::Matrix3d body_from_ned = BodyFromNed(phi, theta, psi);
+  const Eigen::Vector3d pos_dot = body_from_ned.transpose() * v;
+
+  const Block3 dsf = (daero_f + ke * deng_f) / mp.mass_kg;
+  jm.block<3, kStateSize>(kStateSize, 0) = dsf;
+  Block3 dvdot = dsf;
+  dvdot.block<3, 3>(0, kStateU) -= Cross(w);
+  dvdot.block<3, 3>(0, kStateP) += Cross(v);
+  const double gr = ac.gravity_mps2, cf = std::cos(phi), sf = std::sin(phi),
+               ct = std::cos(theta), st = std::sin(theta);
+  dvdot.col(kStatePhi) += Eigen::Vector3d(0.0, gr * cf * ct, -gr * sf * ct);
+  dvdot.col(kStateTheta) += Eigen::Vector3d(-gr * ct, -gr * sf * st, -gr * cf * st);
+  jm.block<3, kStateSize>(kStateU, 0) = dvdot;
+  Block3 dm = daero_m + ke * deng_m;
+  dm.block<3, 3>(0, kStateP) -= Cross(w) * mp.inertia_body - Cross(iw);
+  jm.block<3, kStateSize>(kStateP, 0) = mp.inverse_inertia_body * dm;
+  // Euler rates: A = q sf + r cf, B = q cf - r sf (dA/dphi = B, dB/dphi = -A).
+  const double q = w.y(), r = w.z(), aa = q * sf + r * cf, bb = q * cf - r * sf;
+  const double tt = st / ct, sec = 1.0 / ct;
+  jm(kStatePhi, kStateP) = 1.0;
+  jm(kStatePhi, kStateQ) = sf * tt;
+  jm(kStatePhi, kStateR) = cf * tt;
+  jm(kStatePhi, kStatePhi) = bb * tt;
+  jm(kStatePhi, kStateTheta) = aa * sec * sec;
+  jm(kStateTheta, kStateQ) = cf;
+  jm(kStateTheta, kStateR) = -sf;
+  jm(kStateTheta, kStatePhi) = -aa;
+  jm(kStatePsi, kStateQ) = sf * sec;
+  jm(kStatePsi, kStateR) = cf * sec;
+  jm(kStatePsi, kStatePhi) = bb * sec;
+  jm(kStatePsi, kStateTheta) = aa * tt * sec;
+  // Position rate R^T v.
+  jm.block<3, 3>(kStateNorth, kStateU) = body_from_ned.transpose();
+  const auto dr = BodyFromNedRates(phi, theta, psi);
+  for (int k = 0; k < 3; ++k) jm.block<3, 1>(kStateNorth, kStatePhi + k) = dr[k].transpose() * v;
+
+  // K_e and the six body coefficients enter force and moment linearly.
+  const int col_ke = kStateSize + nu;
+  jm.block<3, 1>(kStateU, col_ke) = eng_f / mp.mass_kg;
+  jm.block<3, 1>(kStateP, col_ke) = mp.inverse_inertia_body * eng_m;
+  jm.block<3, 1>(kStateSize, col_ke) = eng_f / mp.mass_kg;
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d f = qs * Eigen::Vector3d::Unit(i);  // force per unit C_i
+    const Eigen::Vector3d m = r_aero.cross(f);
+    jm.block<3, 1>(kStateU, col_ke + 1 + i) = f / mp.mass_kg;
+    jm.block<3, 1>(kStateP, col_ke + 1 + i) = mp.inverse_inertia_body * m;
+    jm.block<3, 1>(kStateSize, col_ke + 1 + i) = f / mp.mass_kg;
+    const Eigen::Vector3d moment_i = qs * arm[i] * Eigen::Vector3d::Unit(i);  // per Cl, Cm, Cn
+    jm.block<3, 1>(kStateP, col_ke + 4 + i) = mp.inverse_inertia_body * moment_i;
+  }
+
+  StateVector xdot;
+  xdot << vdot, omega_dot, euler_dot, pos_dot;
+  if (outputs) {
+    outputs->flight_condition = fc;
+    outputs->specific_force_body = specific_force;
+    outputs->omega_dot_body = omega_dot;
+    outputs->aero_force_body = aero_f;
+    outputs->aero_moment_body = aero_m;
+    outputs->engine_force_body = eng_f;
+    outputs->engine_moment_body = eng_m;
+    outputs->aero_coefficients_body = cb;
+  }
+  return xdot;
+}
+
+}  // namespace aeroid
