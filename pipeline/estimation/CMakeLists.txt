@@ -21,6 +21,7 @@ add_library(aeroid_estimation
   aero_outputs.cc
   aero_sensors.cc
   increment_binding.cc
+  increment_point.cc
   simple_filter.cc
   aero_problem.cc
   evaluation_memo.cc

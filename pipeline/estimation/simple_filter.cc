@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "estimation/increment_binding.h"
+#include "estimation/increment_point.h"
 #include "model/equations_of_motion.h"
 #include "model/frames.h"
 #include "model/increment_forces.h"
@@ -19,13 +20,22 @@ namespace {
 // reads one state).
 using Sens = Eigen::Matrix<double, kStateSize, Eigen::Dynamic, Eigen::RowMajor>;
 
-// out = m * s over the non-zero entries of m.
+// out = m * s over the non-zero entries of m, on the raw rows (Eigen's
+// dynamic-size row expressions cost more than the arithmetic of a row of a
+// dozen columns).
 template <typename M, typename Out>
 void SparseTimes(const M& m, const Sens& s, Out* out) {
   out->setZero();
-  for (int r = 0; r < m.rows(); ++r)
-    for (int k = 0; k < kStateSize; ++k)
-      if (m(r, k) != 0.0) out->row(r) += m(r, k) * s.row(k);
+  const int nc = static_cast<int>(s.cols());
+  for (int r = 0; r < m.rows(); ++r) {
+    double* o = out->row(r).data();
+    for (int k = 0; k < kStateSize; ++k) {
+      const double a = m(r, k);
+      if (a == 0.0) continue;
+      const double* sk = s.row(k).data();
+      for (int c = 0; c < nc; ++c) o[c] += a * sk[c];
+    }
+  }
 }
 
 constexpr double kMinAirspeed = 1.0;     // m/s
@@ -165,7 +175,7 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
     }
   }
 
-  IncrementEvaluation eval = model.MakeEvaluation();
+  IncrementAtPoint point(ac, model, values.increment);
   DynamicsJacobian jac;
   DynamicsOutputs dyn;
   InputVector u(nu);
@@ -195,7 +205,9 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
                       bool accel) {
     // Only the state columns are needed: K_e and the coefficient columns come
     // in closed form, the input columns are never used.
-    *xdot_out = want_jacobians ? StateDerivativeWithStateJacobian(ac, xs, u, &jac, &dyn)
+    // The increment is evaluated once, by `point`: its flight-variable
+    // Jacobian feeds the state Jacobian, its parameter gradients the columns.
+    *xdot_out = want_jacobians ? StateDerivativeWithStateJacobian(ac, xs, u, &jac, &dyn, &point)
                                : StateDerivative(ac, xs, u, &dyn);
     if (accel) {
       yhat.segment<3>(kFirstSpecificForceOutput) =
@@ -205,10 +217,8 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
     }
     if (!xdot_out->allFinite() || !yhat.allFinite()) return false;
     if (!want_jacobians) return true;
-    const double alpha = dyn.flight_condition[FlightVariable::kAlpha];
-    const IncrementVariables vars = IncrementVariablesAt(ac, model, dyn.flight_condition, u);
-    model.Evaluate(vars, values.increment, &eval);
-    const CoefficientRotation t = BodyFromCoefficients(alpha);
+    const IncrementEvaluation& eval = point.evaluation();
+    const CoefficientRotation& t = point.rotation();
     const int inc0 = kStateSize + nu + 1;
     // d [xdot; sf] / d C, only the columns of the coefficients the free
     // parameters belong to, from the non-zeros of t (two or three a column):

@@ -181,6 +181,17 @@ void StabilityToBody(double alpha, double* c, Eigen::Matrix<double, 6, kFlightVa
   (*d)(5, al) += ca * m0 - sa * m2;
 }
 
+// d outputs / d x = d outputs / d fc * d fc / d x over the flight variables
+// the outputs depend on (a few of the 15: a general 6 x 15 by 15 x 12
+// product was a tenth of a simulation).
+Eigen::Matrix<double, 6, kStateSize> ChainToState(
+    const Eigen::Matrix<double, 6, kFlightVariableCount>& d_flight, const FlightJacobian& dfc) {
+  Eigen::Matrix<double, 6, kStateSize> out = Eigen::Matrix<double, 6, kStateSize>::Zero();
+  for (int j = 0; j < kFlightVariableCount; ++j)
+    if (!d_flight.col(j).isZero()) out.noalias() += d_flight.col(j) * dfc.row(j);
+  return out;
+}
+
 }  // namespace
 
 StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVector& x,
@@ -218,7 +229,7 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
   } else if (ac.increment.bound()) {
     add_model(ac.increment, ac.increment_axes);
   }
-  const Eigen::Matrix<double, 6, kStateSize> dcb = dcb_dfc.lazyProduct(dfc);
+  const Eigen::Matrix<double, 6, kStateSize> dcb = ChainToState(dcb_dfc, dfc);
 
   const AircraftGeometry& g = ac.geometry;
   const double qs = fc[FlightVariable::kQbar] * g.wing_area_m2;
@@ -239,7 +250,7 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
   if (ac.engine.kind == EngineModel::Kind::kModel) {
     std::array<double, 6> e;
     EvaluateBoundWithFlightJacobian(ac.engine.model, fc, u, e.data(), &part);
-    const Eigen::Matrix<double, 6, kStateSize> de = part.lazyProduct(dfc);
+    const Eigen::Matrix<double, 6, kStateSize> de = ChainToState(part, dfc);
     const Eigen::Vector3d r_eng = ac.engine.model_reference_rel_cg_m;
     eng_f = Eigen::Vector3d(e[0], e[1], e[2]);
     eng_m = Eigen::Vector3d(e[3], e[4], e[5]) + r_eng.cross(eng_f);
