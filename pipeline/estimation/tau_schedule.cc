@@ -37,6 +37,8 @@ TauScheduleResult RunTauSchedule(AeroProblem* problem, const TauScheduleOptions&
   if (!options.lm.IsValid(&error)) throw InputError("LM options", error, "Fix the value");
   if (!(options.cost_jump_ratio > 1.0))
     throw InputError("tau schedule", "cost_jump_ratio must be > 1", "Fix the value");
+  if (options.ml_noise && !(options.ml.tolerance > 0.0 && options.ml.tolerance < 1.0))
+    throw InputError("tau schedule", "the ML tolerance must be in (0, 1)", "Fix the value");
   TauScheduleResult result;
   result.converged = true;
   for (double tau : options.taus_s) {
@@ -45,7 +47,7 @@ TauScheduleResult RunTauSchedule(AeroProblem* problem, const TauScheduleOptions&
     TauCase c;
     c.tau_s = tau;
     const MultiManeuverEstimate before = *estimate;
-    c.lm = options.ml_noise ? SolveWithMlNoise(problem, options.lm, MlNoiseOptions(), estimate)
+    c.lm = options.ml_noise ? SolveWithMlNoise(problem, options.lm, options.ml, estimate)
                             : SolveMultiManeuver(*problem, options.lm, estimate);
     switch (c.lm.termination) {
       case LmTermination::kConverged:

@@ -19,6 +19,7 @@
 #include <Eigen/Core>
 
 #include "estimation/aero_problem.h"
+#include "estimation/ml_noise.h"
 #include "estimation/multi_maneuver_lm.h"
 
 namespace aeroid {
@@ -33,6 +34,7 @@ struct TauScheduleOptions {
   // Estimate the measurement-noise covariance by maximum likelihood in every
   // case (estimation/ml_noise.h) instead of holding the problem's weights.
   bool ml_noise = false;
+  MlNoiseOptions ml;  // its options (validated when ml_noise)
   // Called as each case starts (0-based index, tau), e.g. to show progress.
   std::function<void(int index, double tau_s)> on_case;
 };

@@ -122,6 +122,7 @@ bool EstimateOptions::IsValid(std::string* error) const {
     return fail("give free_parameters or structure_selection, not both");
   if (!(function_tolerance > 0.0 && function_tolerance < 1.0))
     return fail("function_tolerance must be in (0, 1)");
+  if (!(ml_tolerance > 0.0 && ml_tolerance < 1.0)) return fail("ml_tolerance must be in (0, 1)");
   try {
     ValidateAeroProblemConfig(ProblemConfig(*this), "estimate options");
   } catch (const InputError& e) {
@@ -304,6 +305,7 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
   schedule.lm.function_tolerance = options.function_tolerance;
   schedule.lm.num_threads = options.num_threads;
   schedule.ml_noise = options.weights == "ml";
+  schedule.ml.tolerance = options.ml_tolerance;
   // Progress: a line as each tau case starts and after each LM iteration.
   const auto schedule_start = std::chrono::steady_clock::now();
   auto elapsed = [&] {

@@ -38,6 +38,9 @@ struct EstimateOptions {
   // held; "ml": they only start the maximum-likelihood estimation of the
   // noise covariance with the parameters (estimation/ml_noise.h) in every case.
   std::string weights = "fixed";
+  // With weights = "ml": the relative change of det R between relaxations
+  // that ends them, in (0, 1). FVSysID's ml_oem2 stops at 1e-4.
+  double ml_tolerance = 1e-7;
   // Channels whose value replaces the first sample's when every maneuver
   // starts (the textbook cases' fixed x0), and the values (SI); held, not
   // estimated. State outputs only (airspeed, alpha, beta, p, q, r, phi, theta, psi, altitude).
@@ -97,6 +100,8 @@ struct EstimateOptions {
     v("noise_channels", noise_channels, "channels whose noise level is given", "");
     v("noise_rms", noise_rms, "rms noise of noise_channels (W_j), > 0", "SI");
     v("weights", weights, "fixed (the noise levels above) or ml (noise covariance estimated)", "");
+    v("ml_tolerance", ml_tolerance,
+      "with weights = ml: relative change of det R ending the relaxation, (0, 1)", "");
     v("initial_channels", initial_channels, "channels whose start value is given (held)", "");
     v("initial_values", initial_values, "start values of initial_channels", "SI");
     v("initial_states", initial_states, "per-maneuver initial-state corrections", "");
