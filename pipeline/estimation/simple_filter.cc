@@ -176,7 +176,7 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
   }
 
   IncrementAtPoint point(ac, model, values.increment);
-  DynamicsJacobian jac;
+  StateJacobian jac;
   DynamicsOutputs dyn;
   InputVector u(nu);
   // Output sensitivities row-major: their rows are the Jacobian's rows.
@@ -190,15 +190,16 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
   Sens b_sens(kStateSize, want_jacobians ? nc : 0), s_mid(kStateSize, want_jacobians ? nc : 0);
   StateVector x_mid, rk_k;
   Sens rk_sum(kStateSize, want_jacobians ? nc : 0), rk_s(kStateSize, want_jacobians ? nc : 0);
-  Eigen::Matrix<double, kStateSize, kStateSize> a_state;  // d xdot / d x
-  Eigen::Matrix<double, 3, kStateSize> c_state;           // d specific force / d x
   // d [xdot; specific force] / d C per Coefficient; only the columns of
   // coefficient_used are filled.
   Eigen::Matrix<double, DynamicsJacobian::kRows, kCoefficientCount> d_stab;
   std::array<bool, kCoefficientCount> coefficient_used{};
-  for (int c = 0; c < ninc; ++c)
-    coefficient_used[static_cast<int>(
-        model.parameter_coefficient(columns.increment_parameters[c]))] = true;
+  std::vector<int> column_coefficient(ninc);  // Coefficient of each increment column
+  for (int c = 0; c < ninc; ++c) {
+    column_coefficient[c] =
+        static_cast<int>(model.parameter_coefficient(columns.increment_parameters[c]));
+    coefficient_used[column_coefficient[c]] = true;
+  }
   // xdot at (xs, u) and the sensitivities' rate A S + B; with `accel` also
   // the specific-force outputs and their Jacobian.
   auto dynamics = [&](const StateVector& xs, const Sens& s, StateVector* xdot_out, Sens* sdot,
@@ -219,7 +220,6 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
     if (!want_jacobians) return true;
     const IncrementEvaluation& eval = point.evaluation();
     const CoefficientRotation& t = point.rotation();
-    const int inc0 = kStateSize + nu + 1;
     // d [xdot; sf] / d C, only the columns of the coefficients the free
     // parameters belong to, from the non-zeros of t (two or three a column):
     // the whole 15 x 6 by 6 x 10 product was a tenth of the run.
@@ -228,25 +228,20 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
       d_stab.col(coef).setZero();
       for (int r = 0; r < 6; ++r)
         if (t(r, coef) != 0.0)
-          d_stab.col(coef) += t(r, coef) * jac.matrix.block<DynamicsJacobian::kRows, 1>(0, inc0 + r);
+          d_stab.col(coef) += t(r, coef) * jac.d_increment.col(r);
     }
-    a_state = jac.matrix.block<kStateSize, kStateSize>(0, 0);
-    if (accel) {
-      c_state = jac.matrix.block<3, kStateSize>(kStateSize, 0);
-      SparseTimes(c_state, s, &dy_accel);
-    }
-    SparseTimes(a_state, s, sdot);
+    if (accel) SparseTimes(jac.d_specific_force, s, &dy_accel);
+    SparseTimes(jac.d_state, s, sdot);
     for (int c = 0; c < ninc; ++c) {
-      const int j = columns.increment_parameters[c];
-      const double g = eval.d_coefficient_d_parameter[j];
+      const double g = eval.d_coefficient_d_parameter[columns.increment_parameters[c]];
       if (g == 0.0) continue;
-      const int coef = static_cast<int>(model.parameter_coefficient(j));
+      const int coef = column_coefficient[c];
       sdot->col(c) += g * d_stab.block<kStateSize, 1>(0, coef);
       if (accel) dy_accel.col(c) += g * d_stab.block<3, 1>(kStateSize, coef);
     }
     if (columns.engine_scale) {
-      sdot->col(col_ke) += jac.matrix.block<kStateSize, 1>(0, kStateSize + nu);
-      if (accel) dy_accel.col(col_ke) += jac.matrix.block<3, 1>(kStateSize, kStateSize + nu);
+      sdot->col(col_ke) += jac.d_engine_scale.head<kStateSize>();
+      if (accel) dy_accel.col(col_ke) += jac.d_engine_scale.tail<3>();
     }
     if (accel) {
       for (const BiasColumn& b : bias_columns)

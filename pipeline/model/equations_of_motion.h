@@ -87,4 +87,18 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& aircraft, const Sta
                                              DynamicsOutputs* outputs = nullptr,
                                              PointIncrement* increment = nullptr);
 
+// The same entries in fixed-size blocks, no heap and no input columns: what
+// the simple filter propagates at every stage point. Rows [xdot (12);
+// specific force (3)] as in DynamicsJacobian.
+struct StateJacobian {
+  Eigen::Matrix<double, kStateSize, kStateSize> d_state;             // d xdot / d x
+  Eigen::Matrix<double, 3, kStateSize> d_specific_force;             // d specific force / d x
+  Eigen::Matrix<double, DynamicsJacobian::kRows, 1> d_engine_scale;  // per unit K_e
+  Eigen::Matrix<double, DynamicsJacobian::kRows, 6> d_increment;     // per unit CX .. Cn (body)
+};
+StateVector StateDerivativeWithStateJacobian(const Aircraft& aircraft, const StateVector& x,
+                                             const InputVector& u, StateJacobian* jacobian,
+                                             DynamicsOutputs* outputs = nullptr,
+                                             PointIncrement* increment = nullptr);
+
 }  // namespace aeroid

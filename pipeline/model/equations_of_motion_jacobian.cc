@@ -59,10 +59,26 @@ AtmosphereRates AtmosphereAltitudeRates(double z, const FlightCondition<double>&
   return r;
 }
 
+// Sines and cosines of the Euler angles, computed once per point.
+struct EulerTrig {
+  double cf, sf, ct, st, cp, sp;
+  explicit EulerTrig(const StateVector& x)
+      : cf(std::cos(x[kStatePhi])), sf(std::sin(x[kStatePhi])), ct(std::cos(x[kStateTheta])),
+        st(std::sin(x[kStateTheta])), cp(std::cos(x[kStatePsi])), sp(std::sin(x[kStatePsi])) {}
+};
+
+// BodyFromNed (model/frames.h), the same products from the same sines.
+Eigen::Matrix3d BodyFromNedOf(const EulerTrig& e) {
+  const double cf = e.cf, sf = e.sf, ct = e.ct, st = e.st, cp = e.cp, sp = e.sp;
+  Eigen::Matrix3d r;
+  r << ct * cp, ct * sp, -st, sf * st * cp - cf * sp, sf * st * sp + cf * cp, sf * ct,
+      cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct;
+  return r;
+}
+
 // d R / d phi, d theta, d psi of BodyFromNed.
-std::array<Eigen::Matrix3d, 3> BodyFromNedRates(double phi, double theta, double psi) {
-  const double cf = std::cos(phi), sf = std::sin(phi), ct = std::cos(theta),
-               st = std::sin(theta), cp = std::cos(psi), sp = std::sin(psi);
+std::array<Eigen::Matrix3d, 3> BodyFromNedRates(const EulerTrig& e) {
+  const double cf = e.cf, sf = e.sf, ct = e.ct, st = e.st, cp = e.cp, sp = e.sp;
   std::array<Eigen::Matrix3d, 3> d;
   d[0] << 0.0, 0.0, 0.0, cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct,
       -sf * st * cp + cf * sp, -sf * st * sp - cf * cp, -sf * ct;
@@ -74,14 +90,14 @@ std::array<Eigen::Matrix3d, 3> BodyFromNedRates(double phi, double theta, double
 }
 
 // d fc / d x at x (fc its flight condition).
-void FlightConditionStateJacobian(const Aircraft& ac, const StateVector& x,
+void FlightConditionStateJacobian(const Aircraft& ac, const EulerTrig& trig,
                                   const FlightCondition<double>& fc, FlightJacobian* d) {
   d->setZero();
   // d vel_air_body / d x: identity on u v w, and -dR/d(euler) wind in a wind.
   Block3 dva = Block3::Zero();
   dva.block<3, 3>(0, kStateU).setIdentity();
   if (!ac.wind_ned.isZero()) {
-    const auto dr = BodyFromNedRates(x[kStatePhi], x[kStateTheta], x[kStatePsi]);
+    const auto dr = BodyFromNedRates(trig);
     for (int k = 0; k < 3; ++k) dva.col(kStatePhi + k) = -dr[k] * ac.wind_ned;
   }
   const Eigen::Vector3d& va = fc.vel_air_body;
@@ -195,18 +211,16 @@ Eigen::Matrix<double, 6, kStateSize> ChainToState(
 }  // namespace
 
 StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVector& x,
-                                             const InputVector& u, DynamicsJacobian* jacobian,
+                                             const InputVector& u, StateJacobian* jacobian,
                                              DynamicsOutputs* outputs,
                                              PointIncrement* increment) {
   AEROID_CHECK(u.size() == ac.num_inputs());
-  const int nu = ac.num_inputs();
-  jacobian->num_inputs = nu;
-  jacobian->matrix.setZero(DynamicsJacobian::kRows, kStateSize + nu + 7);
-  Eigen::MatrixXd& jm = jacobian->matrix;
+  Eigen::Matrix<double, kStateSize, kStateSize>& js = jacobian->d_state;
 
   const FlightCondition<double> fc = AircraftFlightCondition(ac, x.data(), u.data());
+  const EulerTrig trig(x);
   FlightJacobian dfc;
-  FlightConditionStateJacobian(ac, x, fc, &dfc);
+  FlightConditionStateJacobian(ac, trig, fc, &dfc);
   const double alpha = fc[FlightVariable::kAlpha];
 
   // Aerodynamic coefficients, body axes, and d / d flight variables.
@@ -265,62 +279,67 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
 
   // Rigid body.
   const MassProperties& mp = ac.mass;
-  const double phi = x[kStatePhi], theta = x[kStateTheta], psi = x[kStatePsi];
+  const double theta = x[kStateTheta];
   const Eigen::Vector3d v = x.segment<3>(kStateU), w = x.segment<3>(kStateP);
   const Eigen::Vector3d specific_force = force / mp.mass_kg;
-  const Eigen::Vector3d vdot = specific_force + GravityInBody(phi, theta, ac.gravity_mps2) - w.cross(v);
+  const double gr = ac.gravity_mps2, cf = trig.cf, sf = trig.sf, ct = trig.ct, st = trig.st;
+  // GravityInBody and EulerRates (model/frames.h) from the same sines.
+  const Eigen::Vector3d gravity(-gr * st, gr * sf * ct, gr * cf * ct);
+  const Eigen::Vector3d vdot = specific_force + gravity - w.cross(v);
   const Eigen::Vector3d iw = mp.inertia_body * w;
   const Eigen::Vector3d omega_dot = mp.inverse_inertia_body * (moment - w.cross(iw));
-  const Eigen::Vector3d euler_dot = EulerRates(phi, theta, w);
-  const Eigen::Matrix3d body_from_ned = BodyFromNed(phi, theta, psi);
+  const double q = w.y(), r = w.z(), aa = q * sf + r * cf, bb = q * cf - r * sf;
+  const double tt = std::tan(theta), sec = 1.0 / ct;
+  const Eigen::Vector3d euler_dot(w.x() + aa * tt, bb, aa / ct);
+  const Eigen::Matrix3d body_from_ned = BodyFromNedOf(trig);
   const Eigen::Vector3d pos_dot = body_from_ned.transpose() * v;
 
   const Block3 dsf = (daero_f + ke * deng_f) / mp.mass_kg;
-  jm.block<3, kStateSize>(kStateSize, 0) = dsf;
+  jacobian->d_specific_force = dsf;
   Block3 dvdot = dsf;
   dvdot.block<3, 3>(0, kStateU) -= Cross(w);
   dvdot.block<3, 3>(0, kStateP) += Cross(v);
-  const double gr = ac.gravity_mps2, cf = std::cos(phi), sf = std::sin(phi),
-               ct = std::cos(theta), st = std::sin(theta);
   dvdot.col(kStatePhi) += Eigen::Vector3d(0.0, gr * cf * ct, -gr * sf * ct);
   dvdot.col(kStateTheta) += Eigen::Vector3d(-gr * ct, -gr * sf * st, -gr * cf * st);
-  jm.block<3, kStateSize>(kStateU, 0) = dvdot;
+  js.block<3, kStateSize>(kStateU, 0) = dvdot;
   Block3 dm = daero_m + ke * deng_m;
   dm.block<3, 3>(0, kStateP) -= Cross(w) * mp.inertia_body - Cross(iw);
-  jm.block<3, kStateSize>(kStateP, 0) = mp.inverse_inertia_body * dm;
+  js.block<3, kStateSize>(kStateP, 0) = mp.inverse_inertia_body * dm;
   // Euler rates: A = q sf + r cf, B = q cf - r sf (dA/dphi = B, dB/dphi = -A).
-  const double q = w.y(), r = w.z(), aa = q * sf + r * cf, bb = q * cf - r * sf;
-  const double tt = st / ct, sec = 1.0 / ct;
-  jm(kStatePhi, kStateP) = 1.0;
-  jm(kStatePhi, kStateQ) = sf * tt;
-  jm(kStatePhi, kStateR) = cf * tt;
-  jm(kStatePhi, kStatePhi) = bb * tt;
-  jm(kStatePhi, kStateTheta) = aa * sec * sec;
-  jm(kStateTheta, kStateQ) = cf;
-  jm(kStateTheta, kStateR) = -sf;
-  jm(kStateTheta, kStatePhi) = -aa;
-  jm(kStatePsi, kStateQ) = sf * sec;
-  jm(kStatePsi, kStateR) = cf * sec;
-  jm(kStatePsi, kStatePhi) = bb * sec;
-  jm(kStatePsi, kStateTheta) = aa * tt * sec;
+  js.bottomRows<6>().setZero();
+  js(kStatePhi, kStateP) = 1.0;
+  js(kStatePhi, kStateQ) = sf * tt;
+  js(kStatePhi, kStateR) = cf * tt;
+  js(kStatePhi, kStatePhi) = bb * tt;
+  js(kStatePhi, kStateTheta) = aa * sec * sec;
+  js(kStateTheta, kStateQ) = cf;
+  js(kStateTheta, kStateR) = -sf;
+  js(kStateTheta, kStatePhi) = -aa;
+  js(kStatePsi, kStateQ) = sf * sec;
+  js(kStatePsi, kStateR) = cf * sec;
+  js(kStatePsi, kStatePhi) = bb * sec;
+  js(kStatePsi, kStateTheta) = aa * tt * sec;
   // Position rate R^T v.
-  jm.block<3, 3>(kStateNorth, kStateU) = body_from_ned.transpose();
-  const auto dr = BodyFromNedRates(phi, theta, psi);
-  for (int k = 0; k < 3; ++k) jm.block<3, 1>(kStateNorth, kStatePhi + k) = dr[k].transpose() * v;
+  js.block<3, 3>(kStateNorth, kStateU) = body_from_ned.transpose();
+  const auto dr = BodyFromNedRates(trig);
+  for (int k = 0; k < 3; ++k) js.block<3, 1>(kStateNorth, kStatePhi + k) = dr[k].transpose() * v;
 
   // K_e and the six body coefficients enter force and moment linearly.
-  const int col_ke = kStateSize + nu;
-  jm.block<3, 1>(kStateU, col_ke) = eng_f / mp.mass_kg;
-  jm.block<3, 1>(kStateP, col_ke) = mp.inverse_inertia_body * eng_m;
-  jm.block<3, 1>(kStateSize, col_ke) = eng_f / mp.mass_kg;
+  Eigen::Matrix<double, DynamicsJacobian::kRows, 1>& jk = jacobian->d_engine_scale;
+  jk.setZero();
+  jk.segment<3>(kStateU) = eng_f / mp.mass_kg;
+  jk.segment<3>(kStateP) = mp.inverse_inertia_body * eng_m;
+  jk.segment<3>(kStateSize) = eng_f / mp.mass_kg;
+  Eigen::Matrix<double, DynamicsJacobian::kRows, 6>& jc = jacobian->d_increment;
+  jc.setZero();
   for (int i = 0; i < 3; ++i) {
     const Eigen::Vector3d f = qs * Eigen::Vector3d::Unit(i);  // force per unit C_i
     const Eigen::Vector3d m = r_aero.cross(f);
-    jm.block<3, 1>(kStateU, col_ke + 1 + i) = f / mp.mass_kg;
-    jm.block<3, 1>(kStateP, col_ke + 1 + i) = mp.inverse_inertia_body * m;
-    jm.block<3, 1>(kStateSize, col_ke + 1 + i) = f / mp.mass_kg;
+    jc.block<3, 1>(kStateU, i) = f / mp.mass_kg;
+    jc.block<3, 1>(kStateP, i) = mp.inverse_inertia_body * m;
+    jc.block<3, 1>(kStateSize, i) = f / mp.mass_kg;
     const Eigen::Vector3d moment_i = qs * arm[i] * Eigen::Vector3d::Unit(i);  // per Cl, Cm, Cn
-    jm.block<3, 1>(kStateP, col_ke + 4 + i) = mp.inverse_inertia_body * moment_i;
+    jc.block<3, 1>(kStateP, 3 + i) = mp.inverse_inertia_body * moment_i;
   }
 
   StateVector xdot;
@@ -335,6 +354,23 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
     outputs->engine_moment_body = eng_m;
     outputs->aero_coefficients_body = cb;
   }
+  return xdot;
+}
+
+StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVector& x,
+                                             const InputVector& u, DynamicsJacobian* jacobian,
+                                             DynamicsOutputs* outputs,
+                                             PointIncrement* increment) {
+  StateJacobian j;
+  const StateVector xdot = StateDerivativeWithStateJacobian(ac, x, u, &j, outputs, increment);
+  const int nu = ac.num_inputs();
+  jacobian->num_inputs = nu;
+  jacobian->matrix.setZero(DynamicsJacobian::kRows, kStateSize + nu + 7);
+  Eigen::MatrixXd& jm = jacobian->matrix;
+  jm.topLeftCorner<kStateSize, kStateSize>() = j.d_state;
+  jm.block<3, kStateSize>(kStateSize, 0) = j.d_specific_force;
+  jm.col(kStateSize + nu) = j.d_engine_scale;
+  jm.rightCols<6>() = j.d_increment;
   return xdot;
 }
 
