@@ -2,6 +2,7 @@
 // allocation inside the loop (buffers are sized once per maneuver).
 #include "estimation/simple_filter.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -28,11 +29,11 @@ void SparseTimes(const M& m, const Sens& s, Out* out) {
   out->setZero();
   const int nc = static_cast<int>(s.cols());
   for (int r = 0; r < m.rows(); ++r) {
-    double* o = out->row(r).data();
+    double* __restrict o = out->row(r).data();
     for (int k = 0; k < kStateSize; ++k) {
       const double a = m(r, k);
       if (a == 0.0) continue;
-      const double* sk = s.row(k).data();
+      const double* __restrict sk = s.row(k).data();
       for (int c = 0; c < nc; ++c) o[c] += a * sk[c];
     }
   }
@@ -125,6 +126,8 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
                        : std::isinf(settings.tau[s]) ? 1.0
                                                      : std::exp(-data.dt / settings.tau[s]);
 
+  const bool updates = std::any_of(kappa_nominal.begin(), kappa_nominal.end(),
+                                   [](double k) { return k != 1.0; });
   // d x_meas / d theta is non-zero only in the bias columns of state outputs.
   auto meas_sens = [&](const MeasuredState& m, int s, const BiasColumn& b) -> double {
     return b.output < kStateOutputCount ? -m.d_outputs(s, b.output) : 0.0;
@@ -260,6 +263,7 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
   // One sample's Jacobian rows.
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jac_block(
       nout, want_jacobians ? nc : 0);
+  MeasuredState m;  // of the current sample, when the states are updated
   for (int i = 0; i < n; ++i) {
     // Outputs of the predicted state.
     if (Diverged(x, wind, &h)) return false;
@@ -281,10 +285,9 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
         }
     }
     yhat.head<kStateOutputCount>() = h_value + bias.head<kStateOutputCount>();
-    // Update towards the measured state.
-    const Eigen::Matrix<double, kStateOutputCount, 1> z = measured_outputs(i);
-    const MeasuredState m = MeasuredStateFromOutputs(z, wind);
-    for (int s = 0; s < kStateSize; ++s) {
+    // Update towards the measured state (none in pure output error).
+    for (int s = 0; s < kStateSize && updates; ++s) {
+      if (s == 0) m = MeasuredStateFromOutputs(measured_outputs(i), wind);
       if (!m.measured[s] || kappa_nominal[s] == 1.0) continue;
       const double k = kappa_nominal[s];
       const double xm = s == kStatePsi ? x[s] + WrapAngle(m.x[s] - x[s]) : m.x[s];

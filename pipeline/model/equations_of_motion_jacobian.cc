@@ -198,14 +198,55 @@ void StabilityToBody(double alpha, double* c, Eigen::Matrix<double, 6, kFlightVa
 }
 
 // d outputs / d x = d outputs / d fc * d fc / d x over the flight variables
-// the outputs depend on (a few of the 15: a general 6 x 15 by 15 x 12
-// product was a tenth of a simulation).
+// the outputs depend on and the states those depend on (a few of 15 and of
+// 12: a general 6 x 15 by 15 x 12 product was a tenth of a simulation).
 Eigen::Matrix<double, 6, kStateSize> ChainToState(
     const Eigen::Matrix<double, 6, kFlightVariableCount>& d_flight, const FlightJacobian& dfc) {
   Eigen::Matrix<double, 6, kStateSize> out = Eigen::Matrix<double, 6, kStateSize>::Zero();
-  for (int j = 0; j < kFlightVariableCount; ++j)
-    if (!d_flight.col(j).isZero()) out.noalias() += d_flight.col(j) * dfc.row(j);
+  for (int j = 0; j < kFlightVariableCount; ++j) {
+    if (d_flight.col(j).isZero()) continue;
+    for (int k = 0; k < kStateSize; ++k)
+      if (dfc(j, k) != 0.0) out.col(k) += d_flight.col(j) * dfc(j, k);
+  }
   return out;
+}
+
+// AircraftFlightCondition (model/aircraft.h over model/air_data.h) from the
+// Euler-angle sines already at hand: the same formulas, one evaluation of
+// the rotation instead of two.
+FlightCondition<double> FlightConditionOf(const Aircraft& ac, const StateVector& x,
+                                          const InputVector& u, const Eigen::Matrix3d& body_from_ned) {
+  FlightCondition<double> fc;
+  const Eigen::Vector3d vel = x.segment<3>(kStateU);
+  fc.vel_air_body = vel - body_from_ned * ac.wind_ned;
+  const AirAngles<double> air = AirAnglesFromVelocity(fc.vel_air_body);
+  const double altitude = -x[kStateDown];
+  double offset = 0.0;
+  if (ac.temperature_input >= 0) offset = u[ac.temperature_input] - StandardTemperature(altitude);
+  const AtmosphereState<double> atm = StandardAtmosphere(altitude, offset);
+  const double v = air.airspeed;
+  const AircraftGeometry& g = ac.geometry;
+  fc[FlightVariable::kAirspeed] = v;
+  fc[FlightVariable::kAlpha] = air.alpha;
+  fc[FlightVariable::kBeta] = air.beta;
+  fc[FlightVariable::kP] = x[kStateP];
+  fc[FlightVariable::kQ] = x[kStateQ];
+  fc[FlightVariable::kR] = x[kStateR];
+  fc[FlightVariable::kPHat] = x[kStateP] * (g.span_m / 2.0) / v;
+  fc[FlightVariable::kQHat] = x[kStateQ] * (g.chord_m / 2.0) / v;
+  fc[FlightVariable::kRHat] = x[kStateR] * (g.span_m / 2.0) / v;
+  fc[FlightVariable::kMach] = v / atm.speed_of_sound;
+  fc[FlightVariable::kQbar] = 0.5 * atm.density * v * v;
+  fc[FlightVariable::kAltitude] = altitude;
+  fc[FlightVariable::kDensity] = atm.density;
+  fc[FlightVariable::kTemperature] = atm.temperature;
+  fc[FlightVariable::kStaticPressure] = atm.pressure;
+  if (ac.density_input >= 0 || ac.fixed_density_kg_m3 > 0.0) {
+    const double rho = ac.density_input >= 0 ? u[ac.density_input] : ac.fixed_density_kg_m3;
+    fc[FlightVariable::kDensity] = rho;
+    fc[FlightVariable::kQbar] = 0.5 * rho * v * v;
+  }
+  return fc;
 }
 
 }  // namespace
@@ -217,32 +258,39 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
   AEROID_CHECK(u.size() == ac.num_inputs());
   Eigen::Matrix<double, kStateSize, kStateSize>& js = jacobian->d_state;
 
-  const FlightCondition<double> fc = AircraftFlightCondition(ac, x.data(), u.data());
   const EulerTrig trig(x);
+  const Eigen::Matrix3d body_from_ned = BodyFromNedOf(trig);
+  const FlightCondition<double> fc = FlightConditionOf(ac, x, u, body_from_ned);
   FlightJacobian dfc;
   FlightConditionStateJacobian(ac, trig, fc, &dfc);
   const double alpha = fc[FlightVariable::kAlpha];
 
   // Aerodynamic coefficients, body axes, and d / d flight variables.
+  // The first model writes the sums, the next add to them.
   Eigen::Matrix<double, 6, 1> cb = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, kFlightVariableCount> dcb_dfc, part;
-  dcb_dfc.setZero();
+  bool first = true;
+  auto add = [&](const Eigen::Matrix<double, 6, 1>& c) {
+    cb += c;
+    if (!first) dcb_dfc += part;
+    first = false;
+  };
   auto add_model = [&](const BoundModel& b, CoefficientAxes axes) {
-    std::array<double, 6> c;
-    EvaluateBoundWithFlightJacobian(b, fc, u, c.data(), &part);
-    if (axes == CoefficientAxes::kStability) StabilityToBody(alpha, c.data(), &part);
-    for (int i = 0; i < 6; ++i) cb[i] += c[i];
-    dcb_dfc += part;
+    Eigen::Matrix<double, 6, 1> c;
+    Eigen::Matrix<double, 6, kFlightVariableCount>* d = first ? &dcb_dfc : &part;
+    EvaluateBoundWithFlightJacobian(b, fc, u, c.data(), d);
+    if (axes == CoefficientAxes::kStability) StabilityToBody(alpha, c.data(), d);
+    add(c);
   };
   if (ac.baseline.bound()) add_model(ac.baseline, ac.baseline_axes);
   if (increment) {
     Eigen::Matrix<double, 6, 1> ci;
-    increment->Evaluate(fc, u, &ci, &part);
-    cb += ci;
-    dcb_dfc += part;
+    increment->Evaluate(fc, u, &ci, first ? &dcb_dfc : &part);
+    add(ci);
   } else if (ac.increment.bound()) {
     add_model(ac.increment, ac.increment_axes);
   }
+  if (first) dcb_dfc.setZero();
   const Eigen::Matrix<double, 6, kStateSize> dcb = ChainToState(dcb_dfc, dfc);
 
   const AircraftGeometry& g = ac.geometry;
@@ -291,10 +339,12 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
   const double q = w.y(), r = w.z(), aa = q * sf + r * cf, bb = q * cf - r * sf;
   const double tt = std::tan(theta), sec = 1.0 / ct;
   const Eigen::Vector3d euler_dot(w.x() + aa * tt, bb, aa / ct);
-  const Eigen::Matrix3d body_from_ned = BodyFromNedOf(trig);
   const Eigen::Vector3d pos_dot = body_from_ned.transpose() * v;
 
-  const Block3 dsf = (daero_f + ke * deng_f) / mp.mass_kg;
+  // A measured thrust (or none) does not move with the state.
+  const bool engine_moves = ac.engine.kind == EngineModel::Kind::kModel;
+  const Block3 dsf = engine_moves ? Block3((daero_f + ke * deng_f) / mp.mass_kg)
+                                  : Block3(daero_f / mp.mass_kg);
   jacobian->d_specific_force = dsf;
   Block3 dvdot = dsf;
   dvdot.block<3, 3>(0, kStateU) -= Cross(w);
@@ -302,7 +352,8 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
   dvdot.col(kStatePhi) += Eigen::Vector3d(0.0, gr * cf * ct, -gr * sf * ct);
   dvdot.col(kStateTheta) += Eigen::Vector3d(-gr * ct, -gr * sf * st, -gr * cf * st);
   js.block<3, kStateSize>(kStateU, 0) = dvdot;
-  Block3 dm = daero_m + ke * deng_m;
+  Block3 dm = daero_m;
+  if (engine_moves) dm += ke * deng_m;
   dm.block<3, 3>(0, kStateP) -= Cross(w) * mp.inertia_body - Cross(iw);
   js.block<3, kStateSize>(kStateP, 0) = mp.inverse_inertia_body * dm;
   // Euler rates: A = q sf + r cf, B = q cf - r sf (dA/dphi = B, dB/dphi = -A).
