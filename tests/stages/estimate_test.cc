@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
@@ -73,6 +74,21 @@ TEST(Estimate, RejectsANonPositiveTauAndAnUnknownChannel) {
   options.outputs = {"alpha", "nz"};
   EXPECT_FALSE(options.IsValid(&error));
   EXPECT_NE(error.find("nz"), std::string::npos);
+}
+
+TEST(Estimate, ReadsTheMlToleranceAndRejectsOneOutsideZeroToOne) {
+  EstimateOptions options;
+  options.structure = "x.toml";
+  EXPECT_EQ(options.ml_tolerance, 1e-7);  // the default of every workflow that does not set it
+  ReadOptionsToml(toml::parse("ml_tolerance = 1e-4\n"), "test.toml", &options);
+  EXPECT_EQ(options.ml_tolerance, 1e-4);
+  std::string error;
+  EXPECT_TRUE(options.IsValid(&error)) << error;
+  for (double bad : {0.0, 1.0, -1e-4, std::numeric_limits<double>::quiet_NaN()}) {
+    options.ml_tolerance = bad;
+    EXPECT_FALSE(options.IsValid(&error)) << bad;
+    EXPECT_NE(error.find("ml_tolerance"), std::string::npos) << error;
+  }
 }
 
 TEST(AircraftConfig, ReadsTheHfb320WithANullBaselineAndAMeasuredThrust) {
