@@ -21,21 +21,53 @@ namespace {
 // reads one state).
 using Sens = Eigen::Matrix<double, kStateSize, Eigen::Dynamic, Eigen::RowMajor>;
 
-// out = m * s over the non-zero entries of m, on the raw rows (Eigen's
-// dynamic-size row expressions cost more than the arithmetic of a row of a
-// dozen columns).
-template <typename M, typename Out>
-void SparseTimes(const M& m, const Sens& s, Out* out) {
-  out->setZero();
-  const int nc = static_cast<int>(s.cols());
+// out = m * s over the non-zero entries of m and of s's rows (a
+// longitudinal case's lateral sensitivities stay zero), on the raw rows:
+// Eigen's dynamic-size row expressions cost more than the arithmetic of a
+// row of a dozen columns. Up to 16 columns the row length is a constant the
+// compiler unrolls.
+template <int kCols, typename M, typename Out>
+void SparseTimesOf(const M& m, const Sens& s, int nc, Out* out) {
+  const int n = kCols > 0 ? kCols : nc;
+  std::array<int, kStateSize> live;  // the rows of s with a non-zero
+  int num_live = 0;
+  for (int k = 0; k < kStateSize; ++k) {
+    const double* sk = s.row(k).data();
+    for (int c = 0; c < n; ++c)
+      if (sk[c] != 0.0) {
+        live[num_live++] = k;
+        break;
+      }
+  }
   for (int r = 0; r < m.rows(); ++r) {
     double* __restrict o = out->row(r).data();
-    for (int k = 0; k < kStateSize; ++k) {
+    for (int c = 0; c < n; ++c) o[c] = 0.0;
+    for (int t = 0; t < num_live; ++t) {
+      const int k = live[t];
       const double a = m(r, k);
       if (a == 0.0) continue;
       const double* __restrict sk = s.row(k).data();
-      for (int c = 0; c < nc; ++c) o[c] += a * sk[c];
+      for (int c = 0; c < n; ++c) o[c] += a * sk[c];
     }
+  }
+}
+
+template <typename M, typename Out>
+void SparseTimes(const M& m, const Sens& s, Out* out) {
+  const int nc = static_cast<int>(s.cols());
+  switch (nc) {
+#define AEROID_SPARSE_TIMES_CASE(n) \
+  case n:                           \
+    return SparseTimesOf<n>(m, s, nc, out);
+    AEROID_SPARSE_TIMES_CASE(1) AEROID_SPARSE_TIMES_CASE(2) AEROID_SPARSE_TIMES_CASE(3)
+    AEROID_SPARSE_TIMES_CASE(4) AEROID_SPARSE_TIMES_CASE(5) AEROID_SPARSE_TIMES_CASE(6)
+    AEROID_SPARSE_TIMES_CASE(7) AEROID_SPARSE_TIMES_CASE(8) AEROID_SPARSE_TIMES_CASE(9)
+    AEROID_SPARSE_TIMES_CASE(10) AEROID_SPARSE_TIMES_CASE(11) AEROID_SPARSE_TIMES_CASE(12)
+    AEROID_SPARSE_TIMES_CASE(13) AEROID_SPARSE_TIMES_CASE(14) AEROID_SPARSE_TIMES_CASE(15)
+    AEROID_SPARSE_TIMES_CASE(16)
+#undef AEROID_SPARSE_TIMES_CASE
+    default:
+      return SparseTimesOf<0>(m, s, nc, out);
   }
 }
 
