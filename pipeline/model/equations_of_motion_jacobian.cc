@@ -93,13 +93,20 @@ std::array<Eigen::Matrix3d, 3> BodyFromNedRates(const EulerTrig& e) {
 void FlightConditionStateJacobian(const Aircraft& ac, const EulerTrig& trig,
                                   const FlightCondition<double>& fc, FlightJacobian* d) {
   d->setZero();
-  // d vel_air_body / d x: identity on u v w, and -dR/d(euler) wind in a wind.
-  Block3 dva = Block3::Zero();
-  dva.block<3, 3>(0, kStateU).setIdentity();
-  if (!ac.wind_ned.isZero()) {
+  // d vel_air_body / d x: identity on u v w, and -dR/d(euler) wind in a
+  // wind (the only other columns).
+  const bool wind = !ac.wind_ned.isZero();
+  Eigen::Matrix3d dva_euler = Eigen::Matrix3d::Zero();
+  if (wind) {
     const auto dr = BodyFromNedRates(trig);
-    for (int k = 0; k < 3; ++k) dva.col(kStatePhi + k) = -dr[k] * ac.wind_ned;
+    for (int k = 0; k < 3; ++k) dva_euler.col(k) = -dr[k] * ac.wind_ned;
   }
+  auto chain = [&](const Eigen::RowVector3d& g) {
+    Row out = Row::Zero();
+    out.segment<3>(kStateU) = g;
+    if (wind) out.segment<3>(kStatePhi) = g * dva_euler;
+    return out;
+  };
   const Eigen::Vector3d& va = fc.vel_air_body;
   const double v = fc[FlightVariable::kAirspeed];
   const double xz2 = va.x() * va.x() + va.z() * va.z(), xz = std::sqrt(xz2);
@@ -107,10 +114,10 @@ void FlightConditionStateJacobian(const Aircraft& ac, const EulerTrig& trig,
   const Eigen::RowVector3d dalpha_dva(-va.z() / xz2, 0.0, va.x() / xz2);
   const Eigen::RowVector3d dbeta_dva =
       Eigen::RowVector3d(-va.y() * va.x(), xz2, -va.y() * va.z()) / (v * v * xz);
-  const Row dv = dv_dva * dva;
+  const Row dv = chain(dv_dva);
   d->row(Fv(FlightVariable::kAirspeed)) = dv;
-  d->row(Fv(FlightVariable::kAlpha)) = dalpha_dva * dva;
-  d->row(Fv(FlightVariable::kBeta)) = dbeta_dva * dva;
+  d->row(Fv(FlightVariable::kAlpha)) = chain(dalpha_dva);
+  d->row(Fv(FlightVariable::kBeta)) = chain(dbeta_dva);
   const double half_b = ac.geometry.span_m / 2.0, half_c = ac.geometry.chord_m / 2.0;
   const StateIndex rate[3] = {kStateP, kStateQ, kStateR};
   const FlightVariable hat[3] = {FlightVariable::kPHat, FlightVariable::kQHat,
