@@ -54,7 +54,8 @@ void IncrementAtPoint::Evaluate(const FlightCondition<double>& fc, const InputVe
   model_.FillDerivedVariables(&v);
   model_.Evaluate(v, theta_, &eval_);
   const double alpha = v[V::kAlpha];
-  rotation_ = BodyFromCoefficients(alpha);
+  const double ca = std::cos(alpha), sa = std::sin(alpha);
+  rotation_ = BodyFromCoefficients(ca, sa);
   const Eigen::Map<const Eigen::Matrix<double, kCoefficientCount, 1>> c(eval_.coefficient.data());
   *coefficients = rotation_ * c;
 
@@ -65,7 +66,6 @@ void IncrementAtPoint::Evaluate(const FlightCondition<double>& fc, const InputVe
   const ReferenceGeometry& g = model_.reference();
   const double speed = v[V::kAirspeed], inv2v = 1.0 / (2.0 * speed);
   const double inv2v2 = 1.0 / (2.0 * speed * speed);
-  const double ca = std::cos(alpha), sa = std::sin(alpha);
   const double ps = v[V::kP] * ca + v[V::kR] * sa, rs = v[V::kR] * ca - v[V::kP] * sa;
   for (IncrementVariable iv : used_variables_) {
     Eigen::Matrix<double, 6, 1> d = Eigen::Matrix<double, 6, 1>::Zero();

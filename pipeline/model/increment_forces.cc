@@ -41,8 +41,12 @@ Eigen::Matrix<double, 6, 6> BodyFromStabilityCoefficientsDAlpha(double alpha) {
 }
 
 CoefficientRotation BodyFromCoefficients(double alpha) {
+  return BodyFromCoefficients(std::cos(alpha), std::sin(alpha));
+}
+
+CoefficientRotation BodyFromCoefficients(double cos_alpha, double sin_alpha) {
   CoefficientRotation b = CoefficientRotation::Zero();
-  b.leftCols<6>() = BodyFromStabilityCoefficients(alpha);
+  b.leftCols<6>() = Rotation(cos_alpha, sin_alpha);
   b(static_cast<int>(BodyAxis::kX), static_cast<int>(Coefficient::kCX)) = 1.0;
   b(static_cast<int>(BodyAxis::kZ), static_cast<int>(Coefficient::kCZ)) = 1.0;
   b(static_cast<int>(BodyAxis::kRoll), static_cast<int>(Coefficient::kCl)) = 1.0;

@@ -31,6 +31,8 @@ Eigen::Matrix<double, 6, 6> BodyFromStabilityCoefficientsDAlpha(double alpha);
 // for the stability-axis ones, then the body-axis CX, CZ, Cl, Cn unrotated.
 using CoefficientRotation = Eigen::Matrix<double, 6, kCoefficientCount>;
 CoefficientRotation BodyFromCoefficients(double alpha);
+// The same from cos(alpha) and sin(alpha) already at hand.
+CoefficientRotation BodyFromCoefficients(double cos_alpha, double sin_alpha);
 CoefficientRotation BodyFromCoefficientsDAlpha(double alpha);
 
 struct BodyIncrement {
