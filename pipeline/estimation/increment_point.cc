@@ -16,10 +16,14 @@ namespace {
 using V = IncrementVariable;
 // The primary increment variables the flight condition carries.
 constexpr std::pair<V, FlightVariable> kFlightVariables[] = {
-    {V::kAlpha, FlightVariable::kAlpha}, {V::kBeta, FlightVariable::kBeta},
-    {V::kMach, FlightVariable::kMach},   {V::kQbar, FlightVariable::kQbar},
-    {V::kAirspeed, FlightVariable::kAirspeed}, {V::kP, FlightVariable::kP},
-    {V::kQ, FlightVariable::kQ},         {V::kR, FlightVariable::kR}};
+    {V::kAlpha, FlightVariable::kAlpha},
+    {V::kBeta, FlightVariable::kBeta},
+    {V::kMach, FlightVariable::kMach},
+    {V::kQbar, FlightVariable::kQbar},
+    {V::kAirspeed, FlightVariable::kAirspeed},
+    {V::kP, FlightVariable::kP},
+    {V::kQ, FlightVariable::kQ},
+    {V::kR, FlightVariable::kR}};
 }  // namespace
 
 IncrementAtPoint::IncrementAtPoint(const Aircraft& aircraft, const IncrementModel& model,
@@ -74,14 +78,30 @@ void IncrementAtPoint::Evaluate(const FlightCondition<double>& fc, const InputVe
       if (dk != 0.0) d += dk * rotation_.col(k);
     }
     switch (iv) {
-      case V::kAlpha: col(FlightVariable::kAlpha) += d; break;
-      case V::kBeta: col(FlightVariable::kBeta) += d; break;
-      case V::kMach: col(FlightVariable::kMach) += d; break;
-      case V::kQbar: col(FlightVariable::kQbar) += d; break;
-      case V::kAirspeed: col(FlightVariable::kAirspeed) += d; break;
-      case V::kP: col(FlightVariable::kP) += d; break;
-      case V::kQ: col(FlightVariable::kQ) += d; break;
-      case V::kR: col(FlightVariable::kR) += d; break;
+      case V::kAlpha:
+        col(FlightVariable::kAlpha) += d;
+        break;
+      case V::kBeta:
+        col(FlightVariable::kBeta) += d;
+        break;
+      case V::kMach:
+        col(FlightVariable::kMach) += d;
+        break;
+      case V::kQbar:
+        col(FlightVariable::kQbar) += d;
+        break;
+      case V::kAirspeed:
+        col(FlightVariable::kAirspeed) += d;
+        break;
+      case V::kP:
+        col(FlightVariable::kP) += d;
+        break;
+      case V::kQ:
+        col(FlightVariable::kQ) += d;
+        break;
+      case V::kR:
+        col(FlightVariable::kR) += d;
+        break;
       case V::kPHat:
         col(FlightVariable::kP) += d * (g.span * inv2v);
         col(FlightVariable::kAirspeed) -= d * (v[V::kP] * g.span * inv2v2);
@@ -109,7 +129,8 @@ void IncrementAtPoint::Evaluate(const FlightCondition<double>& fc, const InputVe
         col(FlightVariable::kAlpha) -= d * (ps * g.span * inv2v);
         col(FlightVariable::kAirspeed) -= d * (rs * g.span * inv2v2);
         break;
-      default: break;  // controls: inputs, not states
+      default:
+        break;  // controls: inputs, not states
     }
   }
   // The rotation's own alpha dependence (d/d alpha of increment_forces.h's

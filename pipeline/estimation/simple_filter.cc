@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "core/error.h"
 #include "estimation/increment_binding.h"
@@ -52,23 +53,18 @@ void SparseTimesOf(const M& m, const Sens& s, int nc, Out* out) {
   }
 }
 
+// The kernels for 0 (any length) to 16 columns.
+template <typename M, typename Out, int... kN>
+constexpr auto SparseTimesKernels(std::integer_sequence<int, kN...>) {
+  return std::array{&SparseTimesOf<kN, M, Out>...};
+}
+
 template <typename M, typename Out>
 void SparseTimes(const M& m, const Sens& s, Out* out) {
+  static constexpr auto kKernels =
+      SparseTimesKernels<M, Out>(std::make_integer_sequence<int, 17>());
   const int nc = static_cast<int>(s.cols());
-  switch (nc) {
-#define AEROID_SPARSE_TIMES_CASE(n) \
-  case n:                           \
-    return SparseTimesOf<n>(m, s, nc, out);
-    AEROID_SPARSE_TIMES_CASE(1) AEROID_SPARSE_TIMES_CASE(2) AEROID_SPARSE_TIMES_CASE(3)
-    AEROID_SPARSE_TIMES_CASE(4) AEROID_SPARSE_TIMES_CASE(5) AEROID_SPARSE_TIMES_CASE(6)
-    AEROID_SPARSE_TIMES_CASE(7) AEROID_SPARSE_TIMES_CASE(8) AEROID_SPARSE_TIMES_CASE(9)
-    AEROID_SPARSE_TIMES_CASE(10) AEROID_SPARSE_TIMES_CASE(11) AEROID_SPARSE_TIMES_CASE(12)
-    AEROID_SPARSE_TIMES_CASE(13) AEROID_SPARSE_TIMES_CASE(14) AEROID_SPARSE_TIMES_CASE(15)
-    AEROID_SPARSE_TIMES_CASE(16)
-#undef AEROID_SPARSE_TIMES_CASE
-    default:
-      return SparseTimesOf<0>(m, s, nc, out);
-  }
+  kKernels[nc < static_cast<int>(kKernels.size()) ? nc : 0](m, s, nc, out);
 }
 
 constexpr double kMinAirspeed = 1.0;     // m/s
@@ -158,8 +154,8 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
                        : std::isinf(settings.tau[s]) ? 1.0
                                                      : std::exp(-data.dt / settings.tau[s]);
 
-  const bool updates = std::any_of(kappa_nominal.begin(), kappa_nominal.end(),
-                                   [](double k) { return k != 1.0; });
+  const bool updates =
+      std::any_of(kappa_nominal.begin(), kappa_nominal.end(), [](double k) { return k != 1.0; });
   // d x_meas / d theta is non-zero only in the bias columns of state outputs.
   auto meas_sens = [&](const MeasuredState& m, int s, const BiasColumn& b) -> double {
     return b.output < kStateOutputCount ? -m.d_outputs(s, b.output) : 0.0;
@@ -262,8 +258,7 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
       if (!coefficient_used[coef]) continue;
       d_stab.col(coef).setZero();
       for (int r = 0; r < 6; ++r)
-        if (t(r, coef) != 0.0)
-          d_stab.col(coef) += t(r, coef) * jac.d_increment.col(r);
+        if (t(r, coef) != 0.0) d_stab.col(coef) += t(r, coef) * jac.d_increment.col(r);
     }
     if (accel) SparseTimes(jac.d_specific_force, s, &dy_accel);
     SparseTimes(jac.d_state, s, sdot);
@@ -326,7 +321,8 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
       x[s] = k * x[s] + (1.0 - k) * xm;
       if (want_jacobians) {
         sens.row(s) *= k;
-        for (const BiasColumn& b : bias_columns) sens(s, b.column) += (1.0 - k) * meas_sens(m, s, b);
+        for (const BiasColumn& b : bias_columns)
+          sens(s, b.column) += (1.0 - k) * meas_sens(m, s, b);
         for (size_t c = 0; c < num_delays; ++c)
           sens(s, first_delay + c) += (1.0 - k) * delay_meas_sens(m, s, c, i, false);
       }
@@ -337,10 +333,9 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
     if (!dynamics(x, sens, &xdot, &a_sens, true)) return false;
     if (accelerometer_offset) {  // f + omegadot x r + omega x (omega x r)
       const Eigen::Vector3d omega = x.segment<3>(kStateP), omega_dot = xdot.segment<3>(kStateP);
-      yhat.segment<3>(kFirstSpecificForceOutput) += AccelerometerReading(
-          Eigen::Vector3d::Zero(), omega, omega_dot,
-                                             data.sensors.accelerometer, &acc_d_omega,
-                                             &acc_d_omega_dot);
+      yhat.segment<3>(kFirstSpecificForceOutput) +=
+          AccelerometerReading(Eigen::Vector3d::Zero(), omega, omega_dot,
+                               data.sensors.accelerometer, &acc_d_omega, &acc_d_omega_dot);
       if (want_jacobians)
         dy_accel.noalias() += acc_d_omega.lazyProduct(sens.middleRows<3>(kStateP)) +
                               acc_d_omega_dot.lazyProduct(a_sens.middleRows<3>(kStateP));

@@ -63,8 +63,12 @@ AtmosphereRates AtmosphereAltitudeRates(double z, const FlightCondition<double>&
 struct EulerTrig {
   double cf, sf, ct, st, cp, sp;
   explicit EulerTrig(const StateVector& x)
-      : cf(std::cos(x[kStatePhi])), sf(std::sin(x[kStatePhi])), ct(std::cos(x[kStateTheta])),
-        st(std::sin(x[kStateTheta])), cp(std::cos(x[kStatePsi])), sp(std::sin(x[kStatePsi])) {}
+      : cf(std::cos(x[kStatePhi])),
+        sf(std::sin(x[kStatePhi])),
+        ct(std::cos(x[kStateTheta])),
+        st(std::sin(x[kStateTheta])),
+        cp(std::cos(x[kStatePsi])),
+        sp(std::sin(x[kStatePsi])) {}
 };
 
 // BodyFromNed (model/frames.h), the same products from the same sines.
@@ -82,8 +86,8 @@ std::array<Eigen::Matrix3d, 3> BodyFromNedRates(const EulerTrig& e) {
   std::array<Eigen::Matrix3d, 3> d;
   d[0] << 0.0, 0.0, 0.0, cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct,
       -sf * st * cp + cf * sp, -sf * st * sp - cf * cp, -sf * ct;
-  d[1] << -st * cp, -st * sp, -ct, sf * ct * cp, sf * ct * sp, -sf * st, cf * ct * cp,
-      cf * ct * sp, -cf * st;
+  d[1] << -st * cp, -st * sp, -ct, sf * ct * cp, sf * ct * sp, -sf * st, cf * ct * cp, cf * ct * sp,
+      -cf * st;
   d[2] << -ct * sp, ct * cp, 0.0, -sf * st * sp - cf * cp, sf * st * cp - cf * sp, 0.0,
       -cf * st * sp + sf * cp, cf * st * cp + sf * sp, 0.0;
   return d;
@@ -160,7 +164,8 @@ void EvaluateBoundWithFlightJacobian(const BoundModel& b, const FlightCondition<
   for (int i = 0; i < ni; ++i) {
     const InputSource& s = b.sources[i];
     in[i] = s.offset;
-    if (s.kind == InputSource::Kind::kFlightVariable) in[i] = s.scale * fc.value[s.index] + s.offset;
+    if (s.kind == InputSource::Kind::kFlightVariable)
+      in[i] = s.scale * fc.value[s.index] + s.offset;
     if (s.kind == InputSource::Kind::kAircraftInput) in[i] = s.scale * u[s.index] + s.offset;
   }
   thread_local std::vector<double> jac;
@@ -222,7 +227,8 @@ Eigen::Matrix<double, 6, kStateSize> ChainToState(
 // Euler-angle sines already at hand: the same formulas, one evaluation of
 // the rotation instead of two.
 FlightCondition<double> FlightConditionOf(const Aircraft& ac, const StateVector& x,
-                                          const InputVector& u, const Eigen::Matrix3d& body_from_ned) {
+                                          const InputVector& u,
+                                          const Eigen::Matrix3d& body_from_ned) {
   FlightCondition<double> fc;
   const Eigen::Vector3d vel = x.segment<3>(kStateU);
   fc.vel_air_body = vel - body_from_ned * ac.wind_ned;
@@ -260,8 +266,7 @@ FlightCondition<double> FlightConditionOf(const Aircraft& ac, const StateVector&
 
 StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVector& x,
                                              const InputVector& u, StateJacobian* jacobian,
-                                             DynamicsOutputs* outputs,
-                                             PointIncrement* increment) {
+                                             DynamicsOutputs* outputs, PointIncrement* increment) {
   AEROID_CHECK(u.size() == ac.num_inputs());
   Eigen::Matrix<double, kStateSize, kStateSize>& js = jacobian->d_state;
 
@@ -310,7 +315,8 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
       Eigen::Vector3d(qs * g.span_m * cb[3], qs * g.chord_m * cb[4], qs * g.span_m * cb[5]) +
       r_aero.cross(aero_f);
   const Block3 daero_f = cb.head<3>() * dqs + qs * dcb.topRows<3>();
-  Block3 daero_m = arm.cwiseProduct(cb.tail<3>()) * dqs + qs * arm.asDiagonal() * dcb.bottomRows<3>();
+  Block3 daero_m =
+      arm.cwiseProduct(cb.tail<3>()) * dqs + qs * arm.asDiagonal() * dcb.bottomRows<3>();
   if (!r_aero.isZero()) daero_m += Cross(r_aero) * daero_f;
 
   // Engine, unscaled.
@@ -350,8 +356,8 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
 
   // A measured thrust (or none) does not move with the state.
   const bool engine_moves = ac.engine.kind == EngineModel::Kind::kModel;
-  const Block3 dsf = engine_moves ? Block3((daero_f + ke * deng_f) / mp.mass_kg)
-                                  : Block3(daero_f / mp.mass_kg);
+  const Block3 dsf =
+      engine_moves ? Block3((daero_f + ke * deng_f) / mp.mass_kg) : Block3(daero_f / mp.mass_kg);
   jacobian->d_specific_force = dsf;
   Block3 dvdot = dsf;
   dvdot.block<3, 3>(0, kStateU) -= Cross(w);
@@ -417,8 +423,7 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
 
 StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVector& x,
                                              const InputVector& u, DynamicsJacobian* jacobian,
-                                             DynamicsOutputs* outputs,
-                                             PointIncrement* increment) {
+                                             DynamicsOutputs* outputs, PointIncrement* increment) {
   StateJacobian j;
   const StateVector xdot = StateDerivativeWithStateJacobian(ac, x, u, &j, outputs, increment);
   const int nu = ac.num_inputs();

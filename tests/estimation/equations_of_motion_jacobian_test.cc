@@ -145,13 +145,12 @@ TEST(ClosedFormStateJacobian, EqualsTheJetJacobianOnTheShippedAircraftInEveryVar
         StateVector x;
         InputVector u;
         RandomPoint(s, &rng, &x, &u);
-        const std::string where = std::string(sh.aircraft) + ", " + v.name + ", trial " +
-                                  std::to_string(trial);
+        const std::string where =
+            std::string(sh.aircraft) + ", " + v.name + ", trial " + std::to_string(trial);
         DynamicsJacobian jet, bound, hook;
         DynamicsOutputs o_jet, o_bound, o_hook;
         const StateVector a = StateDerivativeWithJacobian(s.aircraft, x, u, &jet, &o_jet);
-        const StateVector b =
-            StateDerivativeWithStateJacobian(s.aircraft, x, u, &bound, &o_bound);
+        const StateVector b = StateDerivativeWithStateJacobian(s.aircraft, x, u, &bound, &o_bound);
         const StateVector c =
             StateDerivativeWithStateJacobian(s.aircraft, x, u, &hook, &o_hook, &point);
         const double tol = 1e-12 * (1.0 + a.cwiseAbs().maxCoeff());
@@ -172,13 +171,12 @@ TEST(ClosedFormStateJacobian, EqualsTheJetJacobianOnTheShippedAircraftInEveryVar
                 << where << ", flight variable " << k;
         }
         // The increment's parameter gradients come from the same point.
-        const IncrementVariables vars = IncrementVariablesAt(
-            s.aircraft, s.model, o_hook.flight_condition, u);
+        const IncrementVariables vars =
+            IncrementVariablesAt(s.aircraft, s.model, o_hook.flight_condition, u);
         IncrementEvaluation e = s.model.MakeEvaluation();
         s.model.Evaluate(vars, s.theta, &e);
         for (int j = 0; j < s.model.parameter_count(); ++j)
-          EXPECT_EQ(point.evaluation().d_coefficient_d_parameter[j],
-                    e.d_coefficient_d_parameter[j])
+          EXPECT_EQ(point.evaluation().d_coefficient_d_parameter[j], e.d_coefficient_d_parameter[j])
               << where << ", parameter " << j;
       }
     }
