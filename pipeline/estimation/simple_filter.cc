@@ -2,10 +2,13 @@
 // allocation inside the loop (buffers are sized once per maneuver).
 #include "estimation/simple_filter.h"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "core/error.h"
 #include "estimation/increment_binding.h"
+#include "estimation/increment_point.h"
 #include "model/equations_of_motion.h"
 #include "model/frames.h"
 #include "model/increment_forces.h"
@@ -19,13 +22,49 @@ namespace {
 // reads one state).
 using Sens = Eigen::Matrix<double, kStateSize, Eigen::Dynamic, Eigen::RowMajor>;
 
-// out = m * s over the non-zero entries of m.
+// out = m * s over the non-zero entries of m and of s's rows (a
+// longitudinal case's lateral sensitivities stay zero), on the raw rows:
+// Eigen's dynamic-size row expressions cost more than the arithmetic of a
+// row of a dozen columns. Up to 16 columns the row length is a constant the
+// compiler unrolls.
+template <int kCols, typename M, typename Out>
+void SparseTimesOf(const M& m, const Sens& s, int nc, Out* out) {
+  const int n = kCols > 0 ? kCols : nc;
+  std::array<int, kStateSize> live;  // the rows of s with a non-zero
+  int num_live = 0;
+  for (int k = 0; k < kStateSize; ++k) {
+    const double* sk = s.row(k).data();
+    for (int c = 0; c < n; ++c)
+      if (sk[c] != 0.0) {
+        live[num_live++] = k;
+        break;
+      }
+  }
+  for (int r = 0; r < m.rows(); ++r) {
+    double* __restrict o = out->row(r).data();
+    for (int c = 0; c < n; ++c) o[c] = 0.0;
+    for (int t = 0; t < num_live; ++t) {
+      const int k = live[t];
+      const double a = m(r, k);
+      if (a == 0.0) continue;
+      const double* __restrict sk = s.row(k).data();
+      for (int c = 0; c < n; ++c) o[c] += a * sk[c];
+    }
+  }
+}
+
+// The kernels for 0 (any length) to 16 columns.
+template <typename M, typename Out, int... kN>
+constexpr auto SparseTimesKernels(std::integer_sequence<int, kN...>) {
+  return std::array{&SparseTimesOf<kN, M, Out>...};
+}
+
 template <typename M, typename Out>
 void SparseTimes(const M& m, const Sens& s, Out* out) {
-  out->setZero();
-  for (int r = 0; r < m.rows(); ++r)
-    for (int k = 0; k < kStateSize; ++k)
-      if (m(r, k) != 0.0) out->row(r) += m(r, k) * s.row(k);
+  static constexpr auto kKernels =
+      SparseTimesKernels<M, Out>(std::make_integer_sequence<int, 17>());
+  const int nc = static_cast<int>(s.cols());
+  kKernels[nc < static_cast<int>(kKernels.size()) ? nc : 0](m, s, nc, out);
 }
 
 constexpr double kMinAirspeed = 1.0;     // m/s
@@ -115,6 +154,8 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
                        : std::isinf(settings.tau[s]) ? 1.0
                                                      : std::exp(-data.dt / settings.tau[s]);
 
+  const bool updates =
+      std::any_of(kappa_nominal.begin(), kappa_nominal.end(), [](double k) { return k != 1.0; });
   // d x_meas / d theta is non-zero only in the bias columns of state outputs.
   auto meas_sens = [&](const MeasuredState& m, int s, const BiasColumn& b) -> double {
     return b.output < kStateOutputCount ? -m.d_outputs(s, b.output) : 0.0;
@@ -165,8 +206,8 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
     }
   }
 
-  IncrementEvaluation eval = model.MakeEvaluation();
-  DynamicsJacobian jac;
+  IncrementAtPoint point(ac, model, values.increment);
+  StateJacobian jac;
   DynamicsOutputs dyn;
   InputVector u(nu);
   // Output sensitivities row-major: their rows are the Jacobian's rows.
@@ -180,22 +221,25 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
   Sens b_sens(kStateSize, want_jacobians ? nc : 0), s_mid(kStateSize, want_jacobians ? nc : 0);
   StateVector x_mid, rk_k;
   Sens rk_sum(kStateSize, want_jacobians ? nc : 0), rk_s(kStateSize, want_jacobians ? nc : 0);
-  Eigen::Matrix<double, kStateSize, kStateSize> a_state;  // d xdot / d x
-  Eigen::Matrix<double, 3, kStateSize> c_state;           // d specific force / d x
   // d [xdot; specific force] / d C per Coefficient; only the columns of
   // coefficient_used are filled.
   Eigen::Matrix<double, DynamicsJacobian::kRows, kCoefficientCount> d_stab;
   std::array<bool, kCoefficientCount> coefficient_used{};
-  for (int c = 0; c < ninc; ++c)
-    coefficient_used[static_cast<int>(
-        model.parameter_coefficient(columns.increment_parameters[c]))] = true;
+  std::vector<int> column_coefficient(ninc);  // Coefficient of each increment column
+  for (int c = 0; c < ninc; ++c) {
+    column_coefficient[c] =
+        static_cast<int>(model.parameter_coefficient(columns.increment_parameters[c]));
+    coefficient_used[column_coefficient[c]] = true;
+  }
   // xdot at (xs, u) and the sensitivities' rate A S + B; with `accel` also
   // the specific-force outputs and their Jacobian.
   auto dynamics = [&](const StateVector& xs, const Sens& s, StateVector* xdot_out, Sens* sdot,
                       bool accel) {
     // Only the state columns are needed: K_e and the coefficient columns come
     // in closed form, the input columns are never used.
-    *xdot_out = want_jacobians ? StateDerivativeWithStateJacobian(ac, xs, u, &jac, &dyn)
+    // The increment is evaluated once, by `point`: its flight-variable
+    // Jacobian feeds the state Jacobian, its parameter gradients the columns.
+    *xdot_out = want_jacobians ? StateDerivativeWithStateJacobian(ac, xs, u, &jac, &dyn, &point)
                                : StateDerivative(ac, xs, u, &dyn);
     if (accel) {
       yhat.segment<3>(kFirstSpecificForceOutput) =
@@ -205,11 +249,8 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
     }
     if (!xdot_out->allFinite() || !yhat.allFinite()) return false;
     if (!want_jacobians) return true;
-    const double alpha = dyn.flight_condition[FlightVariable::kAlpha];
-    const IncrementVariables vars = IncrementVariablesAt(ac, model, dyn.flight_condition, u);
-    model.Evaluate(vars, values.increment, &eval);
-    const CoefficientRotation t = BodyFromCoefficients(alpha);
-    const int inc0 = kStateSize + nu + 1;
+    const IncrementEvaluation& eval = point.evaluation();
+    const CoefficientRotation& t = point.rotation();
     // d [xdot; sf] / d C, only the columns of the coefficients the free
     // parameters belong to, from the non-zeros of t (two or three a column):
     // the whole 15 x 6 by 6 x 10 product was a tenth of the run.
@@ -217,26 +258,20 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
       if (!coefficient_used[coef]) continue;
       d_stab.col(coef).setZero();
       for (int r = 0; r < 6; ++r)
-        if (t(r, coef) != 0.0)
-          d_stab.col(coef) += t(r, coef) * jac.matrix.block<DynamicsJacobian::kRows, 1>(0, inc0 + r);
+        if (t(r, coef) != 0.0) d_stab.col(coef) += t(r, coef) * jac.d_increment.col(r);
     }
-    a_state = jac.matrix.block<kStateSize, kStateSize>(0, 0);
-    if (accel) {
-      c_state = jac.matrix.block<3, kStateSize>(kStateSize, 0);
-      SparseTimes(c_state, s, &dy_accel);
-    }
-    SparseTimes(a_state, s, sdot);
+    if (accel) SparseTimes(jac.d_specific_force, s, &dy_accel);
+    SparseTimes(jac.d_state, s, sdot);
     for (int c = 0; c < ninc; ++c) {
-      const int j = columns.increment_parameters[c];
-      const double g = eval.d_coefficient_d_parameter[j];
+      const double g = eval.d_coefficient_d_parameter[columns.increment_parameters[c]];
       if (g == 0.0) continue;
-      const int coef = static_cast<int>(model.parameter_coefficient(j));
+      const int coef = column_coefficient[c];
       sdot->col(c) += g * d_stab.block<kStateSize, 1>(0, coef);
       if (accel) dy_accel.col(c) += g * d_stab.block<3, 1>(kStateSize, coef);
     }
     if (columns.engine_scale) {
-      sdot->col(col_ke) += jac.matrix.block<kStateSize, 1>(0, kStateSize + nu);
-      if (accel) dy_accel.col(col_ke) += jac.matrix.block<3, 1>(kStateSize, kStateSize + nu);
+      sdot->col(col_ke) += jac.d_engine_scale.head<kStateSize>();
+      if (accel) dy_accel.col(col_ke) += jac.d_engine_scale.tail<3>();
     }
     if (accel) {
       for (const BiasColumn& b : bias_columns)
@@ -255,6 +290,7 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
   // One sample's Jacobian rows.
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jac_block(
       nout, want_jacobians ? nc : 0);
+  MeasuredState m;  // of the current sample, when the states are updated
   for (int i = 0; i < n; ++i) {
     // Outputs of the predicted state.
     if (Diverged(x, wind, &h)) return false;
@@ -276,17 +312,17 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
         }
     }
     yhat.head<kStateOutputCount>() = h_value + bias.head<kStateOutputCount>();
-    // Update towards the measured state.
-    const Eigen::Matrix<double, kStateOutputCount, 1> z = measured_outputs(i);
-    const MeasuredState m = MeasuredStateFromOutputs(z, wind);
-    for (int s = 0; s < kStateSize; ++s) {
+    // Update towards the measured state (none in pure output error).
+    for (int s = 0; s < kStateSize && updates; ++s) {
+      if (s == 0) m = MeasuredStateFromOutputs(measured_outputs(i), wind);
       if (!m.measured[s] || kappa_nominal[s] == 1.0) continue;
       const double k = kappa_nominal[s];
       const double xm = s == kStatePsi ? x[s] + WrapAngle(m.x[s] - x[s]) : m.x[s];
       x[s] = k * x[s] + (1.0 - k) * xm;
       if (want_jacobians) {
         sens.row(s) *= k;
-        for (const BiasColumn& b : bias_columns) sens(s, b.column) += (1.0 - k) * meas_sens(m, s, b);
+        for (const BiasColumn& b : bias_columns)
+          sens(s, b.column) += (1.0 - k) * meas_sens(m, s, b);
         for (size_t c = 0; c < num_delays; ++c)
           sens(s, first_delay + c) += (1.0 - k) * delay_meas_sens(m, s, c, i, false);
       }
@@ -297,10 +333,9 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
     if (!dynamics(x, sens, &xdot, &a_sens, true)) return false;
     if (accelerometer_offset) {  // f + omegadot x r + omega x (omega x r)
       const Eigen::Vector3d omega = x.segment<3>(kStateP), omega_dot = xdot.segment<3>(kStateP);
-      yhat.segment<3>(kFirstSpecificForceOutput) += AccelerometerReading(
-          Eigen::Vector3d::Zero(), omega, omega_dot,
-                                             data.sensors.accelerometer, &acc_d_omega,
-                                             &acc_d_omega_dot);
+      yhat.segment<3>(kFirstSpecificForceOutput) +=
+          AccelerometerReading(Eigen::Vector3d::Zero(), omega, omega_dot,
+                               data.sensors.accelerometer, &acc_d_omega, &acc_d_omega_dot);
       if (want_jacobians)
         dy_accel.noalias() += acc_d_omega.lazyProduct(sens.middleRows<3>(kStateP)) +
                               acc_d_omega_dot.lazyProduct(a_sens.middleRows<3>(kStateP));
