@@ -20,7 +20,9 @@ add_library(aeroid_stages
   truth_grading.cc
   validate.cc
   validate_artifact.cc
+  validate_assemble.cc
   validate_coefficients.cc
+  validate_part.cc
   validate_report.cc
   validate_report_data.cc
   validate_report_json.cc

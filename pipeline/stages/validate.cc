@@ -18,7 +18,9 @@
 #include "estimation/aero_problem.h"
 #include "estimation/increment_binding.h"
 #include "estimation/model_artifact.h"
+#include "estimation/noise_level.h"
 #include "io/artifact.h"
+#include "io/maneuver_artifact.h"
 #include "io/options_toml.h"
 #include "model/atmosphere.h"
 #include "model/model_structure.h"
@@ -29,12 +31,6 @@ namespace aeroid {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// What the estimate stage ran with, from the identified model's provenance.
-struct EstimationSetup {
-  AeroProblemConfig config;
-  std::set<std::string> maneuver_sha256;  // its maneuver inputs
-};
 
 EstimationSetup ReadEstimationSetup(const std::string& path) {
   EstimationSetup s;
@@ -57,14 +53,6 @@ EstimationSetup ReadEstimationSetup(const std::string& path) {
   return s;
 }
 
-// One model to simulate: its increment values, K_e and per-maneuver locals.
-struct ModelSetup {
-  std::string name, source;
-  IncrementModel model;
-  double engine_scale = 1.0;
-  std::map<std::string, Eigen::VectorXd> locals;  // maneuver id -> locals (config layout)
-};
-
 ModelSetup ModelFromArtifact(const ModelArtifact& a, const std::string& name) {
   ModelSetup m{
       name, a.path, LoadModelStructureString(a.structure_toml, a.path), a.engine_scale, {}};
@@ -78,19 +66,6 @@ ModelSetup ModelFromArtifact(const ModelArtifact& a, const std::string& name) {
 
 std::string Stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
 
-// Calibration noise levels of the kinematic mode's outputs as the weights
-// W_j, as the estimate stage takes them; the rest from the data.
-std::map<std::string, double> Weights(const std::vector<Maneuver>& maneuvers,
-                                      const AeroProblemConfig& config,
-                                      const std::optional<Calibration>& calibration) {
-  std::map<std::string, double> given;
-  if (calibration)
-    for (int j = 0; j < kKinOutputs; ++j)
-      if (calibration->output_noise[j] > 0.0 && std::isfinite(calibration->output_noise[j]))
-        given[kKinOutputChannels[j]] = calibration->output_noise[j];
-  return ChannelWeights(maneuvers, config, given);
-}
-
 double MeanOf(const Maneuver& m, const char* channel) {
   if (!m.has(channel)) return kNaN;
   double sum = 0.0;
@@ -100,8 +75,10 @@ double MeanOf(const Maneuver& m, const char* channel) {
   return n > 0 ? sum / n : kNaN;
 }
 
+// What a part records of a maneuver: rows per `channels` (all the fitted
+// ones), NaN where absent; the bins are the assembly's.
 ManeuverValidation Describe(const Maneuver& m, const std::vector<std::string>& channels,
-                            const ValidateOptions& o, bool held_out) {
+                            bool held_out) {
   ManeuverValidation v;
   v.id = m.info.id;
   v.type = m.info.maneuver_type.empty() ? "unknown" : m.info.maneuver_type;
@@ -111,8 +88,6 @@ ManeuverValidation Describe(const Maneuver& m, const std::vector<std::string>& c
   // No Mach recorded: the mean airspeed over the standard day's speed of sound.
   if (std::isnan(v.mach) && std::isfinite(v.altitude))
     v.mach = MeanOf(m, "airspeed") / StandardAtmosphere(v.altitude).speed_of_sound;
-  v.mach_bin = BinName(o.mach_bins, v.mach, "");
-  v.altitude_bin = BinName(o.altitude_bins_m, v.altitude, " m");
   v.alpha_min = v.alpha_max = kNaN;
   if (m.has("alpha")) {
     for (double a : m.at("alpha")) {
@@ -129,65 +104,107 @@ ManeuverValidation Describe(const Maneuver& m, const std::vector<std::string>& c
   return v;
 }
 
-bool IsAngleOfRotation(const std::string& channel) { return channel == "phi" || channel == "psi"; }
-
-// Simulates every maneuver (`data[k]` already arranged for this model's
-// aircraft) in output error and measures each channel.
-void SimulateModel(const Aircraft& apriori, const ModelSetup& setup,
-                   const AeroProblemConfig& config, const std::vector<FilterData>& data,
-                   const std::vector<int>& rows, const std::vector<std::string>& channels,
-                   const std::vector<double>& weights, const ValidateOptions& o, Progress* progress,
-                   std::vector<ManeuverValidation>* out) {
-  Aircraft aircraft = WithIncrement(apriori, setup.model, setup.model.parameter_values());
-  aircraft.increment = BoundModel{};
-  aircraft.engine_scale = setup.engine_scale;
-  AeroProblem problem(aircraft, setup.model, data, config);
-  problem.SetTau(std::numeric_limits<double>::infinity());
-  MultiManeuverEstimate estimate = problem.InitialEstimate();
-  const std::vector<std::string> local_names = problem.LocalNames();
-  for (int k = 0; k < problem.num_maneuvers(); ++k) {
-    const auto it = setup.locals.find(problem.data(k).id);
-    if (it != setup.locals.end() && it->second.size() == estimate.local[k].size())
-      estimate.local[k] = it->second;
-  }
-  std::vector<ModelRun> runs(problem.num_maneuvers());
-  ParallelFor(problem.num_maneuvers(), o.num_threads, [&](int k) {
-    ModelRun& run = runs[k];
-    const ManeuverValidation& v = (*out)[rows[k]];
-    ManeuverResiduals r;
-    FilterTrace trace;
-    run.diverged = !problem.Simulate(k, estimate, &r, &trace);
-    run.channels.resize(channels.size());
-    run.cost = run.diverged ? kNaN : 0.0;
-    if (run.diverged) {
-      for (ChannelMetrics& c : run.channels) c = ComputeChannelMetrics({}, {}, 1);
-      progress->Advance();
-      return;
-    }
-    const int n = static_cast<int>(v.time.size());
-    run.simulated.setConstant(static_cast<Eigen::Index>(channels.size()), n, kNaN);
-    std::vector<double> y(n), yhat(n);
-    for (size_t c = 0; c < channels.size(); ++c) {
-      const int o_index = static_cast<int>(*FindAeroOutput(channels[c]));
-      for (int i = 0; i < n; ++i) {
-        const double sim = trace.outputs(o_index, i);
-        run.simulated(c, i) = sim;
-        y[i] = v.measured(c, i);
-        // Angles that wrap are compared the short way round.
-        yhat[i] = IsAngleOfRotation(channels[c]) && std::isfinite(y[i])
-                      ? y[i] + WrapAngle(sim - y[i])
-                      : sim;
-      }
-      run.channels[c] = ComputeChannelMetrics(y, yhat, o.whiteness_lags);
-      run.cost += 0.5 * run.channels[c].sum_sq_error / (weights[c] * weights[c]);
-    }
-    progress->Advance();
-  });
-  for (int k = 0; k < problem.num_maneuvers(); ++k)
-    (*out)[rows[k]].runs.push_back(std::move(runs[k]));
-}
 
 }  // namespace
+
+ValidationContext PrepareValidation(const ValidateOptions& options, const Aircraft& apriori_aircraft,
+                const std::optional<Calibration>& calibration) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError("validate options", error, "Fix the option");
+  if (options.model.empty())
+    throw InputError("validate options: model", "no model artifact given",
+                     "Give the identified model artifact written by aeroid-estimate");
+  ValidationContext c{ReadModelArtifact(options.model), ReadEstimationSetup(options.model), {}, {}, {}, {}};
+  c.config = c.setup.config;
+  if (!options.outputs.empty()) c.config.outputs = options.outputs;
+  if (!options.prediction.empty()) c.config.prediction = options.prediction;
+  ValidateAeroProblemConfig(c.config, options.model + " (its estimation options)");
+  ModelSetup apriori = ModelFromArtifact(c.identified, "a priori");
+  std::vector<double> zero(apriori.model.parameter_count(), 0.0);
+  apriori.model.SetParameterValues(zero);
+  apriori.engine_scale = apriori_aircraft.engine_scale;
+  apriori.source.clear();
+  apriori.locals.clear();
+  c.models.push_back(std::move(apriori));
+  c.models.push_back(ModelFromArtifact(c.identified, "identified"));
+  c.model_inputs.push_back({options.model, Sha256OfFile(options.model), "model"});
+  for (const std::string& path : options.compare_models) {
+    c.models.push_back(ModelFromArtifact(ReadModelArtifact(path), Stem(path)));
+    c.model_inputs.push_back({path, Sha256OfFile(path), "compare_model"});
+  }
+  // Calibration noise levels of the kinematic mode's outputs are the
+  // weights W_j, as the estimate stage takes them; the rest from the data.
+  if (calibration)
+    for (int j = 0; j < kKinOutputs; ++j)
+      if (calibration->output_noise[j] > 0.0 && std::isfinite(calibration->output_noise[j]))
+        c.given_weights[kKinOutputChannels[j]] = calibration->output_noise[j];
+  return c;
+}
+
+// Simulates one maneuver with every model in output error (tau = infinity).
+// The simulated outputs do not depend on the weights W_j (no filter
+// correction at tau = infinity; they only scale the residuals), so the
+// maneuver's own levels serve here and the assembly weighs with the pooled ones.
+ValidationPart SimulateManeuver(const ValidationContext& c, const Aircraft& apriori, const Maneuver& m,
+                                const InputRecord& input, const ValidateOptions& o) {
+  ValidationPart part;
+  part.path = input.path;
+  part.read = true;
+  part.input = input;
+  part.channels = c.config.outputs;
+  for (const std::string& ch : part.channels) {
+    part.has.push_back(m.has(ch) ? 1 : 0);
+    part.noise.push_back(m.has(ch) ? EstimateNoiseRms(m.at(ch)) : kNaN);
+  }
+  try {
+    const std::map<std::string, double> weights = ChannelWeights({m}, c.config, c.given_weights);
+    std::vector<FilterData> data;
+    std::vector<Aircraft> aircraft;
+    for (const ModelSetup& setup : c.models) {
+      Aircraft a = WithIncrement(apriori, setup.model, setup.model.parameter_values());
+      a.increment = BoundModel{};
+      a.engine_scale = setup.engine_scale;
+      data.push_back(MakeFilterData(m, a, c.config, weights));
+      aircraft.push_back(std::move(a));
+    }
+    const bool held_out =
+        !c.setup.maneuver_sha256.count(input.sha256) &&
+        std::find(c.identified.maneuvers.begin(), c.identified.maneuvers.end(), m.info.id) ==
+            c.identified.maneuvers.end();
+    part.validation = Describe(m, part.channels, held_out);
+    part.validation.runs.resize(c.models.size());
+    ParallelFor(static_cast<int>(c.models.size()), o.num_threads, [&](int j) {
+      ModelRun& run = part.validation.runs[j];
+      AeroProblem problem(aircraft[j], c.models[j].model, {data[j]}, c.config);
+      problem.SetTau(std::numeric_limits<double>::infinity());
+      MultiManeuverEstimate estimate = problem.InitialEstimate();
+      const auto it = c.models[j].locals.find(problem.data(0).id);
+      if (it != c.models[j].locals.end() && it->second.size() == estimate.local[0].size())
+        estimate.local[0] = it->second;
+      ManeuverResiduals r;
+      FilterTrace trace;
+      run.diverged = !problem.Simulate(0, estimate, &r, &trace);
+      if (run.diverged) return;
+      const int n = static_cast<int>(part.validation.time.size());
+      run.simulated.setConstant(static_cast<Eigen::Index>(part.channels.size()), n, kNaN);
+      for (size_t ch = 0; ch < part.channels.size(); ++ch) {
+        const int row = static_cast<int>(*FindAeroOutput(part.channels[ch]));
+        run.simulated.row(ch) = trace.outputs.row(row).head(n);
+      }
+    });
+  } catch (const InputError& e) {
+    part.failure = ItemFailure{m.info.id, e.what()};
+    part.validation = {};
+  }
+  return part;
+}
+
+std::optional<Calibration> ReadCalibrationIfAny(const std::string& path,
+                                                std::vector<InputRecord>* inputs) {
+  if (path.empty()) return std::nullopt;
+  inputs->push_back({path, Sha256OfFile(path), "calibration"});
+  return ReadCalibrationArtifact(path);
+}
 
 bool ValidateOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& m) {
@@ -209,6 +226,20 @@ bool ValidateOptions::IsValid(std::string* error) const {
   return true;
 }
 
+ValidateOptions ValidatePartOptions(const ValidateOptions& options, const std::string& maneuver) {
+  ValidateOptions o = options;
+  const ValidateOptions defaults;
+  o.maneuvers = {maneuver};
+  o.structure = defaults.structure;
+  o.report = defaults.report;
+  o.plotly_js = defaults.plotly_js;
+  o.whiteness_lags = defaults.whiteness_lags;
+  o.mach_bins = defaults.mach_bins;
+  o.altitude_bins_m = defaults.altitude_bins_m;
+  o.report_max_points = defaults.report_max_points;
+  return o;
+}
+
 ValidateSummary RunValidate(const ValidateOptions& options, const Aircraft& aircraft) {
   std::string error;
   if (!options.IsValid(&error)) throw InputError("validate options", error, "Fix the option");
@@ -216,12 +247,44 @@ ValidateSummary RunValidate(const ValidateOptions& options, const Aircraft& airc
     throw InputError("validate options: maneuvers", "no maneuver artifacts given",
                      "List the maneuver artifacts written by ingest");
   CalibratedManeuvers in = LoadCalibratedManeuvers(options.maneuvers, options.calibration);
-  ValidateSummary s = RunValidateOnManeuvers(options, aircraft, std::move(in.maneuvers),
-                                             std::move(in.inputs), in.calibration);
-  s.outcome.items += in.read.items - in.read.succeeded;
-  s.outcome.failures.insert(s.outcome.failures.begin(), in.read.failures.begin(),
-                            in.read.failures.end());
-  if (!s.outcome.ok()) s.termination = ValidateTermination::kSomeFailed;
+  const auto start = std::chrono::steady_clock::now();
+  const ValidationContext c = PrepareValidation(options, aircraft, in.calibration);
+  // The maneuvers that could not be read, in their place.
+  std::vector<ValidationPart> parts(options.maneuvers.size());
+  std::vector<int> read_index(options.maneuvers.size(), -1);
+  {
+    size_t next = 0, failed = 0;
+    for (size_t k = 0; k < options.maneuvers.size(); ++k) {
+      const bool unread = failed < in.read.failures.size() &&
+                          in.read.failures[failed].item == options.maneuvers[k];
+      if (unread) {
+        parts[k].path = options.maneuvers[k];
+        parts[k].failure = in.read.failures[failed++];
+      } else {
+        read_index[k] = static_cast<int>(next++);
+      }
+    }
+  }
+  std::vector<InputRecord> maneuver_inputs;
+  for (const InputRecord& r : in.inputs)
+    if (r.role == "maneuver") maneuver_inputs.push_back(r);
+  if (in.maneuvers.empty())
+    throw InputError("validate", "no usable maneuver", "See the failures: " + in.read.Report());
+  Progress progress("validate: simulating",
+                    static_cast<int64_t>(c.models.size() * in.maneuvers.size()), "simulations");
+  ParallelFor(static_cast<int>(parts.size()), options.num_threads, [&](int k) {
+    if (read_index[k] < 0) return;
+    ValidateOptions one = options;
+    one.num_threads = 1;
+    parts[k] = SimulateManeuver(c, aircraft, in.maneuvers[read_index[k]],
+                                maneuver_inputs[read_index[k]], one);
+    progress.Advance(static_cast<int64_t>(c.models.size()));
+  });
+  std::vector<InputRecord> inputs;
+  if (!options.calibration.empty())
+    inputs.push_back({options.calibration, Sha256OfFile(options.calibration), "calibration"});
+  ValidateSummary s = AssembleValidation(c, options, aircraft, std::move(parts), inputs, in.calibration);
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return s;
 }
 
@@ -231,109 +294,57 @@ ValidateSummary RunValidateOnManeuvers(const ValidateOptions& options,
                                        std::vector<InputRecord> inputs,
                                        const std::optional<Calibration>& calibration) {
   const auto start = std::chrono::steady_clock::now();
-  std::string error;
-  if (!options.IsValid(&error)) throw InputError("validate options", error, "Fix the option");
-  if (options.model.empty())
-    throw InputError("validate options: model", "no model artifact given",
-                     "Give the identified model artifact written by aeroid-estimate");
-  const ModelArtifact identified = ReadModelArtifact(options.model);
-  EstimationSetup setup = ReadEstimationSetup(options.model);
-  AeroProblemConfig config = setup.config;
-  if (!options.outputs.empty()) config.outputs = options.outputs;
-  if (!options.prediction.empty()) config.prediction = options.prediction;
-  ValidateAeroProblemConfig(config, options.model + " (its estimation options)");
-
-  std::vector<ModelSetup> models;
-  {
-    ModelSetup apriori = ModelFromArtifact(identified, "a priori");
-    std::vector<double> zero(apriori.model.parameter_count(), 0.0);
-    apriori.model.SetParameterValues(zero);
-    apriori.engine_scale = apriori_aircraft.engine_scale;
-    apriori.source.clear();
-    apriori.locals.clear();
-    models.push_back(std::move(apriori));
-  }
-  models.push_back(ModelFromArtifact(identified, "identified"));
-  inputs.insert(inputs.begin(), {options.model, Sha256OfFile(options.model), "model"});
-  for (const std::string& path : options.compare_models) {
-    models.push_back(ModelFromArtifact(ReadModelArtifact(path), Stem(path)));
-    inputs.push_back({path, Sha256OfFile(path), "compare_model"});
-  }
-
-  ValidateSummary s;
-  for (const ModelSetup& m : models) {
-    s.models.push_back(m.name);
-    s.model_sources.push_back(m.source);
-  }
-  // Channels: the fitted ones any maneuver has.
-  for (const std::string& c : config.outputs) {
-    const bool any = std::any_of(maneuvers.begin(), maneuvers.end(),
-                                 [&](const Maneuver& m) { return m.has(c); });
-    if (!any) continue;
-    s.channels.push_back(c);
-    const auto info = FindChannel(c);
-    s.units.push_back(info ? std::string(info->unit) : "1");
-  }
-  const std::map<std::string, double> weights = Weights(maneuvers, config, calibration);
-  for (const std::string& c : s.channels) s.weights.push_back(weights.at(c));
-
-  // Held out: neither the file (SHA-256) nor the id was in the estimation.
-  std::vector<std::string> maneuver_sha;
+  const ValidationContext c = PrepareValidation(options, apriori_aircraft, calibration);
+  std::vector<InputRecord> maneuver_inputs, other_inputs;
   for (const InputRecord& r : inputs)
-    if (r.role == "maneuver") maneuver_sha.push_back(r.sha256);
-  const std::set<std::string> training_ids(identified.maneuvers.begin(),
-                                           identified.maneuvers.end());
-  std::vector<std::vector<FilterData>> data(models.size());
-  std::vector<int> rows;
-  std::set<std::string> ids;
-  for (size_t k = 0; k < maneuvers.size(); ++k) {
-    const Maneuver& m = maneuvers[k];
-    ++s.outcome.items;
-    try {
-      if (!ids.insert(m.info.id).second)
-        throw InputError("maneuver " + m.info.id, "id appears twice", "Give unique ids");
-      std::vector<FilterData> per_model;
-      for (const ModelSetup& setup_k : models) {
-        Aircraft a =
-            WithIncrement(apriori_aircraft, setup_k.model, setup_k.model.parameter_values());
-        a.increment = BoundModel{};
-        per_model.push_back(MakeFilterData(m, a, config, weights));
-      }
-      const bool sha_used = k < maneuver_sha.size() && setup.maneuver_sha256.count(maneuver_sha[k]);
-      const bool held_out = !sha_used && !training_ids.count(m.info.id);
-      for (size_t j = 0; j < models.size(); ++j) data[j].push_back(std::move(per_model[j]));
-      rows.push_back(static_cast<int>(s.maneuvers.size()));
-      s.maneuvers.push_back(Describe(m, s.channels, options, held_out));
-      ++(held_out ? s.held_out : s.training);
-      ++s.outcome.succeeded;
-    } catch (const InputError& e) {
-      s.outcome.failures.push_back({m.info.id, e.what()});
-    }
-  }
-  if (s.maneuvers.empty())
-    throw InputError("validate", "no usable maneuver", "See the failures: " + s.outcome.Report());
-  {
-    Progress progress("validate: simulating",
-                      static_cast<int64_t>(models.size() * s.maneuvers.size()), "simulations");
-    for (size_t j = 0; j < models.size(); ++j)
-      SimulateModel(apriori_aircraft, models[j], config, data[j], rows, s.channels, s.weights,
-                    options, &progress, &s.maneuvers);
-  }
-
-  ComputeGroupTotals(options, &s);
-  FindWorseChannels(&s);
-  if (!s.outcome.ok()) s.termination = ValidateTermination::kSomeFailed;
+    (r.role == "maneuver" ? maneuver_inputs : other_inputs).push_back(r);
+  std::vector<ValidationPart> parts(maneuvers.size());
+  Progress progress("validate: simulating",
+                    static_cast<int64_t>(c.models.size() * maneuvers.size()), "simulations");
+  ParallelFor(static_cast<int>(maneuvers.size()), options.num_threads, [&](int k) {
+    ValidateOptions one = options;
+    one.num_threads = 1;
+    const InputRecord input = static_cast<size_t>(k) < maneuver_inputs.size()
+                                  ? maneuver_inputs[k]
+                                  : InputRecord{maneuvers[k].info.id, "", "maneuver"};
+    parts[k] = SimulateManeuver(c, apriori_aircraft, maneuvers[k], input, one);
+    progress.Advance(static_cast<int64_t>(c.models.size()));
+  });
+  ValidateSummary s =
+      AssembleValidation(c, options, apriori_aircraft, std::move(parts), other_inputs, calibration);
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!options.output.empty()) {
-    WriteValidationArtifact(options.output, s,
-                            Provenance{"validate", inputs, ResultOptions(OptionFields(options))});
-    s.artifact = options.output;
-  }
-  if (!options.report.empty()) {
-    WriteValidationReport(options, s, apriori_aircraft, identified, calibration);
-    s.report = options.report + "/index.html";
-  }
   return s;
+}
+
+ValidationPart RunValidatePart(const ValidateOptions& options, const Aircraft& aircraft) {
+  if (options.maneuvers.size() != 1)
+    throw InputError("validate part: maneuvers",
+                     "a part is of one maneuver, " + std::to_string(options.maneuvers.size()) +
+                         " given",
+                     "Give one maneuver artifact");
+  std::vector<InputRecord> inputs;
+  const std::optional<Calibration> calibration = ReadCalibrationIfAny(options.calibration, &inputs);
+  const ValidationContext c = PrepareValidation(options, aircraft, calibration);
+  ValidationPart part;
+  part.path = options.maneuvers.front();
+  try {
+    Maneuver m = ReadManeuverArtifact(part.path);
+    if (calibration) ApplyCalibration(*calibration, &m, {});
+    part = SimulateManeuver(c, aircraft, m, {part.path, Sha256OfFile(part.path), "maneuver"},
+                            options);
+  } catch (const InputError& e) {
+    part.failure = ItemFailure{part.path, e.what()};
+  }
+  if (!options.output.empty()) {
+    inputs.insert(inputs.begin(), c.model_inputs.front());
+    if (part.read) inputs.push_back(part.input);
+    inputs.insert(inputs.end(), c.model_inputs.begin() + 1, c.model_inputs.end());
+    std::vector<std::string> model_names;
+    for (const ModelSetup& m : c.models) model_names.push_back(m.name);
+    WriteValidationPart(options.output, part, model_names,
+                        Provenance{"validate", inputs, ResultOptions(OptionFields(options))});
+  }
+  return part;
 }
 
 }  // namespace aeroid

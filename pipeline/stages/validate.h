@@ -153,7 +153,45 @@ struct ValidateSummary {
 // artifacts' paths (the first is the identified model) and the calibration.
 // InputError for bad options, unreadable model artifacts, or when no
 // maneuver is usable; a maneuver that cannot be read or simulated fails alone.
+// It is RunValidatePart on each maneuver (in memory) and RunValidateFromParts.
 ValidateSummary RunValidate(const ValidateOptions& options, const Aircraft& aircraft);
+
+// One maneuver's share of a validation: its simulation with every model (the
+// costly part), what the totals need of it, and nothing that depends on the
+// other maneuvers. `aeroid run` writes one part per maneuver (schema
+// aeroid.validation_part, schemas/validation.md), so that a changed maneuver
+// is simulated again alone; the combined validation is assembled from them.
+struct ValidationPart {
+  std::string path;              // the maneuver artifact
+  std::optional<ItemFailure> failure;  // why it cannot be used, if it cannot
+  bool read = false;             // it could be read (has, noise, input are valid)
+  InputRecord input;             // its provenance record (role "maneuver")
+  std::vector<std::string> channels;  // the estimation's fitted channels, as the model has them
+  std::vector<int> has;               // per channel: the maneuver records it
+  std::vector<double> noise;          // per channel: EstimateNoiseRms of its samples, NaN if absent
+  // Without failure: the maneuver and each model's simulation, rows per
+  // `channels`; the metrics and costs are left for the assembly.
+  ManeuverValidation validation;
+};
+
+// The options a part depends on: `options` with those that only the
+// assembly uses (structure, report, plotly_js, whiteness_lags, the bins,
+// report_max_points) at their defaults, and `maneuver` as the one maneuver.
+ValidateOptions ValidatePartOptions(const ValidateOptions& options, const std::string& maneuver);
+
+// The part of the one maneuver in options.maneuvers, written to
+// options.output when it is not "" (atomically). A maneuver that cannot be
+// read or simulated gives a part with its failure; InputError for bad
+// options or an unreadable model or calibration.
+ValidationPart RunValidatePart(const ValidateOptions& options, const Aircraft& aircraft);
+
+// The combined validation from part artifacts (RunValidatePart's), one per
+// entry of options.maneuvers in that order: the same artifact and report,
+// byte for byte, as RunValidate with the same options. InputError when a
+// part is unreadable, is of another maneuver, or was made with another
+// model, calibration or fitted channels (it must be made again).
+ValidateSummary RunValidateFromParts(const ValidateOptions& options, const Aircraft& aircraft,
+                                     const std::vector<std::string>& parts);
 
 // The same on maneuvers in memory (`inputs`: their provenance records, role
 // "maneuver" with the files' SHA-256, as LoadCalibratedManeuvers gives).

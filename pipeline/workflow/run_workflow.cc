@@ -4,6 +4,7 @@
 // artifacts).
 #include "workflow/run_workflow.h"
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <filesystem>
@@ -132,8 +133,10 @@ class Runner {
 int RemoveTemporaries(const Workflow& w, fs::file_time_type run_start) {
   int removed = 0;
   std::error_code ec;
-  for (const std::string& dir : {w.output, w.ManeuverFolder(), w.ReportFolder(), w.StateFolder(),
-                                 w.StateFolder() + "/ingest", w.output + "/aeroid-archive/models"})
+  for (const std::string& dir :
+       {w.output, w.ManeuverFolder(), w.ReportFolder(), w.ValidationPartFolder(), w.StateFolder(),
+        w.StateFolder() + "/ingest", w.StateFolder() + "/validate",
+        w.output + "/aeroid-archive/models"})
     if (fs::is_directory(dir, ec)) removed += RemoveStaleTemporaries(dir, run_start);
   return removed;
 }
@@ -193,8 +196,9 @@ bool RunOptions::IsValid(std::string* error) const {
              "' (ingest, kinematic, structure, estimate or validate)";
     return false;
   }
-  if (!maneuvers.empty() && only != "ingest") {
-    *error = "--maneuver needs --only ingest (it selects raw files of the ingest)";
+  if (!maneuvers.empty() && only != "ingest" && only != "validate") {
+    *error = "--maneuver needs --only ingest or --only validate (it selects raw files: their "
+             "ingest, or the validation of what their ingest wrote)";
     return false;
   }
   if (num_threads < 0) {
@@ -248,8 +252,13 @@ std::vector<PlannedUnit> PlanWorkflow(const Workflow& w) {
   for (int s = 1; s < kNumWorkflowStages; ++s) {
     const auto stage = static_cast<WorkflowStage>(s);
     if (!w.Enabled(stage)) continue;
+    std::vector<Unit> parts;
+    if (stage == WorkflowStage::kValidate) {
+      parts = internal::ValidatePartUnits(w, ingest, 0, &aircraft);
+      for (const Unit& u : parts) plan.push_back({u.stage, u.name, u.record, u.inputs});
+    }
     // The maneuvers are not known before the ingest: a placeholder list.
-    const Unit u = internal::StageUnit(w, stage, {}, ingest, 0, &aircraft);
+    const Unit u = internal::StageUnit(w, stage, {}, ingest, 0, &aircraft, parts);
     plan.push_back({u.stage, u.name, u.record, u.inputs});
   }
   return plan;
@@ -338,12 +347,46 @@ RunSummary RunWorkflow(const Workflow& w, const RunOptions& o,
       runner.Log(name + ": skipped: needs " + blocked + ", which failed");
       continue;
     }
+    std::vector<Unit> parts;
+    if (stage == WorkflowStage::kValidate && !maneuvers.empty()) {
+      // Per maneuver first (per ingest unit), then the assembly.
+      parts = internal::ValidatePartUnits(w, ingest, o.num_threads, &aircraft);
+      const std::set<std::string> chosen(o.maneuvers.begin(), o.maneuvers.end());
+      std::set<std::string> found;
+      int ran = 0, up = 0, failed = 0;
+      for (const Unit& u : parts) {
+        const std::string stem = u.name.substr(std::string("validate/").size());
+        if (!chosen.empty() && !chosen.count(stem)) continue;
+        found.insert(stem);
+        UnitOutcome out = runner.Process(u, first_forced <= s, pending, true);
+        ran += out.action == UnitAction::kRan;
+        up += out.action == UnitAction::kUpToDate;
+        failed += out.action == UnitAction::kFailed;
+        if (out.action == UnitAction::kFailed && blocked.empty()) blocked = u.name;
+        pending |= out.action == UnitAction::kWouldRun || out.action == UnitAction::kMayRun;
+        summary.units.push_back(std::move(out));
+      }
+      for (const std::string& m : chosen)
+        if (!found.count(m))
+          throw InputError("--maneuver " + m, "no raw file of the ingest inputs has this stem",
+                           "Give the stem of a raw file (aeroid run WORKFLOW --list lists them)");
+      runner.Log(fmt::format("validate: {} part unit(s): {} ran, {} up to date, {} failed",
+                             found.size(), ran, up, failed));
+      if (!chosen.empty()) continue;  // the parts alone (a scheduler's per-maneuver jobs)
+      if (!blocked.empty()) {
+        summary.units.push_back(
+            {name, UnitAction::kSkipped, "needs " + blocked + ", which failed"});
+        runner.Log(name + ": skipped: needs " + blocked + ", which failed");
+        continue;
+      }
+    }
     UnitOutcome out;
     try {
       if (maneuvers.empty())
         throw InputError(w.ManeuverFolder(), "no maneuver was ingested",
                          "See the ingest's messages above");
-      const Unit u = internal::StageUnit(w, stage, maneuvers, ingest, o.num_threads, &aircraft);
+      const Unit u =
+          internal::StageUnit(w, stage, maneuvers, ingest, o.num_threads, &aircraft, parts);
       out = runner.Process(u, first_forced <= s, pending, false);
     } catch (const InputError& e) {
       if (o.dry_run && pending) {

@@ -1,12 +1,14 @@
 // `aeroid run`: runs a workflow's stages in order, in process (the
 // Run<Stage> functions of pipeline/stages), and skips what is up to date by
 // content (workflow/freshness.h). Ingest runs per raw file, one unit each
-// ("ingest/<file stem>"); kinematic, structure, estimate and validate are one
-// unit each (validation is one unit because its artifact holds the totals
-// over all maneuvers and the held-out/training split, and its report spans
-// them). A unit that runs rewrites its completion record at the end, so a run
-// killed at any moment redoes exactly the unfinished units next time; stale
-// temporaries of killed writers are removed at the start.
+// ("ingest/<file stem>"); kinematic, structure and estimate are one unit
+// each; the validation simulates each raw file's maneuvers in a unit of its
+// own ("validate/<file stem>", one part artifact per maneuver), then the
+// "validate" unit assembles the artifact and the report (the totals over
+// all maneuvers, the held-out/training split) from the parts. A unit that
+// runs rewrites its completion record at the end, so a run killed at any
+// moment redoes exactly the unfinished units next time; stale temporaries of
+// killed writers are removed at the start.
 //   Workflow w = ReadWorkflow("workflows/demo.toml");
 //   RunOptions o;  o.force = {"structure"};          // and everything after it
 //   RunSummary s = RunWorkflow(w, o, [](const std::string& l) { std::cout << l << "\n"; });

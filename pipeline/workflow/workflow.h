@@ -62,6 +62,8 @@ struct Workflow {
   std::string StructurePath() const { return output + "/structure.h5"; }
   std::string ModelPath() const { return output + "/model.h5"; }
   std::string ValidationPath() const { return output + "/validation.h5"; }
+  // The validation's per-maneuver parts, <id>.h5 (schemas/validation.md).
+  std::string ValidationPartFolder() const { return output + "/validation-parts"; }
   std::string ReportFolder() const { return output + "/report"; }
   // The run's own bookkeeping (completion records, the run record).
   std::string StateFolder() const { return output + "/.aeroid-run"; }

@@ -11,6 +11,7 @@
 #include "archive/registration.h"
 #include "core/error.h"
 #include "core/progress.h"
+#include "core/sha256.h"
 #include "estimation/calibration.h"
 #include "estimation/model_artifact.h"
 #include "estimation/structure_artifact.h"
@@ -27,13 +28,14 @@ namespace fs = std::filesystem;
 
 constexpr const char* kValidationSchema = "aeroid.validation";  // validate_artifact.cc
 constexpr int kValidationSchemaVersion = 1;
+constexpr const char* kValidationPartSchema = "aeroid.validation_part";  // validate_part.cc
 
 std::string Stem(const std::string& path) { return fs::path(path).stem().string(); }
 
-// The maneuvers whose ids match the step's patterns ([] = all), in order.
-std::vector<std::string> Select(const std::vector<std::string>& maneuvers,
-                                const std::vector<std::string>& patterns, const char* stage) {
-  if (patterns.empty() || maneuvers.empty()) return maneuvers;  // none yet: a plan
+// The maneuvers whose ids match any of the patterns ([] = all), in order.
+std::vector<std::string> Matching(const std::vector<std::string>& maneuvers,
+                                  const std::vector<std::string>& patterns) {
+  if (patterns.empty()) return maneuvers;
   std::vector<std::string> out;
   for (const std::string& m : maneuvers) {
     const std::string id = Stem(m);
@@ -44,6 +46,14 @@ std::vector<std::string> Select(const std::vector<std::string>& maneuvers,
       }
     }
   }
+  return out;
+}
+
+// The same for a stage's maneuver_ids, which must match some maneuver.
+std::vector<std::string> Select(const std::vector<std::string>& maneuvers,
+                                const std::vector<std::string>& patterns, const char* stage) {
+  if (patterns.empty() || maneuvers.empty()) return maneuvers;  // none yet: a plan
+  const std::vector<std::string> out = Matching(maneuvers, patterns);
   if (out.empty())
     throw InputError(std::string("workflow [") + stage + "] maneuver_ids",
                      "the patterns match none of the " + std::to_string(maneuvers.size()) +
@@ -171,7 +181,8 @@ std::vector<std::string> IngestedManeuvers(const std::vector<Unit>& ingest,
 }
 
 Unit StageUnit(const Workflow& w, WorkflowStage stage, const std::vector<std::string>& maneuvers,
-               const std::vector<Unit>& ingest, int num_threads, AircraftOnce* aircraft) {
+               const std::vector<Unit>& ingest, int num_threads, AircraftOnce* aircraft,
+               const std::vector<Unit>& parts) {
   Unit u;
   u.stage = stage;
   u.name = WorkflowStageName(stage);
@@ -249,13 +260,24 @@ Unit StageUnit(const Workflow& w, WorkflowStage stage, const std::vector<std::st
       o.output = w.ValidationPath();
       o.report = w.ReportFolder();
       o.num_threads = num_threads;
+      // It reads the parts (the part units' inputs cover the ingest).
+      u.inputs.clear();
+      for (const Unit& p : parts) u.inputs.push_back(p.record);
+      for (int s = 1; s < static_cast<int>(stage); ++s)
+        if (w.Enabled(static_cast<WorkflowStage>(s)))
+          u.inputs.push_back(RecordPath(w, WorkflowStageName(static_cast<WorkflowStage>(s))));
+      for (const std::string& f : AircraftFiles(w.aircraft)) u.inputs.push_back(f);
+      u.inputs.push_back(w.path);
       // The validation artifact's provenance does not name the aircraft
-      // config; the record hashes it and its DAVE-ML files instead.
+      // config; the record hashes it and its DAVE-ML files instead, and the
+      // parts it was assembled from.
       u.options = ResultOptions(OptionFields(o));
       u.stale = ArtifactCheck(o.output, {kValidationSchema, kValidationSchemaVersion, ""});
+      std::vector<std::string> part_paths;
+      for (const std::string& m : o.maneuvers) part_paths.push_back(ValidationPartPath(w, m));
       const std::string aircraft_config = w.aircraft;
-      u.run = [o, aircraft, aircraft_config] {
-        const ValidateSummary s = RunValidate(o, aircraft->Get());
+      u.run = [o, aircraft, aircraft_config, part_paths] {
+        const ValidateSummary s = RunValidateFromParts(o, aircraft->Get(), part_paths);
         RequireWritten(o.output, s.outcome, "validate");
         UnitResult r{{o.output}, {}, Failures(s.outcome), s.BriefReport()};
         std::vector<std::string> report;
@@ -266,6 +288,7 @@ Unit StageUnit(const Workflow& w, WorkflowStage stage, const std::vector<std::st
         r.outputs.insert(r.outputs.end(), report.begin(), report.end());
         for (const InputRecord& in : AircraftConfigInputs(aircraft_config))
           r.inputs.push_back({in.path, in.sha256});
+        for (const std::string& p : part_paths) r.inputs.push_back({p, Sha256OfFile(p)});
         return r;
       };
       break;
@@ -274,6 +297,81 @@ Unit StageUnit(const Workflow& w, WorkflowStage stage, const std::vector<std::st
       AEROID_CHECK_MSG(false, "ingest runs per file (IngestUnits)");
   }
   return u;
+}
+
+std::string ValidationPartPath(const Workflow& w, const std::string& maneuver) {
+  return w.ValidationPartFolder() + "/" + Stem(maneuver) + ".h5";
+}
+
+std::vector<Unit> ValidatePartUnits(const Workflow& w, const std::vector<Unit>& ingest,
+                                    int num_threads, AircraftOnce* aircraft) {
+  std::vector<Unit> units;
+  if (!w.validate.enabled) return units;
+  ValidateOptions base = w.validate.options;
+  base.calibration = w.kinematic.enabled ? w.CalibrationPath() : "";
+  base.model = w.ModelPath();
+  base.num_threads = num_threads;
+  const std::vector<std::string> aircraft_files = AircraftFiles(w.aircraft);
+  for (const Unit& in : ingest) {
+    Unit u;
+    u.stage = WorkflowStage::kValidate;
+    const std::string stem = in.name.substr(std::string("ingest/").size());
+    u.name = "validate/" + stem;
+    u.record = RecordPath(w, u.name);
+    u.inputs = {in.record};
+    if (w.kinematic.enabled) u.inputs.push_back(RecordPath(w, "kinematic"));
+    u.inputs.push_back(RecordPath(w, "estimate"));
+    u.inputs.insert(u.inputs.end(), aircraft_files.begin(), aircraft_files.end());
+    u.inputs.push_back(w.path);
+    // The maneuvers its ingest unit wrote (none yet, or none selected: a
+    // unit with nothing to do, which reruns when that changes).
+    std::vector<std::string> written;
+    if (const auto r = ReadCompletionRecord(in.record))
+      for (const OutputRecord& o : r->outputs) written.push_back(o.path);
+    ValidateOptions o = ValidatePartOptions(base, "");
+    o.maneuvers = Matching(written, w.validate.maneuver_ids);
+    u.options = ResultOptions(OptionFields(o));
+    u.stale = [](const CompletionRecord& r, FileHashes* hashes) -> std::string {
+      for (const OutputRecord& out : r.outputs)
+        if (std::string why = ProvenanceStaleReason(out.path, {kValidationPartSchema, 1, ""}, hashes);
+            !why.empty())
+          return why;
+      return "";
+    };
+    const std::string aircraft_config = w.aircraft;
+    std::vector<std::string> part_paths;
+    for (const std::string& m : o.maneuvers) part_paths.push_back(ValidationPartPath(w, m));
+    u.run = [base, o, part_paths, aircraft, aircraft_config]() {
+      UnitResult r;
+      int failed = 0;
+      if (!part_paths.empty()) fs::create_directories(fs::path(part_paths.front()).parent_path());
+      for (size_t k = 0; k < o.maneuvers.size(); ++k) {
+        ValidateOptions one = ValidatePartOptions(base, o.maneuvers[k]);
+        one.output = part_paths[k];
+        const ProgressSink old = SetProgressSink({});
+        ValidationPart part;
+        try {
+          part = RunValidatePart(one, aircraft->Get());
+        } catch (...) {
+          SetProgressSink(old);
+          throw;
+        }
+        SetProgressSink(old);
+        failed += part.failure.has_value();
+        r.outputs.push_back(part_paths[k]);
+      }
+      // A maneuver that cannot be used is the validate unit's failed item.
+      r.report = o.maneuvers.empty()
+                     ? "no maneuver of this file to validate"
+                     : std::to_string(o.maneuvers.size()) + " maneuver(s) simulated" +
+                           (failed ? ", " + std::to_string(failed) + " could not be used" : "");
+      for (const InputRecord& in : AircraftConfigInputs(aircraft_config))
+        r.inputs.push_back({in.path, in.sha256});
+      return r;
+    };
+    units.push_back(std::move(u));
+  }
+  return units;
 }
 
 }  // namespace aeroid::internal

@@ -58,7 +58,21 @@ std::vector<std::string> IngestedManeuvers(const std::vector<Unit>& ingest,
 
 // The unit of a whole stage (kinematic, structure, estimate, validate) over
 // `maneuvers` (all the ingest wrote; the stage's maneuver_ids select from them).
+// The validate unit assembles the validation from the parts that `parts`
+// (ValidatePartUnits) make, and reads those for --list.
 Unit StageUnit(const Workflow& w, WorkflowStage stage, const std::vector<std::string>& maneuvers,
-               const std::vector<Unit>& ingest, int num_threads, AircraftOnce* aircraft);
+               const std::vector<Unit>& ingest, int num_threads, AircraftOnce* aircraft,
+               const std::vector<Unit>& parts = {});
+
+// The validation's per-maneuver units, one per ingest unit ("validate/<file
+// stem>"): each simulates the maneuvers that ingest unit wrote (those the
+// [validate] maneuver_ids select) and writes one part artifact per maneuver,
+// <output>/validation-parts/<id>.h5. A changed maneuver reruns its own unit
+// only; the validate unit then assembles the totals and the report.
+std::vector<Unit> ValidatePartUnits(const Workflow& w, const std::vector<Unit>& ingest,
+                                    int num_threads, AircraftOnce* aircraft);
+
+// The part artifact of a maneuver artifact.
+std::string ValidationPartPath(const Workflow& w, const std::string& maneuver);
 
 }  // namespace aeroid::internal

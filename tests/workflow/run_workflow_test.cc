@@ -38,23 +38,28 @@ class AeroidRun : public ::testing::Test {
 const char* const kM1 = "ingest/m0001_bank_to_bank_roll";
 const char* const kM2 = "ingest/m0002_swept_sine_longitudinal";
 const char* const kM3 = "ingest/m0003_swept_sine_lateral";
+const char* const kV1 = "validate/m0001_bank_to_bank_roll";
+const char* const kV2 = "validate/m0002_swept_sine_longitudinal";
+const char* const kV3 = "validate/m0003_swept_sine_lateral";
 
 TEST_F(AeroidRun, ASecondRunDoesNoWorkAndLeavesTheBytesAlone) {
   RunSummary first;
   const auto actions = RunSmallWorkflow(workflow_, {}, &first);
   ASSERT_EQ(first.termination, RunTermination::kDone) << first.BriefReport();
-  EXPECT_EQ(actions.size(), 7u);  // 3 ingest units, kinematic, structure, estimate, validate
-  EXPECT_EQ(first.Count(UnitAction::kRan), 7) << first.BriefReport();
+  // 3 ingest units, kinematic, structure, estimate, 3 validation parts, validate
+  EXPECT_EQ(actions.size(), 10u);
+  EXPECT_EQ(first.Count(UnitAction::kRan), 10) << first.BriefReport();
   const auto bytes = testing::OutputBytes(dir_);
   for (const char* f : {"calibration.h5", "structure.h5", "model.h5", "validation.h5",
-                        "maneuvers/m0002_swept_sine_longitudinal.h5", "report/index.html"})
+                        "maneuvers/m0002_swept_sine_longitudinal.h5", "report/index.html",
+                        "validation-parts/m0003_swept_sine_lateral.h5"})
     EXPECT_TRUE(bytes.count(f)) << f;
 
   RunSummary second;
   RunOptions two_threads;
   two_threads.num_threads = 2;  // thread count does not make anything stale
   RunSmallWorkflow(workflow_, two_threads, &second);
-  EXPECT_EQ(second.Count(UnitAction::kUpToDate), 7) << second.BriefReport();
+  EXPECT_EQ(second.Count(UnitAction::kUpToDate), 10) << second.BriefReport();
   EXPECT_EQ(second.Count(UnitAction::kRan), 0);
   EXPECT_EQ(second.ExitCode(), 0);
   EXPECT_TRUE(testing::OutputBytes(dir_) == bytes) << "a run that did no work changed bytes";
@@ -73,8 +78,9 @@ TEST_F(AeroidRun, AChangedRawFileRerunsItsIngestAndEverythingDownstream) {
     std::ofstream(raw, std::ios::trunc) << text;
   }
   const auto actions = RunSmallWorkflow(workflow_);
+  // The model changed, so every maneuver's validation part is made again.
   EXPECT_EQ(Ran(actions), (std::vector<std::string>{"estimate", kM2, "kinematic", "structure",
-                                                    "validate"}));
+                                                    "validate", kV1, kV2, kV3}));
   EXPECT_EQ(actions.at(kM1), UnitAction::kUpToDate);
   EXPECT_EQ(actions.at(kM3), UnitAction::kUpToDate);
   const auto after = testing::OutputBytes(dir_);
@@ -89,7 +95,8 @@ TEST_F(AeroidRun, AChangedBaselineDaveMlRerunsStructureEstimateAndValidateNotIng
   // A comment appended to the aerodynamic model: its content hash changes.
   std::ofstream(dir_ + "/aircraft/F16_aero.dml", std::ios::app) << "<!-- edited -->\n";
   const auto actions = RunSmallWorkflow(workflow_);
-  EXPECT_EQ(Ran(actions), (std::vector<std::string>{"estimate", "structure", "validate"}));
+  EXPECT_EQ(Ran(actions),
+            (std::vector<std::string>{"estimate", "structure", "validate", kV1, kV2, kV3}));
   for (const char* u : {kM1, kM2, kM3, "kinematic"})
     EXPECT_EQ(actions.at(u), UnitAction::kUpToDate) << u;
 }
@@ -107,7 +114,7 @@ TEST_F(AeroidRun, DryRunSaysWhatWouldRunAndWhyAndWritesNothing) {
   dry.force = {"structure"};  // and every stage after it
   actions = RunSmallWorkflow(workflow_, dry, &s);
   EXPECT_EQ(actions.at("kinematic"), UnitAction::kUpToDate);
-  for (const char* u : {"structure", "estimate", "validate"})
+  for (const char* u : {"structure", "estimate", "validate", kV1, kV2, kV3})
     EXPECT_EQ(actions.at(u), UnitAction::kWouldRun) << u;
 
   // An estimate that never finished: whether validation reruns depends on
@@ -118,6 +125,7 @@ TEST_F(AeroidRun, DryRunSaysWhatWouldRunAndWhyAndWritesNothing) {
   EXPECT_EQ(actions.at("structure"), UnitAction::kUpToDate);
   EXPECT_EQ(actions.at("estimate"), UnitAction::kWouldRun);
   EXPECT_EQ(actions.at("validate"), UnitAction::kMayRun);
+  EXPECT_EQ(actions.at(kV2), UnitAction::kMayRun);
   EXPECT_FALSE(fs::exists(dir_ + "/out/.aeroid-run/estimate.toml"));
 }
 
@@ -127,7 +135,7 @@ TEST_F(AeroidRun, ForceRerunsTheStageAndEveryStageAfterItAndOnlyRunsOne) {
   RunOptions force;
   force.force = {"structure"};
   EXPECT_EQ(Ran(RunSmallWorkflow(workflow_, force)),
-            (std::vector<std::string>{"estimate", "structure", "validate"}));
+            (std::vector<std::string>{"estimate", "structure", "validate", kV1, kV2, kV3}));
   EXPECT_TRUE(testing::OutputBytes(dir_) == bytes) << "a forced rerun gave other bytes";
 
   RunOptions only;
@@ -176,8 +184,10 @@ TEST_F(AeroidRun, ABadRawFileFailsAloneAndEveryRunSaysSo) {
   RunSummary s;
   auto actions = RunSmallWorkflow(workflow_, {}, &s);
   EXPECT_EQ(actions.at(kM3), UnitAction::kFailed);
-  for (const char* u : {kM1, kM2, "kinematic", "structure", "estimate", "validate"})
+  for (const char* u : {kM1, kM2, "kinematic", "structure", "estimate", "validate", kV1, kV2})
     EXPECT_EQ(actions.at(u), UnitAction::kRan) << u;
+  EXPECT_EQ(actions.at(kV3), UnitAction::kRan);  // with nothing to validate
+  EXPECT_FALSE(fs::exists(dir_ + "/out/validation-parts/m0003_swept_sine_lateral.h5"));
   EXPECT_EQ(s.termination, RunTermination::kSomeInputsFailed);
   EXPECT_EQ(s.ExitCode(), 1);
   EXPECT_NE(s.BriefReport().find("m0003_swept_sine_lateral.csv"), std::string::npos)
