@@ -42,6 +42,13 @@ double Since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
+// Only what aeroid run wrote under the output folder is ever removed.
+bool InOutputFolder(const Workflow& w, const std::string& path) {
+  const std::string p = fs::path(path).lexically_normal().string();
+  const std::string root = fs::path(w.output).lexically_normal().string() + "/";
+  return p.compare(0, root.size(), root) == 0;
+}
+
 class Runner {
  public:
   Runner(const Workflow& w, const RunOptions& o, const std::function<void(const std::string&)>& log)
@@ -96,6 +103,7 @@ class Runner {
     fs::remove(u.record, ec);  // until it has finished again
     try {
       UnitResult r = u.run();
+      if (record) RemoveReplaced(*record, r.outputs);
       CompletionRecord rec;
       rec.unit = u.name;
       for (const std::string& path : r.outputs) {
@@ -122,6 +130,17 @@ class Runner {
     return out;
   }
 
+  // The outputs a unit's last run wrote that this run did not (a raw file
+  // that holds fewer maneuvers now, a maneuver no longer selected): removed.
+  void RemoveReplaced(const CompletionRecord& last, const std::vector<std::string>& now) const {
+    const std::set<std::string> kept(now.begin(), now.end());
+    for (const OutputRecord& o : last.outputs) {
+      if (kept.count(o.path) || !InOutputFolder(w_, o.path)) continue;
+      std::error_code ec;
+      if (fs::remove(o.path, ec)) Log(last.unit + ": removed " + o.path + " (no longer written)");
+    }
+  }
+
   FileHashes hashes_;
 
  private:
@@ -129,6 +148,49 @@ class Runner {
   const RunOptions& o_;
   const std::function<void(const std::string&)>& log_;
 };
+
+// The records of units of raw files no longer in the ingest inputs
+// (ingest/<stem>, validate/<stem>) and the artifacts they list: removed, or
+// only named in a dry run. The maneuver artifact of a raw file that left the
+// archive would otherwise stay in the maneuvers folder, where a stage run by
+// hand on maneuvers/*.h5, or a scheduler, would take it.
+void RemoveOrphans(const Workflow& w, const std::vector<Unit>& ingest, bool dry_run,
+                   RunSummary* summary, const Runner& runner) {
+  std::set<std::string> current;
+  for (const Unit& u : ingest) current.insert(u.name.substr(std::string("ingest/").size()));
+  std::set<std::string> gone;
+  for (const char* kind : {"ingest", "validate"}) {
+    const std::string dir = w.StateFolder() + "/" + kind;
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) continue;
+    std::vector<fs::path> records;
+    for (const auto& e : fs::directory_iterator(dir, ec))
+      if (e.path().extension() == ".toml" && !IsTemporaryArtifactName(e.path().filename().string()))
+        records.push_back(e.path());
+    std::sort(records.begin(), records.end());
+    for (const fs::path& record : records) {
+      const std::string stem = record.stem().string();
+      if (current.count(stem)) continue;
+      gone.insert(stem);
+      const auto r = ReadCompletionRecord(record.string());
+      if (r) {
+        for (const OutputRecord& o : r->outputs) {
+          if (!InOutputFolder(w, o.path) || !fs::is_regular_file(o.path, ec)) continue;
+          ++summary->removed_files;
+          if (dry_run) {
+            runner.Log(std::string(kind) + "/" + stem + ": would remove " + o.path +
+                       " (its raw file is no longer in the ingest inputs)");
+          } else if (fs::remove(o.path, ec)) {
+            runner.Log(std::string(kind) + "/" + stem + ": removed " + o.path +
+                       " (its raw file is no longer in the ingest inputs)");
+          }
+        }
+      }
+      if (!dry_run) fs::remove(record, ec);
+    }
+  }
+  summary->removed_raw_files.assign(gone.begin(), gone.end());
+}
 
 int RemoveTemporaries(const Workflow& w, fs::file_time_type run_start) {
   int removed = 0;
@@ -229,6 +291,15 @@ std::string RunSummary::BriefReport() const {
   if (items > 0) s += fmt::format("; {} item(s) failed inside units", items);
   if (stale_temporaries_removed > 0)
     s += fmt::format("; removed {} stale temporary file(s)", stale_temporaries_removed);
+  if (!removed_raw_files.empty()) {
+    s += fmt::format("; {} {} file(s) of {} raw file(s) no longer in the ingest inputs:",
+                     dry_run ? "would remove" : "removed", removed_files,
+                     removed_raw_files.size());
+    for (size_t i = 0; i < removed_raw_files.size() && i < 10; ++i)
+      s += " " + removed_raw_files[i];
+    if (removed_raw_files.size() > 10)
+      s += fmt::format(" and {} more", removed_raw_files.size() - 10);
+  }
   for (const UnitOutcome& u : units)
     if (u.action == UnitAction::kFailed || u.action == UnitAction::kSkipped)
       s += "\n  " + u.unit + ": " + std::string(UnitActionName(u.action)) + ": " + u.reason;
@@ -293,6 +364,8 @@ RunSummary RunWorkflow(const Workflow& w, const RunOptions& o,
   }
 
   std::vector<Unit> ingest = internal::IngestUnits(w, o.num_threads);
+  // A per-file job (--maneuver) leaves the other files' records alone.
+  if (o.maneuvers.empty()) RemoveOrphans(w, ingest, o.dry_run, &summary, runner);
   bool pending = false;       // dry run: an earlier unit would run
   std::string blocked;        // a stage that failed: the later ones cannot run
   bool items_failed = false;  // some inputs failed

@@ -8,7 +8,8 @@
 // all maneuvers, the held-out/training split) from the parts. A unit that
 // runs rewrites its completion record at the end, so a run killed at any
 // moment redoes exactly the unfinished units next time; stale temporaries of
-// killed writers are removed at the start.
+// killed writers are removed at the start, and so are the artifacts and
+// records of raw files that have left the ingest inputs.
 //   Workflow w = ReadWorkflow("workflows/demo.toml");
 //   RunOptions o;  o.force = {"structure"};          // and everything after it
 //   RunSummary s = RunWorkflow(w, o, [](const std::string& l) { std::cout << l << "\n"; });
@@ -66,6 +67,11 @@ struct RunSummary {
   bool dry_run = false;
   std::vector<UnitOutcome> units;
   int stale_temporaries_removed = 0;
+  // Raw files no longer in the ingest inputs whose artifacts (maneuvers,
+  // validation parts) and records this run removed (a dry run: would
+  // remove), so that nothing downstream picks them up; and how many files.
+  std::vector<std::string> removed_raw_files;
+  int removed_files = 0;
   double seconds = 0.0;
   RunTermination termination = RunTermination::kDone;
   int Count(UnitAction action) const;

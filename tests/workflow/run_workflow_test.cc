@@ -3,7 +3,8 @@
 // exactly its maneuver's ingest and what depends on it; a changed baseline
 // DAVE-ML file reruns structure, estimate and validate, not ingest or the
 // kinematic stage; --dry-run, --force and --only do what they say; a unit
-// killed before it finished reruns and stale temporaries go.
+// killed before it finished reruns and stale temporaries go; the artifacts of
+// a raw file that left the archive, and outputs a unit no longer writes, go.
 #include <filesystem>
 #include <fstream>
 
@@ -197,6 +198,55 @@ TEST_F(AeroidRun, ABadRawFileFailsAloneAndEveryRunSaysSo) {
   EXPECT_EQ(Ran(actions), std::vector<std::string>{});
   EXPECT_EQ(actions.at(kM3), UnitAction::kFailed);
   EXPECT_EQ(s.ExitCode(), 1);
+}
+
+TEST_F(AeroidRun, ARawFileThatLeftTheArchiveHasItsArtifactsRemovedAndTheSummarySaysSo) {
+  RunSmallWorkflow(workflow_);
+  const std::string maneuver = dir_ + "/out/maneuvers/m0003_swept_sine_lateral.h5";
+  const std::string part = dir_ + "/out/validation-parts/m0003_swept_sine_lateral.h5";
+  ASSERT_TRUE(fs::exists(maneuver) && fs::exists(part));
+  fs::remove(dir_ + "/archive/raw/m0003_swept_sine_lateral.csv");
+
+  RunOptions dry;
+  dry.dry_run = true;
+  RunSummary s;
+  RunSmallWorkflow(workflow_, dry, &s);
+  EXPECT_EQ(s.removed_raw_files, std::vector<std::string>{"m0003_swept_sine_lateral"});
+  EXPECT_EQ(s.removed_files, 2);
+  EXPECT_NE(s.BriefReport().find("would remove 2 file(s) of 1 raw file(s) no longer in the "
+                                 "ingest inputs: m0003_swept_sine_lateral"),
+            std::string::npos)
+      << s.BriefReport();
+  EXPECT_TRUE(fs::exists(maneuver) && fs::exists(part)) << "a dry run removed files";
+
+  const auto actions = RunSmallWorkflow(workflow_, {}, &s);
+  EXPECT_FALSE(fs::exists(maneuver));
+  EXPECT_FALSE(fs::exists(part));
+  EXPECT_FALSE(fs::exists(dir_ + "/out/.aeroid-run/" + std::string(kM3) + ".toml"));
+  EXPECT_FALSE(actions.count(kM3));
+  EXPECT_NE(s.BriefReport().find("removed 2 file(s) of 1 raw file(s)"), std::string::npos)
+      << s.BriefReport();
+  // The stages that took it run again without it.
+  for (const char* u : {"kinematic", "structure", "validate"})
+    EXPECT_EQ(actions.at(u), UnitAction::kRan) << u;
+  EXPECT_EQ(testing::OutputBytes(dir_).count("maneuvers/m0003_swept_sine_lateral.h5"), 0u);
+
+  RunSmallWorkflow(workflow_, {}, &s);
+  EXPECT_TRUE(s.removed_raw_files.empty());
+  EXPECT_EQ(s.Count(UnitAction::kRan), 0) << s.BriefReport();
+}
+
+TEST_F(AeroidRun, AnOutputAUnitNoLongerWritesIsRemovedWhenItRunsAgain) {
+  RunSmallWorkflow(workflow_);
+  const std::string part = dir_ + "/out/validation-parts/m0003_swept_sine_lateral.h5";
+  ASSERT_TRUE(fs::exists(part));
+  // Validate the first two maneuvers only: the third's part goes.
+  std::ofstream(workflow_, std::ios::app) << "maneuver_ids = [\"m000[12]_*\"]\n";  // [validate]
+  RunSummary s;
+  const auto actions = RunSmallWorkflow(workflow_, {}, &s);
+  EXPECT_EQ(actions.at(kV3), UnitAction::kRan);
+  EXPECT_FALSE(fs::exists(part));
+  EXPECT_EQ(actions.at(kV1), UnitAction::kUpToDate);
 }
 
 }  // namespace
