@@ -50,10 +50,18 @@ if [ -f "$out/model.h5" ]; then
     --mach 0.35 --pressure-altitude-ft 8000 || echo "demo: the trim did not converge (see above)"
 fi
 
+if [ -f "$out/model.h5" ]; then
+  echo
+  echo "== the model archive (workflows/demo.toml [archive]): the version this run made, with its tags"
+  "$bin/aeroid" models list --archive "$out/aeroid-archive" ||
+    echo "demo: the model archive could not be listed (see above)"
+fi
+
 echo
 echo "demo: done. Archive in $out/archive (truth in $out/archive/truth), maneuver"
 echo "artifacts in $out/maneuvers, calibration in $out/calibration.h5, structure in"
-echo "$out/structure.h5, model in $out/model.h5, validation in $out/validation.h5."
+echo "$out/structure.h5, model in $out/model.h5, validation in $out/validation.h5;"
+echo "model versions in $out/aeroid-archive (aeroid models show --archive $out/aeroid-archive ID)."
 if [ "$validated" = 1 ]; then
   echo "demo: the validation report is $out/report/index.html; open it in a browser:"
   echo "  file://$(cd "$out/report" && pwd)/index.html"

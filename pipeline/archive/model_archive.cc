@@ -347,9 +347,19 @@ std::optional<std::string> ModelArchive::FindByStructure(const std::string& sha)
   return s.Text(0);
 }
 
+bool IsValidTag(const std::string& tag, std::string* why) {
+  if (!tag.empty() && tag.find_first_of(" \t\n") == std::string::npos &&
+      !(tag.size() >= 4 && tag.find_first_not_of("0123456789abcdef") == std::string::npos))
+    return true;
+  if (why)
+    *why = "tag '" + tag +
+           "' is empty, has blanks or looks like an id (name tags like flight-release-1 or "
+           "baseline_2026)";
+  return false;
+}
+
 void ModelArchive::Tag(const std::string& id, const std::string& tag) {
-  if (tag.empty() || tag.find_first_of(" \t\n") != std::string::npos ||
-      (tag.size() >= 4 && tag.find_first_not_of("0123456789abcdef") == std::string::npos))
+  if (!IsValidTag(tag, nullptr))
     throw InputError(state_->folder, "tag '" + tag + "' is empty, has blanks or looks like an id",
                      "Name tags like flight-release-1 or baseline_2026");
   Transaction t(state_->db, state_->index);

@@ -100,6 +100,10 @@ class ModelArchive {
   std::unique_ptr<State> state_;
 };
 
+// A tag names a version: not empty, no blanks, and not 4+ lower-case hex
+// digits (which would read as an id prefix). False with `why` otherwise.
+bool IsValidTag(const std::string& tag, std::string* why);
+
 // Busy timeout of every connection: how long a writer waits for another.
 inline constexpr int kArchiveBusyTimeoutMs = 60000;
 

@@ -1,6 +1,7 @@
 // Registering a model artifact (see registration.h).
 #include "archive/registration.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -23,6 +24,10 @@ std::string RegistrationSummary::BriefReport() const {
       "archive: " + std::string(termination == "registered" ? "registered " : "already archived ") +
       id.substr(0, 12) + " in " + archive;
   if (!parent.empty()) s += " (parent " + parent.substr(0, 12) + ")";
+  if (!tags.empty()) {
+    s += ", tagged";
+    for (const std::string& t : tags) s += " " + t;
+  }
   return s;
 }
 
@@ -51,7 +56,41 @@ RegistrationSummary RegisterModel(const std::string& artifact_path,
   s.id = v.id;
   s.parent = v.parent;
   if (!archive.Register(v, bytes.str())) s.termination = "already_archived";
+  const std::optional<ModelVersion> stored = archive.Find(v.id);
+  for (const std::string& tag : options.tags) {
+    if (!stored || std::find(stored->tags.begin(), stored->tags.end(), tag) == stored->tags.end())
+      archive.Tag(v.id, tag);
+    s.tags.push_back(tag);
+  }
   return s;
+}
+
+std::string AttachValidationMetrics(const std::string& validation_path,
+                                    const std::string& archive_folder) {
+  const ValidationMetrics m = ReadValidationMetrics(validation_path);
+  ModelArchive archive = ModelArchive::Open(archive_folder, false);
+  const auto v = archive.Find(m.model_sha256);
+  if (!v)
+    throw InputError(validation_path,
+                     "validated model " + m.model_sha256.substr(0, 12) + ", which is not in " +
+                         archive.folder(),
+                     "Register the model first: aeroid models register MODEL.h5");
+  const std::string what = std::to_string(m.metrics.size()) + " validation metrics of " +
+                           v->id.substr(0, 12);
+  if (v->metrics_source == m.validation_sha256) return what + " attached already";
+  archive.SetMetrics(v->id, m.metrics, m.validation_sha256);
+  return what + " attached";
+}
+
+bool RegistrationOptions::IsValid(std::string* error) const {
+  for (const std::string& tag : tags) {
+    std::string why;
+    if (!IsValidTag(tag, &why)) {
+      if (error) *error = "tags: " + why;
+      return false;
+    }
+  }
+  return true;
 }
 
 bool RegisterStageOutput(const std::string& artifact_path, const RegistrationOptions& options,

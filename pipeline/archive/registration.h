@@ -4,28 +4,36 @@
 // "aeroid-archive" beside the artifact.
 //
 //   RegistrationOptions r;                       // archive beside the output
+//   r.tags = {"nightly"};
 //   std::cout << RegisterModel("out/model.h5", r).BriefReport();
+//   std::cout << AttachValidationMetrics("out/validation.h5", r.archive) << "\n";
 #pragma once
 
 #include <ostream>
 #include <string>
+#include <vector>
 
 namespace aeroid {
 
 struct RegistrationOptions {
   std::string archive;  // archive folder, "" = DefaultArchiveFor(artifact)
   bool enabled = true;  // false: register nothing
+  std::vector<std::string> tags;  // given to the version registered (ModelArchive::Tag's rule)
 
+  // The keys of a workflow's [archive] table (schemas/workflow.md).
   template <typename V>
   void VisitFields(V& v) {
-    v("archive", archive, "model archive folder, \"\" = aeroid-archive beside the output", "");
-    v("enabled", enabled, "register the model in the archive", "");
+    v("folder", archive, "model archive folder, \"\" = aeroid-archive beside the model", "");
+    v("register", enabled, "register every model version the estimate writes", "");
+    v("tags", tags, "tags given to each version registered", "");
   }
+  bool IsValid(std::string* error) const;
 };
 
 struct RegistrationSummary {
   std::string termination = "registered";  // "registered", "already_archived", "disabled"
   std::string id, parent, archive;
+  std::vector<std::string> tags;  // the options' tags, now on the version
   std::string BriefReport() const;
 };
 
@@ -36,6 +44,13 @@ std::string DefaultArchiveFor(const std::string& artifact_path);
 // cannot be opened or written.
 RegistrationSummary RegisterModel(const std::string& artifact_path,
                                   const RegistrationOptions& options);
+
+// Attaches the identified model's metrics in a validation artifact to its
+// version in the archive (what `aeroid models metrics` does); nothing is
+// written when they are attached already. Returns a brief report; InputError
+// when the artifact is unreadable or its model is not in the archive.
+std::string AttachValidationMetrics(const std::string& validation_path,
+                                    const std::string& archive_folder);
 
 // What a stage main calls after writing its artifact: registers it, prints
 // the brief report to `out`, or why it could not to `err` ("the model was

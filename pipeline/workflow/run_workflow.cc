@@ -16,6 +16,7 @@
 #include <toml++/toml.h>
 
 #include "core/error.h"
+#include "archive/registration.h"
 #include "core/version.h"
 #include "io/artifact_atomic.h"
 #include "stages/batch.h"
@@ -198,7 +199,7 @@ int RemoveTemporaries(const Workflow& w, fs::file_time_type run_start) {
   for (const std::string& dir :
        {w.output, w.ManeuverFolder(), w.ReportFolder(), w.ValidationPartFolder(), w.StateFolder(),
         w.StateFolder() + "/ingest", w.StateFolder() + "/validate",
-        w.output + "/aeroid-archive/models"})
+        w.ArchiveFolder() + "/models"})
     if (fs::is_directory(dir, ec)) removed += RemoveStaleTemporaries(dir, run_start);
   return removed;
 }
@@ -303,6 +304,7 @@ std::string RunSummary::BriefReport() const {
   for (const UnitOutcome& u : units)
     if (u.action == UnitAction::kFailed || u.action == UnitAction::kSkipped)
       s += "\n  " + u.unit + ": " + std::string(UnitActionName(u.action)) + ": " + u.reason;
+  if (!archive.empty()) s += "\n" + archive;
   return s;
 }
 
@@ -473,6 +475,30 @@ RunSummary RunWorkflow(const Workflow& w, const RunOptions& o,
     pending |= out.action == UnitAction::kWouldRun || out.action == UnitAction::kMayRun;
     items_failed |= out.failures > 0;
     summary.units.push_back(std::move(out));
+  }
+
+  // The model archive: the estimate's model registered (once: a version
+  // already there is left as it is), the validation's metrics attached. Not
+  // a unit: it writes no artifact, and it happens on every run after the
+  // estimate has completed, so a run killed before it registers next time.
+  const bool archive_step = !o.dry_run && o.maneuvers.empty() && w.estimate.enabled &&
+                            w.archive.enabled &&
+                            (!has_only || only == WorkflowStage::kEstimate ||
+                             only == WorkflowStage::kValidate);
+  if (archive_step && ReadCompletionRecord(internal::RecordPath(w, "estimate"))) {
+    try {
+      RegistrationOptions r = w.archive;
+      r.archive = w.ArchiveFolder();
+      summary.archive = RegisterModel(w.ModelPath(), r).BriefReport();
+      if (w.validate.enabled && ReadCompletionRecord(internal::RecordPath(w, "validate")))
+        summary.archive += "; " + AttachValidationMetrics(w.ValidationPath(), r.archive);
+      summary.archive += "\n  list it: aeroid models list --archive " + r.archive;
+      runner.Log(summary.archive);
+    } catch (const InputError& e) {
+      summary.archive = "archive: the model was written but not archived: " + std::string(e.what());
+      runner.Log(summary.archive);
+      items_failed = true;
+    }
   }
 
   summary.seconds = Since(start);

@@ -72,6 +72,10 @@ struct RunSummary {
   // remove), so that nothing downstream picks them up; and how many files.
   std::vector<std::string> removed_raw_files;
   int removed_files = 0;
+  // The model archive after the run: the version the estimate made (its id,
+  // registered now or already), its tags and validation metrics, and the
+  // command that lists it; "" when the run registers nothing.
+  std::string archive;
   double seconds = 0.0;
   RunTermination termination = RunTermination::kDone;
   int Count(UnitAction action) const;

@@ -99,14 +99,14 @@ Workflow ReadWorkflow(const std::string& path) {
   w.path = fs::absolute(path).lexically_normal().string();
   const fs::path base = fs::path(w.path).parent_path();
 
-  static const std::set<std::string> kTopLevel = {"output",    "aircraft",  "model_structure",
-                                                  "ingest",    "kinematic", "structure",
-                                                  "estimate",  "validate"};
+  static const std::set<std::string> kTopLevel = {
+      "output",    "aircraft", "model_structure", "ingest", "kinematic",
+      "structure", "estimate", "validate",        "archive"};
   for (const auto& [key, value] : root) {
     if (!kTopLevel.count(std::string(key.str())))
       throw InputError(TomlWhere(path, value), "unknown key '" + std::string(key.str()) + "'",
-                       "Known keys: output, aircraft, model_structure and the stage tables "
-                       "[ingest] [kinematic] [structure] [estimate] [validate]");
+                       "Known keys: output, aircraft, model_structure, the stage tables "
+                       "[ingest] [kinematic] [structure] [estimate] [validate] and [archive]");
   }
   w.output = Resolve(base, ReadString(root, "output", path));
   if (w.output.empty())
@@ -172,6 +172,19 @@ Workflow ReadWorkflow(const std::string& path) {
            &w.validate);
   ResolveAll(base, &w.validate.options.compare_models);
   w.validate.options.plotly_js = Resolve(base, w.validate.options.plotly_js);
+
+  if (const toml::node* node = root.get("archive")) {
+    const toml::table* table = node->as_table();
+    if (!table)
+      throw InputError(TomlWhere(path, *node), "'archive' must be a table",
+                       "Write it as [archive] with folder, register and tags");
+    if (!w.estimate.enabled)
+      throw InputError(TomlWhere(path, *node) + " [archive]",
+                       "an archive without [estimate]: no model is made to register",
+                       "Add an [estimate] table or remove [archive]");
+    ReadOptionsToml(*table, path + " [archive]", &w.archive);
+    w.archive.archive = Resolve(base, w.archive.archive);
+  }
 
   if (w.validate.enabled && !w.estimate.enabled)
     throw InputError(path, "[validate] without [estimate]",

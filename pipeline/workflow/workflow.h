@@ -11,15 +11,19 @@
 //   [structure]   maneuver_ids = ["m000[1-9]_*", "m001[0-5]_*"]
 //   [estimate]    ...
 //   [validate]    ...
+//   [archive]     folder = "../demo-output/aeroid-archive"  register = true  tags = ["demo"]
 // Each stage table holds that stage's option keys (the Options field names);
 // the keys the workflow fills itself (where the artifacts go and come from)
 // are refused with a message saying so. A stage whose table is absent does
-// not run (ingest is required).
+// not run (ingest is required). [archive] says where and how the estimate's
+// model versions are registered (registration.h; default: register in
+// <output>/aeroid-archive, no tags).
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include "archive/registration.h"
 #include "stages/estimate.h"
 #include "stages/ingest.h"
 #include "stages/kinematic.h"
@@ -54,6 +58,9 @@ struct Workflow {
   WorkflowStep<StructureOptions> structure;
   WorkflowStep<EstimateOptions> estimate;
   WorkflowStep<ValidateOptions> validate;
+  // [archive]: the model archive every model version the estimate writes is
+  // registered in (folder absolute, "" = ArchiveFolder()'s default), whether, and its tags.
+  RegistrationOptions archive;
 
   bool Enabled(WorkflowStage stage) const;
   // Where the workflow puts its artifacts, under `output`.
@@ -65,6 +72,9 @@ struct Workflow {
   // The validation's per-maneuver parts, <id>.h5 (schemas/validation.md).
   std::string ValidationPartFolder() const { return output + "/validation-parts"; }
   std::string ReportFolder() const { return output + "/report"; }
+  std::string ArchiveFolder() const {
+    return archive.archive.empty() ? output + "/aeroid-archive" : archive.archive;
+  }
   // The run's own bookkeeping (completion records, the run record).
   std::string StateFolder() const { return output + "/.aeroid-run"; }
 };

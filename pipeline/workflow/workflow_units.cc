@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "archive/registration.h"
 #include "core/error.h"
 #include "core/progress.h"
 #include "core/sha256.h"
@@ -237,16 +236,9 @@ Unit StageUnit(const Workflow& w, WorkflowStage stage, const std::vector<std::st
       u.run = [o, aircraft] {
         const EstimateSummary s = RunEstimate(o, aircraft->Get());
         RequireWritten(o.output, s.outcome, "estimate");
+        // The run registers the model in the archive once the unit has
+        // finished (run_workflow.cc), as aeroid-estimate does.
         UnitResult r{{o.output}, {}, Failures(s.outcome), s.BriefReport()};
-        // Every model version goes into the archive beside it (as
-        // aeroid-estimate does); a unit killed before this line reruns and
-        // registers then. The archive is a registry (its index holds the
-        // registration times), not an artifact of the run.
-        try {
-          r.report += "\n" + RegisterModel(o.output, RegistrationOptions{}).BriefReport();
-        } catch (const InputError& e) {
-          r.failures.push_back("the model was written but not archived: " + std::string(e.what()));
-        }
         return r;
       };
       break;

@@ -3,6 +3,7 @@
 // parents; bad archives refused; the diff of two versions.
 #include "archive/model_archive.h"
 
+#include <algorithm>
 #include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -177,6 +178,29 @@ TEST(Registration, KeepsAnImmutableCopyAndFindsTheParentByItsStructure) {
   RegistrationOptions off;
   off.enabled = false;
   EXPECT_EQ(RegisterModel(out, off).termination, "disabled");
+}
+
+TEST(Registration, GivesTheOptionsTagsOnceAndRefusesATagThatReadsAsAnId) {
+  const std::string dir = testing::ScratchDir();
+  const std::string out = testing::WriteTestArtifact(dir + "/model.h5", testing::RichModel(1), {});
+  RegistrationOptions r;
+  r.tags = {"nightly", "flight-release-1"};
+  std::string error;
+  ASSERT_TRUE(r.IsValid(&error)) << error;
+  const RegistrationSummary s = RegisterModel(out, r);
+  EXPECT_NE(s.BriefReport().find("tagged nightly flight-release-1"), std::string::npos)
+      << s.BriefReport();
+  EXPECT_EQ(RegisterModel(out, r).termination, "already_archived");  // tags kept, not doubled
+  ModelArchive a = ModelArchive::Open(s.archive, false);
+  std::vector<std::string> tags = a.Get(s.id).tags;
+  std::sort(tags.begin(), tags.end());
+  EXPECT_EQ(tags, (std::vector<std::string>{"flight-release-1", "nightly"}));
+  EXPECT_EQ(a.Get("flight-release-1").id, s.id);
+  for (const std::string bad : {"", "two words", "3fa9c1"}) {
+    r.tags = {bad};
+    EXPECT_FALSE(r.IsValid(&error)) << bad;
+    EXPECT_NE(error.find("tags: tag '" + bad + "'"), std::string::npos) << error;
+  }
 }
 
 TEST(VersionDiff, GivesEachChangeOverTheCombinedBoundOfBothVersions) {

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "archive/model_archive.h"
+#include "core/sha256.h"
 #include "support/test_support.h"
 #include "workflow/workflow_test_support.h"
 
@@ -247,6 +249,38 @@ TEST_F(AeroidRun, AnOutputAUnitNoLongerWritesIsRemovedWhenItRunsAgain) {
   EXPECT_EQ(actions.at(kV3), UnitAction::kRan);
   EXPECT_FALSE(fs::exists(part));
   EXPECT_EQ(actions.at(kV1), UnitAction::kUpToDate);
+}
+
+TEST_F(AeroidRun, RegistersTheModelInTheWorkflowsArchiveWithItsTagsAndMetrics) {
+  std::ofstream(workflow_, std::ios::app)
+      << "[archive]\nfolder = \"models\"\ntags = [\"nightly\"]\n";
+  RunSummary s;
+  RunSmallWorkflow(workflow_, {}, &s);
+  ASSERT_EQ(s.termination, RunTermination::kDone) << s.BriefReport();
+  EXPECT_FALSE(fs::exists(dir_ + "/out/aeroid-archive"));
+  ModelArchive archive = ModelArchive::Open(dir_ + "/models", false);
+  const std::vector<ModelVersion> versions = archive.List({"", "nightly"});
+  ASSERT_EQ(versions.size(), 1u);
+  EXPECT_EQ(versions[0].id, Sha256OfFile(dir_ + "/out/model.h5"));
+  EXPECT_FALSE(versions[0].metrics.empty()) << "the validation's metrics were not attached";
+  EXPECT_NE(s.BriefReport().find("archive: registered " + versions[0].id.substr(0, 12)),
+            std::string::npos)
+      << s.BriefReport();
+  EXPECT_NE(s.BriefReport().find("aeroid models list --archive " + dir_ + "/models"),
+            std::string::npos)
+      << s.BriefReport();
+  // A second run registers nothing new and says the version is there.
+  RunSmallWorkflow(workflow_, {}, &s);
+  EXPECT_EQ(s.Count(UnitAction::kRan), 0);
+  EXPECT_NE(s.BriefReport().find("already archived"), std::string::npos) << s.BriefReport();
+  EXPECT_EQ(archive.List().size(), 1u);
+
+  // register = false: nothing is registered, and the summary has no archive line.
+  fs::remove_all(dir_ + "/models");
+  std::ofstream(workflow_, std::ios::app) << "register = false\n";
+  RunSmallWorkflow(workflow_, {}, &s);
+  EXPECT_FALSE(fs::exists(dir_ + "/models"));
+  EXPECT_TRUE(s.archive.empty()) << s.archive;
 }
 
 }  // namespace

@@ -93,6 +93,37 @@ TEST(WorkflowFile, RejectsUnknownKeysBadValuesAndMissingPieces) {
   EXPECT_NE(ErrorOf(dir + "/absent.toml").find("workflow file not found"), std::string::npos);
 }
 
+TEST(WorkflowFile, ReadsTheArchiveTableAndRefusesBadArchiveOptionsNamingTheKey) {
+  const std::string dir = testing::ScratchDir();
+  const std::string head = std::string("output = \"../out\"\naircraft = \"a.toml\"\n"
+                                       "model_structure = \"s.toml\"\n") +
+                           kIngest + "[estimate]\n";
+  const std::string base = fs::path(dir).lexically_normal().string();
+  Workflow w = ReadWorkflow(Write(dir, head));
+  EXPECT_TRUE(w.archive.enabled);  // by default every version is registered beside the model
+  EXPECT_EQ(w.ArchiveFolder(), base + "/out/aeroid-archive");
+  w = ReadWorkflow(Write(dir, head + "[archive]\nfolder = \"../models\"\nregister = false\n"
+                                     "tags = [\"nightly\", \"flight-release-1\"]\n"));
+  EXPECT_EQ(w.ArchiveFolder(), base + "/models");
+  EXPECT_FALSE(w.archive.enabled);
+  EXPECT_EQ(w.archive.tags, (std::vector<std::string>{"nightly", "flight-release-1"}));
+
+  std::string e = ErrorOf(Write(dir, head + "[archive]\ntags = [\"two words\"]\n"));
+  EXPECT_NE(e.find("workflow.toml [archive]"), std::string::npos) << e;
+  EXPECT_NE(e.find("tag 'two words' is empty, has blanks"), std::string::npos) << e;
+  e = ErrorOf(Write(dir, head + "[archive]\ntags = [\"3fa9c1\"]\n"));  // reads as an id
+  EXPECT_NE(e.find("looks like an id"), std::string::npos) << e;
+  e = ErrorOf(Write(dir, head + "[archive]\nregister = \"yes\"\n"));
+  EXPECT_NE(e.find("workflow.toml:9"), std::string::npos) << e;
+  EXPECT_NE(e.find("register"), std::string::npos) << e;
+  e = ErrorOf(Write(dir, head + "[archive]\nfolders = \"x\"\n"));
+  EXPECT_NE(e.find("unknown key 'folders'"), std::string::npos) << e;
+  e = ErrorOf(Write(dir, head + "archive = \"x\"\n"));  // inside [estimate]: not its key
+  EXPECT_NE(e.find("unknown key 'archive'"), std::string::npos) << e;
+  e = ErrorOf(Write(dir, std::string("output = \"o\"\n") + kIngest + "[archive]\n"));
+  EXPECT_NE(e.find("an archive without [estimate]"), std::string::npos) << e;
+}
+
 TEST(WorkflowFile, TheDemoWorkflowReads) {
   const Workflow w = ReadWorkflow(testing::SourcePath("workflows/demo.toml"));
   for (int s = 0; s < kNumWorkflowStages; ++s)
