@@ -26,7 +26,6 @@ int main(int argc, char** argv) {
        true,
        {{"output", "-o"},
         {"taus_s", "--taus"},
-        {"free_parameters", "--free"},
         {"num_threads", "-j"},
         {"num_threads", "--threads"}}});
   RegistrationOptions archive;

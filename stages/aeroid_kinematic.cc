@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
       {"kinematic",
        "aeroid kinematic: data-compatibility check of many maneuvers at once; estimates the "
        "instrument errors and writes the calibration artifact",
-       "inputs",
+       "maneuvers",
        false,
        {{"output", "-o"}, {"values", "--value"}, {"num_threads", "-j"}, {"num_threads", "--threads"}}});
   if (int code; !cli.Parse(argc, argv, &code)) return code;

@@ -3,12 +3,14 @@
 // the same name as its config key (--max_iterations; the dashed spelling
 // --max-iterations is accepted too), with its documentation, unit and
 // default in --help; the positional arguments fill the stage's input list;
-// --config FILE reads the file's [<stage>] table (and `aircraft`); flags
+// --config FILE reads the file's [<stage>] table (and `aircraft`; the old
+// name of a renamed option, Options::kRenamedKeys, is read with a note, and
+// stays a flag of it); flags
 // given override the config; the result is validated by the Options' own
 // IsValid. --version prints the aeroid version. Exit codes (stages/batch.h):
 // 0 ok, 1 some inputs failed, 2 bad usage, 3 bad input.
 //   int main(int argc, char** argv) {
-//     StageCli<KinematicOptions> cli({"kinematic", "aeroid-kinematic: ...", "inputs"});
+//     StageCli<KinematicOptions> cli({"kinematic", "aeroid-kinematic: ...", "maneuvers"});
 //     if (int code; !cli.Parse(argc, argv, &code)) return code;
 //     return StageMain("aeroid-kinematic", [&] {
 //       const KinematicOptions o = cli.Resolve();
@@ -35,7 +37,7 @@ namespace aeroid {
 struct StageCliSpec {
   std::string stage;        // config table and messages: "kinematic"
   std::string description;  // the --help title
-  std::string positional;   // field filled by the positional arguments ("inputs", "maneuvers")
+  std::string positional;   // field filled by the positional arguments ("inputs" of ingest, "maneuvers")
   bool aircraft = false;    // also --aircraft / `aircraft = "..."` in the config
   // Extra spellings of a field's flag, kept from earlier versions: {"output", "-o"}.
   std::multimap<std::string, std::string> aliases;
@@ -83,9 +85,11 @@ class StageCli {
       if (!table)
         throw InputError(config_, "no [" + spec_.stage + "] table",
                          "Add one, or leave out --config");
+      const std::string where = config_ + " [" + spec_.stage + "]";
       Options from_config;
-      // The config's values only; validated once the flags are in.
-      internal::TomlFieldReader reader{*table, config_ + " [" + spec_.stage + "]", {}};
+      // The config's values only; validated once the flags are in. Old
+      // names of renamed keys are read, with a note.
+      internal::TomlFieldReader reader{*table, where, {}, RenamedKeysOf<Options>(*table, where)};
       from_config.VisitFields(reader);
       for (const auto& [key, node] : *table)
         if (!reader.known.count(std::string(key.str())))
@@ -124,6 +128,10 @@ class StageCli {
       if (dashed != name) names += ",--" + dashed;
       auto [lo, hi] = cli->spec_.aliases.equal_range(name);
       for (auto it = lo; it != hi; ++it) names += "," + it->second;
+      // The old names of a renamed option stay flags of it.
+      if constexpr (requires { Options::kRenamedKeys; })
+        for (const RenamedKey& k : Options::kRenamedKeys)
+          if (std::string(k.new_name) == name) names += std::string(",--") + k.old_name;
       if (cli->spec_.positional == name) names = std::string(name) + "," + names;
       std::string help = doc;
       if (*unit && std::string(unit) != "1") help += " [" + std::string(unit) + "]";

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/progress.h"
+
 namespace aeroid {
 
 namespace {
@@ -89,6 +91,11 @@ std::string TomlWhere(const std::string& where, const toml::node& node) {
   if (src.begin.line == 0) return where;
   std::string w = src.path ? std::string(*src.path) : where;
   return w + ":" + std::to_string(src.begin.line);
+}
+
+void NoteRenamedKey(const std::string& where, const RenamedKey& key) {
+  ProgressLine("note: " + where + ": '" + key.old_name + "' is the old name of '" + key.new_name +
+               "'; read as '" + key.new_name + "' (rename it, the old name will go)");
 }
 
 namespace internal {

@@ -1,11 +1,13 @@
 // Reads an Options struct (core/options.h) from a TOML table: config keys are
-// exactly the field names; an unknown key, a wrong type or an Options that
-// fails IsValid() is an InputError naming the file, line and key.
+// exactly the field names (and the old names of renamed ones, with a
+// deprecation note); an unknown key, a wrong type or an Options that fails
+// IsValid() is an InputError naming the file, line and key.
 //   toml::table config = ParseTomlFile("workflow.toml");
 //   IngestOptions options;
 //   ReadOptionsToml(*config["ingest"].as_table(), "workflow.toml [ingest]", &options);
 #pragma once
 
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -14,6 +16,7 @@
 
 #include "core/error.h"
 #include "core/options.h"
+#include "core/renamed_key.h"
 
 namespace aeroid {
 
@@ -36,18 +39,50 @@ struct TomlFieldReader {
   const toml::table& table;
   const std::string& where;
   std::set<std::string> known;
+  std::map<std::string, std::string> old_name_of = {};  // renamed keys: name now -> old name
   template <typename T>
   void operator()(const char* name, T& value, const char*, const char*) {
     known.insert(name);
-    if (const toml::node* n = table.get(name))
-      ReadTomlValue(*n, TomlWhere(where, *n) + " key '" + name + "'", &value);
+    std::string key = name;
+    const toml::node* n = table.get(name);
+    if (const auto it = old_name_of.find(name); it != old_name_of.end()) {
+      known.insert(it->second);
+      if (!n && (n = table.get(it->second))) key = it->second;
+    }
+    if (n) ReadTomlValue(*n, TomlWhere(where, *n) + " key '" + key + "'", &value);
   }
 };
 }  // namespace internal
 
+void NoteRenamedKey(const std::string& where, const RenamedKey& key);
+
+// The renamed keys of Options (its kRenamedKeys) as name now -> old name,
+// for TomlFieldReader; a deprecation note to the progress sink for each old
+// name `table` uses, an InputError when it gives both spellings.
+template <typename Options>
+std::map<std::string, std::string> RenamedKeysOf(const toml::table& table,
+                                                 const std::string& where) {
+  std::map<std::string, std::string> old_name_of;
+  if constexpr (requires { Options::kRenamedKeys; }) {
+    for (const RenamedKey& k : Options::kRenamedKeys) {
+      old_name_of[k.new_name] = k.old_name;
+      const toml::node* old_node = table.get(k.old_name);
+      if (!old_node) continue;
+      if (table.contains(k.new_name))
+        throw InputError(TomlWhere(where, *old_node),
+                         std::string("both '") + k.old_name + "' and '" + k.new_name +
+                             "' are given",
+                         std::string("Keep '") + k.new_name + "' ('" + k.old_name +
+                             "' is its old name)");
+      NoteRenamedKey(TomlWhere(where, *old_node), k);
+    }
+  }
+  return old_name_of;
+}
+
 template <typename Options>
 void ReadOptionsToml(const toml::table& table, const std::string& where, Options* options) {
-  internal::TomlFieldReader reader{table, where, {}};
+  internal::TomlFieldReader reader{table, where, {}, RenamedKeysOf<Options>(table, where)};
   options->VisitFields(reader);
   for (const auto& [key, node] : table) {
     if (!reader.known.count(std::string(key.str()))) {

@@ -119,7 +119,7 @@ bool EstimateOptions::IsValid(std::string* error) const {
 
   if (min_exciting_samples < 0) return fail("min_exciting_samples must be >= 0");
   if (!structure_selection.empty() && !free_parameters.empty())
-    return fail("give free_parameters or structure_selection, not both");
+    return fail("give free or structure_selection, not both");
   if (!(function_tolerance > 0.0 && function_tolerance < 1.0))
     return fail("function_tolerance must be in (0, 1)");
   try {

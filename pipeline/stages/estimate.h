@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/maneuver.h"
+#include "core/renamed_key.h"
 #include "estimation/maneuver_fit.h"
 #include "estimation/calibration.h"
 #include "estimation/tau_schedule.h"
@@ -86,6 +87,7 @@ struct EstimateOptions {
   int min_exciting_samples = 20;
   int num_threads = 0;  // worker threads, 0 = all cores
 
+  static constexpr RenamedKey kRenamedKeys[] = {{"free_parameters", "free"}};
   template <typename V>
   void VisitFields(V& v) {
     v("structure", structure, "model structure TOML file", "");
@@ -118,7 +120,7 @@ struct EstimateOptions {
       "from the calibration's values; the kinematic mode takes them late in turbulence",
       "");
     v("clamped_states", clamped_states, "states replaced by their measurement", "");
-    v("free_parameters", free_parameters, "increment parameters to estimate, [] = structure's", "");
+    v("free", free_parameters, "increment parameters to estimate, [] = structure's", "");
     v("structure_selection", structure_selection,
       "structure artifact (aeroid-structure) whose selection is the free set, \"\" = none", "");
     v("estimate_engine_scale", estimate_engine_scale, "estimate K_e in (0, 1]", "");

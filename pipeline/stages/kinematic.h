@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/maneuver.h"
+#include "core/renamed_key.h"
 #include "estimation/calibration.h"
 #include "estimation/multi_maneuver_lm.h"
 #include "stages/batch.h"
@@ -59,9 +60,10 @@ struct KinematicOptions {
   bool keep_states = true;           // store the reconstructed states
   int num_threads = 0;               // 0 = all cores
 
+  static constexpr RenamedKey kRenamedKeys[] = {{"inputs", "maneuvers"}};
   template <typename V>
   void VisitFields(V& v) {
-    v("inputs", inputs, "maneuver artifacts to process together", "");
+    v("maneuvers", inputs, "maneuver artifacts to process together", "");
     v("output", output, "calibration artifact to write (\"\" = none)", "");
     v("outputs", outputs, "output channels fitted", "");
     v("free", free, "free instrument parameters by name", "");

@@ -135,7 +135,7 @@ Workflow ReadWorkflow(const std::string& path) {
                      "Name the raw files or folders in inputs");
 
   const std::string maneuvers = w.ManeuverFolder();
-  ReadStep(root, "kinematic", path, {"inputs", "output"},
+  ReadStep(root, "kinematic", path, {"maneuvers", "inputs", "output"},
            why_out + "; the inputs are the ingest's maneuvers (select with maneuver_ids)",
            [&](KinematicOptions* o) {
              o->inputs = {maneuvers};

@@ -124,6 +124,16 @@ TEST(WorkflowFile, ReadsTheArchiveTableAndRefusesBadArchiveOptionsNamingTheKey) 
   EXPECT_NE(e.find("an archive without [estimate]"), std::string::npos) << e;
 }
 
+TEST(WorkflowFile, RefusesTheOldSpellingOfAKeyTheWorkflowSetsToo) {
+  const std::string dir = testing::ScratchDir();
+  for (const char* key : {"maneuvers", "inputs"}) {
+    const std::string e = ErrorOf(Write(dir, std::string("output = \"out\"\n") + kIngest +
+                                                 "[kinematic]\n" + key + " = [\"m.h5\"]\n"));
+    EXPECT_NE(e.find(std::string("key '") + key + "' is set by the workflow"), std::string::npos)
+        << e;
+  }
+}
+
 TEST(WorkflowFile, TheDemoWorkflowReads) {
   const Workflow w = ReadWorkflow(testing::SourcePath("workflows/demo.toml"));
   for (int s = 0; s < kNumWorkflowStages; ++s)
