@@ -52,7 +52,7 @@ fi
 
 if [ -f "$out/model.h5" ]; then
   echo
-  echo "== the model archive (workflows/demo.toml [archive]): the version this run made, with its tags"
+  echo "== the model archive (workflows/demo.toml [archive]): every version registered there, this run's last"
   "$bin/aeroid" models list --archive "$out/aeroid-archive" ||
     echo "demo: the model archive could not be listed (see above)"
 fi

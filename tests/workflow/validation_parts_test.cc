@@ -14,6 +14,7 @@
 #include "estimation/aero_problem.h"
 #include "estimation/kinematic_model.h"
 #include "io/artifact.h"
+#include "io/schema_check.h"
 #include "model/aircraft_config.h"
 #include "stages/calibrated_maneuvers.h"
 #include "stages/validate.h"
@@ -125,6 +126,14 @@ TEST_F(ValidationParts, TheAssembledValidationIsTheOneShotStageByteForByte) {
   EXPECT_TRUE(testing::ReadFileOrEmpty(Out("validation.h5")) == assembled)
       << "aeroid-validate in one go wrote other bytes than the assembly of the parts";
   EXPECT_TRUE(testing::ReadFileOrEmpty(Out("report/index.html")) == page);
+  for (const char* m : {kM1, kM2, kM3}) {  // each part against its machine-checkable layout
+    const auto problems =
+        CheckArtifactAgainstSchema(Out("validation-parts/") + m + ".h5",
+                                   testing::SourcePath("schemas/validation_part.schema.toml"));
+    std::string all;
+    for (const std::string& p : problems) all += p + "\n";
+    EXPECT_TRUE(problems.empty()) << m << ":\n" << all;
+  }
 
   // The weights pooled from the parts are the estimation's, from the maneuvers.
   const CalibratedManeuvers in = LoadCalibratedManeuvers(o.maneuvers, o.calibration);
