@@ -41,7 +41,8 @@ void AddRunCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--only", args->options.only,
                   "run this stage alone: ingest, kinematic, structure, estimate or validate");
   cmd->add_option("--maneuver", args->options.maneuvers,
-                  "with --only ingest: just the raw file with this stem (repeatable)");
+                  "with --only ingest: just the raw file with this stem; with --only "
+                  "validate: just its part of the validation, not the assembly (repeatable)");
   cmd->add_option("-j,--threads", args->options.num_threads,
                   "worker threads of every stage, 0 = all cores (artifacts do not depend on it)")
       ->default_val(0);

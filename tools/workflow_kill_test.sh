@@ -3,8 +3,8 @@
 # N times from scratch, each killed (SIGKILL) at a random moment of the run and
 # followed by one `aeroid run` to finish it; each final set of artifacts must
 # equal the reference byte for byte, with no temporary file left. The moments
-# are drawn from the reference run's own timeline (its run-record.toml: each
-# unit's seconds, laid end to end after the start-up): trial i aims at the
+# are drawn from the reference run's own timeline (its run-record.toml: when
+# each unit started, start_s, and its seconds): trial i aims at the
 # stages in turn (ingest, kinematic, structure, estimate, validate, ingest,
 # ...), uniformly within that stage's window, so that the short per-file
 # ingest gets its share of kills. Prints, per trial, the stage aimed at, when
@@ -48,13 +48,21 @@ python3 - "$out/run-record.toml" "$span" > "$ref/timeline" <<'PY'
 import sys, tomllib
 record = tomllib.load(open(sys.argv[1], "rb"))
 units = record["unit"]
-t = max(0.0, float(sys.argv[2]) - sum(u["seconds"] for u in units))  # start-up first
 windows = {}
-for u in units:
-    stage = u["unit"].split("/")[0]
-    start, _ = windows.get(stage, (t, t))
-    windows[stage] = (start, t + u["seconds"])
-    t += u["seconds"]
+if all("start_s" in u for u in units):  # when each unit started, from the run's start
+    launch = max(0.0, float(sys.argv[2]) - record["seconds"])  # process start to the run's
+    for u in units:
+        stage = u["unit"].split("/")[0]
+        begin = launch + u["start_s"]
+        start, end = windows.get(stage, (begin, begin))
+        windows[stage] = (min(start, begin), max(end, begin + u["seconds"]))
+else:  # an older record: the units laid end to end after the start-up
+    t = max(0.0, float(sys.argv[2]) - sum(u["seconds"] for u in units))
+    for u in units:
+        stage = u["unit"].split("/")[0]
+        start, _ = windows.get(stage, (t, t))
+        windows[stage] = (start, t + u["seconds"])
+        t += u["seconds"]
 for stage in ("ingest", "kinematic", "structure", "estimate", "validate"):
     if stage in windows:
         print(stage, "%.3f" % windows[stage][0], "%.3f" % windows[stage][1])

@@ -53,7 +53,7 @@ bool InOutputFolder(const Workflow& w, const std::string& path) {
 class Runner {
  public:
   Runner(const Workflow& w, const RunOptions& o, const std::function<void(const std::string&)>& log)
-      : w_(w), o_(o), log_(log) {}
+      : w_(w), o_(o), log_(log), run_start_(Clock::now()) {}
 
   void Log(const std::string& line) const {
     if (log_) log_("[" + UtcNow("%H:%M:%S") + "] " + line);
@@ -100,6 +100,7 @@ class Runner {
     }
     if (!quiet_skip) Log(u.name + ": running: " + why);
     const auto start = Clock::now();
+    out.start_seconds = std::chrono::duration<double>(start - run_start_).count();
     std::error_code ec;
     fs::remove(u.record, ec);  // until it has finished again
     try {
@@ -148,6 +149,7 @@ class Runner {
   const Workflow& w_;
   const RunOptions& o_;
   const std::function<void(const std::string&)>& log_;
+  Clock::time_point run_start_;
 };
 
 // The records of units of raw files no longer in the ingest inputs
@@ -219,6 +221,7 @@ void WriteRunRecord(const Workflow& w, const RunOptions& o, const RunSummary& s,
                                 {"action", UnitActionName(u.action)},
                                 {"reason", u.reason},
                                 {"failures", u.failures},
+                                {"start_s", u.start_seconds},
                                 {"seconds", u.seconds}});
   t.insert("unit", std::move(units));
   std::ostringstream text;

@@ -31,7 +31,9 @@ struct RunOptions {
   std::vector<std::string> force;
   // Run this stage alone ("" = all): the stages before it must have completed.
   std::string only;
-  // With only = "ingest": just the raw files with these stems ([] = all).
+  // With only = "ingest": just the raw files with these stems ([] = all);
+  // with only = "validate": just the validation parts of those files, and
+  // no assembly (a scheduler's per-file jobs).
   std::vector<std::string> maneuvers;
   // Worker threads of every stage, 0 = all cores. Artifacts do not depend on it.
   int num_threads = 0;
@@ -41,7 +43,9 @@ struct RunOptions {
     v("dry_run", dry_run, "say what would run and why, run nothing", "");
     v("force", force, "rerun these stages and every stage after them", "");
     v("only", only, "run this stage alone (ingest, kinematic, structure, estimate, validate)", "");
-    v("maneuvers", maneuvers, "with only = ingest: just the raw files with these stems", "");
+    v("maneuvers", maneuvers,
+      "with only = ingest or validate: just the raw files (their validation parts) with these "
+      "stems", "");
     v("num_threads", num_threads, "worker threads of every stage, 0 = all cores", "");
   }
   bool IsValid(std::string* error) const;
@@ -56,6 +60,7 @@ struct UnitOutcome {
   std::string reason;  // why it ran, failed, was skipped; "" when up to date
   int failures = 0;    // items (maneuvers, files) that failed in it
   double seconds = 0.0;
+  double start_seconds = 0.0;  // when it started running, from the run's start (0 if it did not)
 };
 
 // How the run ended: every unit done or up to date; done, but some inputs
