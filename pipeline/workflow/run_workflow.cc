@@ -4,6 +4,7 @@
 // artifacts).
 #include "workflow/run_workflow.h"
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <filesystem>
@@ -15,6 +16,7 @@
 #include <toml++/toml.h>
 
 #include "core/error.h"
+#include "archive/registration.h"
 #include "core/version.h"
 #include "io/artifact_atomic.h"
 #include "stages/batch.h"
@@ -41,10 +43,17 @@ double Since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
+// Only what aeroid run wrote under the output folder is ever removed.
+bool InOutputFolder(const Workflow& w, const std::string& path) {
+  const std::string p = fs::path(path).lexically_normal().string();
+  const std::string root = fs::path(w.output).lexically_normal().string() + "/";
+  return p.compare(0, root.size(), root) == 0;
+}
+
 class Runner {
  public:
   Runner(const Workflow& w, const RunOptions& o, const std::function<void(const std::string&)>& log)
-      : w_(w), o_(o), log_(log) {}
+      : w_(w), o_(o), log_(log), run_start_(Clock::now()) {}
 
   void Log(const std::string& line) const {
     if (log_) log_("[" + UtcNow("%H:%M:%S") + "] " + line);
@@ -91,10 +100,12 @@ class Runner {
     }
     if (!quiet_skip) Log(u.name + ": running: " + why);
     const auto start = Clock::now();
+    out.start_seconds = std::chrono::duration<double>(start - run_start_).count();
     std::error_code ec;
     fs::remove(u.record, ec);  // until it has finished again
     try {
       UnitResult r = u.run();
+      if (record) RemoveReplaced(*record, r.outputs);
       CompletionRecord rec;
       rec.unit = u.name;
       for (const std::string& path : r.outputs) {
@@ -121,19 +132,76 @@ class Runner {
     return out;
   }
 
+  // The outputs a unit's last run wrote that this run did not (a raw file
+  // that holds fewer maneuvers now, a maneuver no longer selected): removed.
+  void RemoveReplaced(const CompletionRecord& last, const std::vector<std::string>& now) const {
+    const std::set<std::string> kept(now.begin(), now.end());
+    for (const OutputRecord& o : last.outputs) {
+      if (kept.count(o.path) || !InOutputFolder(w_, o.path)) continue;
+      std::error_code ec;
+      if (fs::remove(o.path, ec)) Log(last.unit + ": removed " + o.path + " (no longer written)");
+    }
+  }
+
   FileHashes hashes_;
 
  private:
   const Workflow& w_;
   const RunOptions& o_;
   const std::function<void(const std::string&)>& log_;
+  Clock::time_point run_start_;
 };
+
+// The records of units of raw files no longer in the ingest inputs
+// (ingest/<stem>, validate/<stem>) and the artifacts they list: removed, or
+// only named in a dry run. The maneuver artifact of a raw file that left the
+// archive would otherwise stay in the maneuvers folder, where a stage run by
+// hand on maneuvers/*.h5, or a scheduler, would take it.
+void RemoveOrphans(const Workflow& w, const std::vector<Unit>& ingest, bool dry_run,
+                   RunSummary* summary, const Runner& runner) {
+  std::set<std::string> current;
+  for (const Unit& u : ingest) current.insert(u.name.substr(std::string("ingest/").size()));
+  std::set<std::string> gone;
+  for (const char* kind : {"ingest", "validate"}) {
+    const std::string dir = w.StateFolder() + "/" + kind;
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) continue;
+    std::vector<fs::path> records;
+    for (const auto& e : fs::directory_iterator(dir, ec))
+      if (e.path().extension() == ".toml" && !IsTemporaryArtifactName(e.path().filename().string()))
+        records.push_back(e.path());
+    std::sort(records.begin(), records.end());
+    for (const fs::path& record : records) {
+      const std::string stem = record.stem().string();
+      if (current.count(stem)) continue;
+      gone.insert(stem);
+      const auto r = ReadCompletionRecord(record.string());
+      if (r) {
+        for (const OutputRecord& o : r->outputs) {
+          if (!InOutputFolder(w, o.path) || !fs::is_regular_file(o.path, ec)) continue;
+          ++summary->removed_files;
+          if (dry_run) {
+            runner.Log(std::string(kind) + "/" + stem + ": would remove " + o.path +
+                       " (its raw file is no longer in the ingest inputs)");
+          } else if (fs::remove(o.path, ec)) {
+            runner.Log(std::string(kind) + "/" + stem + ": removed " + o.path +
+                       " (its raw file is no longer in the ingest inputs)");
+          }
+        }
+      }
+      if (!dry_run) fs::remove(record, ec);
+    }
+  }
+  summary->removed_raw_files.assign(gone.begin(), gone.end());
+}
 
 int RemoveTemporaries(const Workflow& w, fs::file_time_type run_start) {
   int removed = 0;
   std::error_code ec;
-  for (const std::string& dir : {w.output, w.ManeuverFolder(), w.ReportFolder(), w.StateFolder(),
-                                 w.StateFolder() + "/ingest", w.output + "/aeroid-archive/models"})
+  for (const std::string& dir :
+       {w.output, w.ManeuverFolder(), w.ReportFolder(), w.ValidationPartFolder(), w.StateFolder(),
+        w.StateFolder() + "/ingest", w.StateFolder() + "/validate",
+        w.ArchiveFolder() + "/models"})
     if (fs::is_directory(dir, ec)) removed += RemoveStaleTemporaries(dir, run_start);
   return removed;
 }
@@ -153,6 +221,7 @@ void WriteRunRecord(const Workflow& w, const RunOptions& o, const RunSummary& s,
                                 {"action", UnitActionName(u.action)},
                                 {"reason", u.reason},
                                 {"failures", u.failures},
+                                {"start_s", u.start_seconds},
                                 {"seconds", u.seconds}});
   t.insert("unit", std::move(units));
   std::ostringstream text;
@@ -193,8 +262,9 @@ bool RunOptions::IsValid(std::string* error) const {
              "' (ingest, kinematic, structure, estimate or validate)";
     return false;
   }
-  if (!maneuvers.empty() && only != "ingest") {
-    *error = "--maneuver needs --only ingest (it selects raw files of the ingest)";
+  if (!maneuvers.empty() && only != "ingest" && only != "validate") {
+    *error = "--maneuver needs --only ingest or --only validate (it selects raw files: their "
+             "ingest, or the validation of what their ingest wrote)";
     return false;
   }
   if (num_threads < 0) {
@@ -225,9 +295,19 @@ std::string RunSummary::BriefReport() const {
   if (items > 0) s += fmt::format("; {} item(s) failed inside units", items);
   if (stale_temporaries_removed > 0)
     s += fmt::format("; removed {} stale temporary file(s)", stale_temporaries_removed);
+  if (!removed_raw_files.empty()) {
+    s += fmt::format("; {} {} file(s) of {} raw file(s) no longer in the ingest inputs:",
+                     dry_run ? "would remove" : "removed", removed_files,
+                     removed_raw_files.size());
+    for (size_t i = 0; i < removed_raw_files.size() && i < 10; ++i)
+      s += " " + removed_raw_files[i];
+    if (removed_raw_files.size() > 10)
+      s += fmt::format(" and {} more", removed_raw_files.size() - 10);
+  }
   for (const UnitOutcome& u : units)
     if (u.action == UnitAction::kFailed || u.action == UnitAction::kSkipped)
       s += "\n  " + u.unit + ": " + std::string(UnitActionName(u.action)) + ": " + u.reason;
+  if (!archive.empty()) s += "\n" + archive;
   return s;
 }
 
@@ -248,8 +328,13 @@ std::vector<PlannedUnit> PlanWorkflow(const Workflow& w) {
   for (int s = 1; s < kNumWorkflowStages; ++s) {
     const auto stage = static_cast<WorkflowStage>(s);
     if (!w.Enabled(stage)) continue;
+    std::vector<Unit> parts;
+    if (stage == WorkflowStage::kValidate) {
+      parts = internal::ValidatePartUnits(w, ingest, 0, &aircraft);
+      for (const Unit& u : parts) plan.push_back({u.stage, u.name, u.record, u.inputs});
+    }
     // The maneuvers are not known before the ingest: a placeholder list.
-    const Unit u = internal::StageUnit(w, stage, {}, ingest, 0, &aircraft);
+    const Unit u = internal::StageUnit(w, stage, {}, ingest, 0, &aircraft, parts);
     plan.push_back({u.stage, u.name, u.record, u.inputs});
   }
   return plan;
@@ -284,6 +369,8 @@ RunSummary RunWorkflow(const Workflow& w, const RunOptions& o,
   }
 
   std::vector<Unit> ingest = internal::IngestUnits(w, o.num_threads);
+  // A per-file job (--maneuver) leaves the other files' records alone.
+  if (o.maneuvers.empty()) RemoveOrphans(w, ingest, o.dry_run, &summary, runner);
   bool pending = false;       // dry run: an earlier unit would run
   std::string blocked;        // a stage that failed: the later ones cannot run
   bool items_failed = false;  // some inputs failed
@@ -338,12 +425,46 @@ RunSummary RunWorkflow(const Workflow& w, const RunOptions& o,
       runner.Log(name + ": skipped: needs " + blocked + ", which failed");
       continue;
     }
+    std::vector<Unit> parts;
+    if (stage == WorkflowStage::kValidate && !maneuvers.empty()) {
+      // Per maneuver first (per ingest unit), then the assembly.
+      parts = internal::ValidatePartUnits(w, ingest, o.num_threads, &aircraft);
+      const std::set<std::string> chosen(o.maneuvers.begin(), o.maneuvers.end());
+      std::set<std::string> found;
+      int ran = 0, up = 0, failed = 0;
+      for (const Unit& u : parts) {
+        const std::string stem = u.name.substr(std::string("validate/").size());
+        if (!chosen.empty() && !chosen.count(stem)) continue;
+        found.insert(stem);
+        UnitOutcome out = runner.Process(u, first_forced <= s, pending, true);
+        ran += out.action == UnitAction::kRan;
+        up += out.action == UnitAction::kUpToDate;
+        failed += out.action == UnitAction::kFailed;
+        if (out.action == UnitAction::kFailed && blocked.empty()) blocked = u.name;
+        pending |= out.action == UnitAction::kWouldRun || out.action == UnitAction::kMayRun;
+        summary.units.push_back(std::move(out));
+      }
+      for (const std::string& m : chosen)
+        if (!found.count(m))
+          throw InputError("--maneuver " + m, "no raw file of the ingest inputs has this stem",
+                           "Give the stem of a raw file (aeroid run WORKFLOW --list lists them)");
+      runner.Log(fmt::format("validate: {} part unit(s): {} ran, {} up to date, {} failed",
+                             found.size(), ran, up, failed));
+      if (!chosen.empty()) continue;  // the parts alone (a scheduler's per-maneuver jobs)
+      if (!blocked.empty()) {
+        summary.units.push_back(
+            {name, UnitAction::kSkipped, "needs " + blocked + ", which failed"});
+        runner.Log(name + ": skipped: needs " + blocked + ", which failed");
+        continue;
+      }
+    }
     UnitOutcome out;
     try {
       if (maneuvers.empty())
         throw InputError(w.ManeuverFolder(), "no maneuver was ingested",
                          "See the ingest's messages above");
-      const Unit u = internal::StageUnit(w, stage, maneuvers, ingest, o.num_threads, &aircraft);
+      const Unit u =
+          internal::StageUnit(w, stage, maneuvers, ingest, o.num_threads, &aircraft, parts);
       out = runner.Process(u, first_forced <= s, pending, false);
     } catch (const InputError& e) {
       if (o.dry_run && pending) {
@@ -357,6 +478,30 @@ RunSummary RunWorkflow(const Workflow& w, const RunOptions& o,
     pending |= out.action == UnitAction::kWouldRun || out.action == UnitAction::kMayRun;
     items_failed |= out.failures > 0;
     summary.units.push_back(std::move(out));
+  }
+
+  // The model archive: the estimate's model registered (once: a version
+  // already there is left as it is), the validation's metrics attached. Not
+  // a unit: it writes no artifact, and it happens on every run after the
+  // estimate has completed, so a run killed before it registers next time.
+  const bool archive_step = !o.dry_run && o.maneuvers.empty() && w.estimate.enabled &&
+                            w.archive.enabled &&
+                            (!has_only || only == WorkflowStage::kEstimate ||
+                             only == WorkflowStage::kValidate);
+  if (archive_step && ReadCompletionRecord(internal::RecordPath(w, "estimate"))) {
+    try {
+      RegistrationOptions r = w.archive;
+      r.archive = w.ArchiveFolder();
+      summary.archive = RegisterModel(w.ModelPath(), r).BriefReport();
+      if (w.validate.enabled && ReadCompletionRecord(internal::RecordPath(w, "validate")))
+        summary.archive += "; " + AttachValidationMetrics(w.ValidationPath(), r.archive);
+      summary.archive += "\n  list it: aeroid models list --archive " + r.archive;
+      runner.Log(summary.archive);
+    } catch (const InputError& e) {
+      summary.archive = "archive: the model was written but not archived: " + std::string(e.what());
+      runner.Log(summary.archive);
+      items_failed = true;
+    }
   }
 
   summary.seconds = Since(start);

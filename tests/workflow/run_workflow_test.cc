@@ -3,12 +3,15 @@
 // exactly its maneuver's ingest and what depends on it; a changed baseline
 // DAVE-ML file reruns structure, estimate and validate, not ingest or the
 // kinematic stage; --dry-run, --force and --only do what they say; a unit
-// killed before it finished reruns and stale temporaries go.
+// killed before it finished reruns and stale temporaries go; the artifacts of
+// a raw file that left the archive, and outputs a unit no longer writes, go.
 #include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
 
+#include "archive/model_archive.h"
+#include "core/sha256.h"
 #include "support/test_support.h"
 #include "workflow/workflow_test_support.h"
 
@@ -38,23 +41,28 @@ class AeroidRun : public ::testing::Test {
 const char* const kM1 = "ingest/m0001_bank_to_bank_roll";
 const char* const kM2 = "ingest/m0002_swept_sine_longitudinal";
 const char* const kM3 = "ingest/m0003_swept_sine_lateral";
+const char* const kV1 = "validate/m0001_bank_to_bank_roll";
+const char* const kV2 = "validate/m0002_swept_sine_longitudinal";
+const char* const kV3 = "validate/m0003_swept_sine_lateral";
 
 TEST_F(AeroidRun, ASecondRunDoesNoWorkAndLeavesTheBytesAlone) {
   RunSummary first;
   const auto actions = RunSmallWorkflow(workflow_, {}, &first);
   ASSERT_EQ(first.termination, RunTermination::kDone) << first.BriefReport();
-  EXPECT_EQ(actions.size(), 7u);  // 3 ingest units, kinematic, structure, estimate, validate
-  EXPECT_EQ(first.Count(UnitAction::kRan), 7) << first.BriefReport();
+  // 3 ingest units, kinematic, structure, estimate, 3 validation parts, validate
+  EXPECT_EQ(actions.size(), 10u);
+  EXPECT_EQ(first.Count(UnitAction::kRan), 10) << first.BriefReport();
   const auto bytes = testing::OutputBytes(dir_);
   for (const char* f : {"calibration.h5", "structure.h5", "model.h5", "validation.h5",
-                        "maneuvers/m0002_swept_sine_longitudinal.h5", "report/index.html"})
+                        "maneuvers/m0002_swept_sine_longitudinal.h5", "report/index.html",
+                        "validation-parts/m0003_swept_sine_lateral.h5"})
     EXPECT_TRUE(bytes.count(f)) << f;
 
   RunSummary second;
   RunOptions two_threads;
   two_threads.num_threads = 2;  // thread count does not make anything stale
   RunSmallWorkflow(workflow_, two_threads, &second);
-  EXPECT_EQ(second.Count(UnitAction::kUpToDate), 7) << second.BriefReport();
+  EXPECT_EQ(second.Count(UnitAction::kUpToDate), 10) << second.BriefReport();
   EXPECT_EQ(second.Count(UnitAction::kRan), 0);
   EXPECT_EQ(second.ExitCode(), 0);
   EXPECT_TRUE(testing::OutputBytes(dir_) == bytes) << "a run that did no work changed bytes";
@@ -73,8 +81,9 @@ TEST_F(AeroidRun, AChangedRawFileRerunsItsIngestAndEverythingDownstream) {
     std::ofstream(raw, std::ios::trunc) << text;
   }
   const auto actions = RunSmallWorkflow(workflow_);
+  // The model changed, so every maneuver's validation part is made again.
   EXPECT_EQ(Ran(actions), (std::vector<std::string>{"estimate", kM2, "kinematic", "structure",
-                                                    "validate"}));
+                                                    "validate", kV1, kV2, kV3}));
   EXPECT_EQ(actions.at(kM1), UnitAction::kUpToDate);
   EXPECT_EQ(actions.at(kM3), UnitAction::kUpToDate);
   const auto after = testing::OutputBytes(dir_);
@@ -89,7 +98,8 @@ TEST_F(AeroidRun, AChangedBaselineDaveMlRerunsStructureEstimateAndValidateNotIng
   // A comment appended to the aerodynamic model: its content hash changes.
   std::ofstream(dir_ + "/aircraft/F16_aero.dml", std::ios::app) << "<!-- edited -->\n";
   const auto actions = RunSmallWorkflow(workflow_);
-  EXPECT_EQ(Ran(actions), (std::vector<std::string>{"estimate", "structure", "validate"}));
+  EXPECT_EQ(Ran(actions),
+            (std::vector<std::string>{"estimate", "structure", "validate", kV1, kV2, kV3}));
   for (const char* u : {kM1, kM2, kM3, "kinematic"})
     EXPECT_EQ(actions.at(u), UnitAction::kUpToDate) << u;
 }
@@ -107,7 +117,7 @@ TEST_F(AeroidRun, DryRunSaysWhatWouldRunAndWhyAndWritesNothing) {
   dry.force = {"structure"};  // and every stage after it
   actions = RunSmallWorkflow(workflow_, dry, &s);
   EXPECT_EQ(actions.at("kinematic"), UnitAction::kUpToDate);
-  for (const char* u : {"structure", "estimate", "validate"})
+  for (const char* u : {"structure", "estimate", "validate", kV1, kV2, kV3})
     EXPECT_EQ(actions.at(u), UnitAction::kWouldRun) << u;
 
   // An estimate that never finished: whether validation reruns depends on
@@ -118,6 +128,7 @@ TEST_F(AeroidRun, DryRunSaysWhatWouldRunAndWhyAndWritesNothing) {
   EXPECT_EQ(actions.at("structure"), UnitAction::kUpToDate);
   EXPECT_EQ(actions.at("estimate"), UnitAction::kWouldRun);
   EXPECT_EQ(actions.at("validate"), UnitAction::kMayRun);
+  EXPECT_EQ(actions.at(kV2), UnitAction::kMayRun);
   EXPECT_FALSE(fs::exists(dir_ + "/out/.aeroid-run/estimate.toml"));
 }
 
@@ -127,7 +138,7 @@ TEST_F(AeroidRun, ForceRerunsTheStageAndEveryStageAfterItAndOnlyRunsOne) {
   RunOptions force;
   force.force = {"structure"};
   EXPECT_EQ(Ran(RunSmallWorkflow(workflow_, force)),
-            (std::vector<std::string>{"estimate", "structure", "validate"}));
+            (std::vector<std::string>{"estimate", "structure", "validate", kV1, kV2, kV3}));
   EXPECT_TRUE(testing::OutputBytes(dir_) == bytes) << "a forced rerun gave other bytes";
 
   RunOptions only;
@@ -176,8 +187,10 @@ TEST_F(AeroidRun, ABadRawFileFailsAloneAndEveryRunSaysSo) {
   RunSummary s;
   auto actions = RunSmallWorkflow(workflow_, {}, &s);
   EXPECT_EQ(actions.at(kM3), UnitAction::kFailed);
-  for (const char* u : {kM1, kM2, "kinematic", "structure", "estimate", "validate"})
+  for (const char* u : {kM1, kM2, "kinematic", "structure", "estimate", "validate", kV1, kV2})
     EXPECT_EQ(actions.at(u), UnitAction::kRan) << u;
+  EXPECT_EQ(actions.at(kV3), UnitAction::kRan);  // with nothing to validate
+  EXPECT_FALSE(fs::exists(dir_ + "/out/validation-parts/m0003_swept_sine_lateral.h5"));
   EXPECT_EQ(s.termination, RunTermination::kSomeInputsFailed);
   EXPECT_EQ(s.ExitCode(), 1);
   EXPECT_NE(s.BriefReport().find("m0003_swept_sine_lateral.csv"), std::string::npos)
@@ -187,6 +200,87 @@ TEST_F(AeroidRun, ABadRawFileFailsAloneAndEveryRunSaysSo) {
   EXPECT_EQ(Ran(actions), std::vector<std::string>{});
   EXPECT_EQ(actions.at(kM3), UnitAction::kFailed);
   EXPECT_EQ(s.ExitCode(), 1);
+}
+
+TEST_F(AeroidRun, ARawFileThatLeftTheArchiveHasItsArtifactsRemovedAndTheSummarySaysSo) {
+  RunSmallWorkflow(workflow_);
+  const std::string maneuver = dir_ + "/out/maneuvers/m0003_swept_sine_lateral.h5";
+  const std::string part = dir_ + "/out/validation-parts/m0003_swept_sine_lateral.h5";
+  ASSERT_TRUE(fs::exists(maneuver) && fs::exists(part));
+  fs::remove(dir_ + "/archive/raw/m0003_swept_sine_lateral.csv");
+
+  RunOptions dry;
+  dry.dry_run = true;
+  RunSummary s;
+  RunSmallWorkflow(workflow_, dry, &s);
+  EXPECT_EQ(s.removed_raw_files, std::vector<std::string>{"m0003_swept_sine_lateral"});
+  EXPECT_EQ(s.removed_files, 2);
+  EXPECT_NE(s.BriefReport().find("would remove 2 file(s) of 1 raw file(s) no longer in the "
+                                 "ingest inputs: m0003_swept_sine_lateral"),
+            std::string::npos)
+      << s.BriefReport();
+  EXPECT_TRUE(fs::exists(maneuver) && fs::exists(part)) << "a dry run removed files";
+
+  const auto actions = RunSmallWorkflow(workflow_, {}, &s);
+  EXPECT_FALSE(fs::exists(maneuver));
+  EXPECT_FALSE(fs::exists(part));
+  EXPECT_FALSE(fs::exists(dir_ + "/out/.aeroid-run/" + std::string(kM3) + ".toml"));
+  EXPECT_FALSE(actions.count(kM3));
+  EXPECT_NE(s.BriefReport().find("removed 2 file(s) of 1 raw file(s)"), std::string::npos)
+      << s.BriefReport();
+  // The stages that took it run again without it.
+  for (const char* u : {"kinematic", "structure", "validate"})
+    EXPECT_EQ(actions.at(u), UnitAction::kRan) << u;
+  EXPECT_EQ(testing::OutputBytes(dir_).count("maneuvers/m0003_swept_sine_lateral.h5"), 0u);
+
+  RunSmallWorkflow(workflow_, {}, &s);
+  EXPECT_TRUE(s.removed_raw_files.empty());
+  EXPECT_EQ(s.Count(UnitAction::kRan), 0) << s.BriefReport();
+}
+
+TEST_F(AeroidRun, AnOutputAUnitNoLongerWritesIsRemovedWhenItRunsAgain) {
+  RunSmallWorkflow(workflow_);
+  const std::string part = dir_ + "/out/validation-parts/m0003_swept_sine_lateral.h5";
+  ASSERT_TRUE(fs::exists(part));
+  // Validate the first two maneuvers only: the third's part goes.
+  std::ofstream(workflow_, std::ios::app) << "maneuver_ids = [\"m000[12]_*\"]\n";  // [validate]
+  RunSummary s;
+  const auto actions = RunSmallWorkflow(workflow_, {}, &s);
+  EXPECT_EQ(actions.at(kV3), UnitAction::kRan);
+  EXPECT_FALSE(fs::exists(part));
+  EXPECT_EQ(actions.at(kV1), UnitAction::kUpToDate);
+}
+
+TEST_F(AeroidRun, RegistersTheModelInTheWorkflowsArchiveWithItsTagsAndMetrics) {
+  std::ofstream(workflow_, std::ios::app)
+      << "[archive]\nfolder = \"models\"\ntags = [\"nightly\"]\n";
+  RunSummary s;
+  RunSmallWorkflow(workflow_, {}, &s);
+  ASSERT_EQ(s.termination, RunTermination::kDone) << s.BriefReport();
+  EXPECT_FALSE(fs::exists(dir_ + "/out/aeroid-archive"));
+  ModelArchive archive = ModelArchive::Open(dir_ + "/models", false);
+  const std::vector<ModelVersion> versions = archive.List({"", "nightly"});
+  ASSERT_EQ(versions.size(), 1u);
+  EXPECT_EQ(versions[0].id, Sha256OfFile(dir_ + "/out/model.h5"));
+  EXPECT_FALSE(versions[0].metrics.empty()) << "the validation's metrics were not attached";
+  EXPECT_NE(s.BriefReport().find("archive: registered " + versions[0].id.substr(0, 12)),
+            std::string::npos)
+      << s.BriefReport();
+  EXPECT_NE(s.BriefReport().find("aeroid models list --archive " + dir_ + "/models"),
+            std::string::npos)
+      << s.BriefReport();
+  // A second run registers nothing new and says the version is there.
+  RunSmallWorkflow(workflow_, {}, &s);
+  EXPECT_EQ(s.Count(UnitAction::kRan), 0);
+  EXPECT_NE(s.BriefReport().find("already archived"), std::string::npos) << s.BriefReport();
+  EXPECT_EQ(archive.List().size(), 1u);
+
+  // register = false: nothing is registered, and the summary has no archive line.
+  fs::remove_all(dir_ + "/models");
+  std::ofstream(workflow_, std::ios::app) << "register = false\n";
+  RunSmallWorkflow(workflow_, {}, &s);
+  EXPECT_FALSE(fs::exists(dir_ + "/models"));
+  EXPECT_TRUE(s.archive.empty()) << s.archive;
 }
 
 }  // namespace
