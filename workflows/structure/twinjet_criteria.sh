@@ -8,7 +8,8 @@
 #   bash workflows/structure/twinjet_criteria.sh [OUT] [extra aeroid-structure options]
 # From the checkout, after building aeroid, aeroid-ingest, aeroid-kinematic
 # and aeroid-structure. OUT (default /tmp/twinjet-criteria) holds the runs;
-# SEEDS="3 4 5 6" (the default) sets the archives' seeds.
+# SEEDS="3 4 5 6" (the default) sets the archives' seeds, TURBS="calm demo
+# strong" (the default) the turbulence levels.
 set -euo pipefail
 SRC=$(cd "$(dirname "$0")/../.." && pwd)
 B=$SRC/build/stages
@@ -17,7 +18,7 @@ shift || true
 mkdir -p "$OUT"
 runs=()
 for seed in ${SEEDS:-3 4 5 6}; do
-  for turb in calm demo strong; do
+  for turb in ${TURBS:-calm demo strong}; do
     d=$OUT/$turb-s$seed
     runs+=("$d/structure.txt")
     if [ ! -f "$d/cal.h5" ]; then
