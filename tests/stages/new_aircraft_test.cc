@@ -7,6 +7,7 @@
 // coloured-residual bounds, and the unflown Mach knot must not be selected.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -187,6 +188,31 @@ TEST(NewAircraft, TwinJetRunsThroughEveryStageWithTheShippedConfigs) {
     EXPECT_TRUE(Selected(r, name)) << name << " not selected";
   EXPECT_TRUE(r.estimate.converged) << r.estimate.BriefReport();
   EXPECT_EQ(r.estimate.maneuver_fits.size(), 12u);
+}
+
+// On this calm archive the default criterion (colored_t) selects exactly the
+// truth increment's nonzero knots. Until the aerodynamic mode's RK4 took the
+// inputs at the half step as the cubic through four samples (e968dc2), it
+// also kept a spurious Cm.de, 6.9 coloured bounds from zero (the straight
+// line's loss of elevator amplitude taken up by Cm.de and Cm.q); seeds 3-6
+// now give the exact set (workflows/structure/twinjet.toml's table).
+TEST(NewAircraft, TheDefaultCriterionSelectsExactlyTheTrueTermsInCalmAir) {
+  const TwinJetRun& r = TwinJet();
+  ASSERT_TRUE(r.ok && r.structure.outcome.ok());
+  const fs::path old_dir = fs::current_path();
+  fs::current_path(testing::SourcePath("."));
+  const IncrementModel truth =
+      LoadModelStructure("workflows/simulate/twinjet_truth_increment.toml");
+  fs::current_path(old_dir);
+  std::vector<std::string> expected;
+  for (size_t j = 0; j < truth.parameter_names().size(); ++j)
+    if (truth.parameter_values()[j] != 0.0) expected.push_back(truth.parameter_names()[j]);
+  ASSERT_EQ(expected.size(), 8u);
+  std::vector<std::string> selected = r.structure.selected;
+  std::sort(expected.begin(), expected.end());
+  std::sort(selected.begin(), selected.end());
+  EXPECT_EQ(selected, expected) << r.structure.FullReport();
+  EXPECT_FALSE(Selected(r, "Cm.de")) << "the spurious calm-air Cm.de is back";
 }
 
 // Every estimate the structure stage selected, K_e included, within 3
