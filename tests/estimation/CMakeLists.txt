@@ -18,6 +18,9 @@ aeroid_add_test(aeroid_aero_test
           textbook_model_test.cc instrument_bias_test.cc instrument_delay_test.cc input_noise_bounds_test.cc
           evaluation_memo_test.cc equations_of_motion_jacobian_test.cc
   LIBS aeroid_estimation aeroid_test_simulate)
+aeroid_add_test(aeroid_aero_initial_estimate_test
+  SOURCES aero_initial_estimate_test.cc
+  LIBS aeroid_estimation aeroid_test_simulate)
 aeroid_add_test(aeroid_validation_metrics_test
   SOURCES validation_metrics_test.cc
   LIBS aeroid_estimation)
