@@ -32,6 +32,7 @@ AeroProblemConfig ProblemConfig(const StructureOptions& o) {
   c.initial_states = o.initial_states;
   c.output_biases = o.output_biases;
   c.clamped_states = o.clamped_states;
+  c.instrument_biases = o.instrument_biases;
   c.estimate_engine_scale = o.estimate_engine_scale;
   c.prediction = o.prediction;
   c.input_interpolation = o.input_interpolation;
@@ -287,7 +288,8 @@ StructureSummary RunStructureOnManeuvers(const StructureOptions& options,
   s.maneuvers = static_cast<int>(lin.maneuvers.size());
   s.cost = lin.cost;
 
-  // Columns: the increment parameters (all free, model order), then K_e.
+  // Columns: the increment parameters (all free, model order), then K_e and
+  // the instrument biases (forced in).
   const IncrementModel& m = problem.model();
   const std::vector<std::string> names = problem.GlobalNames();
   const int num_increment = m.parameter_count();

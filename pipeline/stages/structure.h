@@ -57,6 +57,13 @@ struct StructureOptions {
   std::vector<std::string> initial_states;  // per-maneuver initial-state corrections (eliminated)
   std::vector<std::string> output_biases;   // per-maneuver output biases (eliminated)
   std::vector<std::string> clamped_states;  // states taken from the measurements
+  // Instrument biases shared by every maneuver (channel names), held in
+  // every model as K_e is (forced in, never selected), as the estimate
+  // stage's instrument_biases: what the calibration left of them, which
+  // would otherwise be taken up by the candidates (the twin-jet in strong
+  // turbulence: the kinematic stage's airspeed bias 7-9 m/s off, and a
+  // spurious Cm.de, CY.beta and CL.q selected).
+  std::vector<std::string> instrument_biases;
   bool estimate_engine_scale = true;        // K_e held in every model (not selected)
   // The kinematic calibration's covariance counts in the coloured t-ratios
   // (colored_t): the data moved along each direction of its square root, as
@@ -140,6 +147,10 @@ struct StructureOptions {
     v("initial_states", initial_states, "per-maneuver initial-state corrections, eliminated", "");
     v("output_biases", output_biases, "per-maneuver output biases, eliminated", "");
     v("clamped_states", clamped_states, "states replaced by their measurement", "");
+    v("instrument_biases", instrument_biases,
+      "instrument biases shared by every maneuver, held in every model as K_e (what the "
+      "calibration left; channel names)",
+      "");
     v("estimate_engine_scale", estimate_engine_scale, "K_e held in every model", "");
     v("calibration_uncertainty", calibration_uncertainty,
       "the calibration's covariance counts in the coloured t-ratios", "");

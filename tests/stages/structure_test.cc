@@ -260,6 +260,43 @@ TEST(Structure, ColoredTRecoversTheTrueTermsFromThreeSixAndEightManeuvers) {
   }
 }
 
+// Instrument biases shared by every maneuver (instrument_biases) are held in
+// every model as K_e is: forced into every subset, recorded as forced
+// columns, never selected. On an archive whose airspeed reads 3 m/s high and
+// no calibration says so, the stage selects the true terms with the airspeed
+// bias free; held at zero, the bias is taken up by the candidates (as on the
+// twin-jet in strong turbulence, where the kinematic stage's airspeed bias
+// came out 7-9 m/s off: a spurious Cm.de, CY.beta and CL.q).
+TEST(Structure, HoldsAnInstrumentBiasInEveryModelAndNeverSelectsIt) {
+  Case c = MakeCase();
+  const std::vector<Maneuver> biased =
+      testing_aero::SyntheticArchive(TruthModel(), 4, 20.0, [](toml::table* t) {
+        testing::SetConfig(t, "bias", "airspeed", toml::value<double>(3.0));
+      });
+  StructureOptions options = Options(c);
+  options.instrument_biases = {"airspeed"};
+  options.output = c.dir + "/structure.h5";
+  std::string error;
+  ASSERT_TRUE(options.IsValid(&error)) << error;
+  const StructureSummary freed = RunStructureOnManeuvers(options, testing_aero::Baseline(), biased);
+  EXPECT_EQ(freed.selected, kTrueTerms) << freed.FullReport();
+  const StructureArtifact a = ReadStructureArtifact(options.output);
+  const auto at = std::find(a.column_names.begin(), a.column_names.end(), "bias.airspeed");
+  ASSERT_NE(at, a.column_names.end());
+  EXPECT_EQ(a.column_equations[at - a.column_names.begin()], "forced");
+  EXPECT_EQ(a.selected, kTrueTerms);
+
+  const StructureSummary held = RunStructureOnManeuvers(Options(c), testing_aero::Baseline(), biased);
+  // Held, it missed CL.alpha[1] and added CY.CYb and Cm.Cmde (cost 30761
+  // against 28553 freed).
+  EXPECT_NE(held.selected, kTrueTerms) << held.FullReport();
+  EXPECT_GT(held.cost, freed.cost);
+
+  options.instrument_biases = {"nz"};
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("nz"), std::string::npos) << error;
+}
+
 TEST(Structure, TheAnalystsSizeOverrulesTheCriterionAndIsRecorded) {
   Case c = MakeCase();
   c.archive.resize(2);

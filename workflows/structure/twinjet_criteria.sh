@@ -40,7 +40,7 @@ for seed in ${SEEDS:-3 4 5 6}; do
           --output "$d/cal.h5" "$d"/maneuvers/*.h5 > "$d/kinematic.log" 2>&1)
     fi
     (cd "$SRC" && "$B/aeroid-structure" --config workflows/structure/twinjet.toml \
-        --calibration "$d/cal.h5" --tables "$@" "$d"/maneuvers/*.h5 > "$d/structure.txt" 2>&1)
+        --calibration "$d/cal.h5" --tables "$@" --maneuvers "$d"/maneuvers/*.h5 > "$d/structure.txt" 2>&1)
   done
 done
 python3 - "$SRC/workflows/simulate/twinjet_truth_increment.toml" "${runs[@]}" <<'PY'
