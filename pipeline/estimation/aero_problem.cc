@@ -444,9 +444,9 @@ bool AeroProblem::Simulate(int k, const MultiManeuverEstimate& estimate, Maneuve
 MultiManeuverEstimate AeroProblem::InitialEstimate() const {
   MultiManeuverEstimate e;
   const int ng = num_global();
-  // Zero first: the instrument biases start at what the calibration left,
-  // none (resize alone left them uninitialised, and the filter diverged on
-  // whatever the heap held).
+  // Zero first: the instrument biases start at zero, the calibration having
+  // removed what it estimated (resize alone left them uninitialised, and the
+  // filter diverged on whatever the heap held).
   e.global.setZero(ng);
   const std::vector<double>& v = model_.parameter_values();
   for (size_t c = 0; c < columns_.increment_parameters.size(); ++c)

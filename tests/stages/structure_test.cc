@@ -269,10 +269,9 @@ TEST(Structure, ColoredTRecoversTheTrueTermsFromThreeSixAndEightManeuvers) {
 // came out 7-9 m/s off: a spurious Cm.de, CY.beta and CL.q).
 TEST(Structure, HoldsAnInstrumentBiasInEveryModelAndNeverSelectsIt) {
   Case c = MakeCase();
-  const std::vector<Maneuver> biased =
-      testing_aero::SyntheticArchive(TruthModel(), 4, 20.0, [](toml::table* t) {
-        testing::SetConfig(t, "bias", "airspeed", toml::value<double>(3.0));
-      });
+  const std::vector<Maneuver> biased = testing_aero::SyntheticArchive(
+      TruthModel(), 4, 20.0,
+      [](toml::table* t) { testing::SetConfig(t, "bias", "airspeed", toml::value<double>(3.0)); });
   StructureOptions options = Options(c);
   options.instrument_biases = {"airspeed"};
   options.output = c.dir + "/structure.h5";
@@ -286,7 +285,8 @@ TEST(Structure, HoldsAnInstrumentBiasInEveryModelAndNeverSelectsIt) {
   EXPECT_EQ(a.column_equations[at - a.column_names.begin()], "forced");
   EXPECT_EQ(a.selected, kTrueTerms);
 
-  const StructureSummary held = RunStructureOnManeuvers(Options(c), testing_aero::Baseline(), biased);
+  const StructureSummary held =
+      RunStructureOnManeuvers(Options(c), testing_aero::Baseline(), biased);
   // Held, it missed CL.alpha[1] and added CY.CYb and Cm.Cmde (cost 30761
   // against 28553 freed).
   EXPECT_NE(held.selected, kTrueTerms) << held.FullReport();
