@@ -29,7 +29,10 @@
 // cubic Hermite through both ends with their output rates; psi wrapped to
 // +-pi),
 // then update with the channels present one at a time (exact for diagonal
-// R = diag(output_rms^2)).
+// R = diag(output_rms^2)). With noise.forces() (experimental, needs gust
+// states) the normal and side force are first updated as pseudo-measurements
+// of the flow at t_i (kinematic_force_model.h; their coefficients are eight
+// more states), and the recorded output innovations are conditioned on them.
 //   KinematicFilterOutput<double> out;
 //   bool ok = RunKinematicFilter(data, global, local, noise, /*want_states=*/true, &out);
 #pragma once
@@ -40,6 +43,7 @@
 #include <ceres/jet.h>
 #include <Eigen/Core>
 
+#include "estimation/kinematic_force_model.h"
 #include "estimation/kinematic_model.h"
 
 namespace aeroid {
@@ -55,9 +59,11 @@ bool IsConstantZero(const ceres::Jet<double, N>& x) {
   return x.a == 0.0 && x.v.isZero();
 }
 
-// Kinematic states plus the three gust states.
+// Kinematic states plus the three gust states, then the force model's
+// coefficients (kinematic_force_model.h).
 inline constexpr int kKinGusts = 3;
 inline constexpr int kKinFilterStates = kKinStates + kKinGusts;
+inline constexpr int kKinAllStates = kKinFilterStates + kKinForceStates;
 
 // Noise levels of the filter (units of the channels).
 struct KinematicNoise {
@@ -68,7 +74,16 @@ struct KinematicNoise {
   // rms of the body-axis gust velocity u, v, w [m/s], >= 0.
   double gust_length = 0.0;
   std::array<double, kKinGusts> gust_rms{};
+  // Aerodynamic-force pseudo-measurements (z, y) of kinematic_force_model.h:
+  // the rms of each [m/s^2]; 0 = not used. Only with gust states.
+  std::array<double, 2> force_rms{};
+  // Random walk of each axis's constant force term [m/s^2 per sqrt(s)]: the
+  // slow model error goes there, so the force informs the fast part of the
+  // gust (what the delays need) and leaves the slow part to the vanes and
+  // the kinematics (what the scale factors and biases need).
+  std::array<double, 2> force_walk{};
   bool gusts() const { return gust_length > 0.0; }
+  bool forces() const { return gusts() && (force_rms[0] > 0.0 || force_rms[1] > 0.0); }
 };
 
 template <typename T>
@@ -77,6 +92,10 @@ struct KinematicFilterOutput {
   Eigen::Matrix<double, Eigen::Dynamic, kKinOutputs> variance;  // S_jj, 0 where unmeasured
   Eigen::Matrix<double, Eigen::Dynamic, kKinStates> state;      // updated states (want_states)
   Eigen::Matrix<double, Eigen::Dynamic, kKinGusts> gust;  // updated gust states, m/s (want_states)
+  // Innovations of the force pseudo-measurements z, y [m/s^2] and their
+  // variances, 0 where unused.
+  Eigen::Matrix<T, Eigen::Dynamic, 2> force_innovation;
+  Eigen::Matrix<double, Eigen::Dynamic, 2> force_variance;
   double neg_log_likelihood = 0.0;  // 1/2 sum_i (v' S^-1 v + ln det S), value part
   int diverged_at = -1;             // sample of divergence, or -1
 };
@@ -133,7 +152,7 @@ namespace internal {
 // returns their number.
 template <typename T, int N>
 int NonZeroIndices(const Eigen::Matrix<T, 7, N>& c, int j, int ns,
-                   std::array<int, kKinFilterStates>* nz) {
+                   std::array<int, kKinAllStates>* nz) {
   int n = 0;
   for (int q = 0; q < ns; ++q)
     if (!IsConstantZero(c(j, q))) (*nz)[n++] = q;
@@ -227,13 +246,16 @@ void PropagateGustCovariance(const std::array<double, kKinGusts>& phi,
 template <typename T>
 bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const KinematicNoise& noise,
                         bool want_states, KinematicFilterOutput<T>* out) {
-  constexpr int N = kKinFilterStates;
+  constexpr int N = kKinAllStates;
   using MatN = Eigen::Matrix<T, N, N>;
   using VecN = Eigen::Matrix<T, N, 1>;
   const int n = d.n;
   const bool gusts = noise.gusts();
-  const int ns = gusts ? N : kKinStates;  // states in use
+  const bool forces = noise.forces();
+  const int ns = forces ? N : gusts ? kKinFilterStates : kKinStates;  // states in use
   out->innovation.setZero(n, kKinOutputs);
+  out->force_innovation.setZero(n, 2);
+  out->force_variance.setZero(n, 2);
   out->variance.setZero(n, kKinOutputs);
   if (want_states) {
     out->state.resize(n, kKinStates);
@@ -254,6 +276,18 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
     GustTransition(d, noise, &decay, &gust_q);
     for (int a = 0; a < kKinGusts; ++a)
       p(kKinStates + a, kKinStates + a) = T(noise.gust_rms[a] * noise.gust_rms[a]);
+  }
+  // Force coefficients: the maneuver's least-squares start; the constant
+  // terms walk (below), the others are constant.
+  std::array<bool, 2> force_axis{};
+  if (forces) {
+    for (int axis = 0; axis < 2; ++axis)
+      force_axis[axis] = d.has_force[axis] && noise.force_rms[axis] > 0.0;
+    for (int c = 0; c < kKinForceStates; ++c) {
+      if (!force_axis[c / kKinForceSlots]) continue;
+      x[kKinFilterStates + c] = T(d.force_start[c]);
+      p(kKinFilterStates + c, kKinFilterStates + c) = T(d.force_sigma[c] * d.force_sigma[c]);
+    }
   }
   const std::array<double, kKinInputs>& input_sigma = noise.input_rms;
   const T dt(d.dt);
@@ -318,6 +352,14 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
         for (int ga = 0; ga < kKinGusts; ++ga) x[kKinStates + ga] *= decay[ga];
         internal::PropagateGustCovariance(decay, gust_q, &p);
       }
+      if (forces) {
+        // The constant term walks (force_walk, m/s^2 per sqrt(s)).
+        for (int axis = 0; axis < 2; ++axis) {
+          const int c0 = kKinFilterStates + kKinForceSlots * axis;
+          if (force_axis[axis] && noise.force_walk[axis] > 0.0)
+            p(c0, c0) += T(noise.force_walk[axis] * noise.force_walk[axis] * d.dt);
+        }
+      }
       u_before = u_prev;
       u_prev = u;
     }
@@ -329,7 +371,7 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
       out->diverged_at = i;
       return false;
     }
-    const Vec3<T> gust = x.template tail<kKinGusts>();
+    const Vec3<T> gust = x.template segment<kKinGusts>(kKinStates);
     const KinOutputVec<T> yhat =
         KinematicOutputs(d, KinState<T>(x.template head<kKinStates>()), u.omega, wind, g, &c7,
                          gusts ? &gust : nullptr, gusts ? &cg : nullptr, any_delay ? &cw : nullptr);
@@ -342,8 +384,51 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
                          u.omega_dot);
     }
     c.template leftCols<7>() = c7;
-    if (gusts) c.template rightCols<kKinGusts>() = cg;
+    if (gusts) c.template middleCols<kKinGusts>(kKinStates) = cg;
     const VecN x_prior = x;
+    // The force pseudo-measurements first (they see the flow at t_i, the
+    // delayed channels' samples after them too), on the linearisation at the
+    // prior: innovation f - f(x_prior) - c (x - x_prior).
+    if (forces) {
+      const Vec3<T> wind_body = BodyFromNed(x[3], x[4], x[5]) * wind;
+      const Vec3<T> va = x.template head<3>() - wind_body - gust;
+      for (int axis = 0; axis < 2; ++axis) {
+        if (!force_axis[axis]) continue;
+        Vec3<T> gva;
+        Eigen::Matrix<T, kKinForceSlots, 1> gc;
+        const int c0 = kKinFilterStates + kKinForceSlots * axis;
+        if (!std::isfinite(d.force_scale(i, 0))) continue;
+        const T fhat =
+            ForceModel<T>(d, axis, i, va, &x_prior[c0], u.omega[axis == 0 ? 1 : 2], &gva, &gc);
+        VecN row = VecN::Zero();
+        for (int a3 = 0; a3 < 3; ++a3) row[a3] = gva[a3], row[kKinStates + a3] = -gva[a3];
+        for (int c5 = 0; c5 < kKinForceSlots; ++c5)
+          if (d.force_sigma[kKinForceSlots * axis + c5] > 0.0) row[c0 + c5] = gc[c5];
+        T e = u.force_cg[axis == 0 ? 2 : 1] - fhat;
+        for (int r = 0; r < ns; ++r) e -= row[r] * (x[r] - x_prior[r]);
+        VecN pc = VecN::Zero();
+        for (int q = 0; q < ns; ++q) {
+          if (IsConstantZero(row[q])) continue;
+          for (int r = 0; r < ns; ++r) pc[r] += p(r, q) * row[q];
+        }
+        T sv = T(noise.force_rms[axis] * noise.force_rms[axis]);
+        for (int r = 0; r < ns; ++r) sv += row[r] * pc[r];
+        const T s_inv = T(1.0) / sv;
+        for (int r = 0; r < ns; ++r) {
+          const T k = pc[r] * s_inv;
+          x[r] += k * e;
+          for (int q = 0; q <= r; ++q) {
+            p(r, q) -= k * pc[q];
+            p(q, r) = p(r, q);
+          }
+        }
+        out->force_innovation(i, axis) = e;
+        out->force_variance(i, axis) = ValueOf(sv);
+        out->neg_log_likelihood +=
+            0.5 * (ValueOf(e) * ValueOf(e) / ValueOf(sv) + std::log(ValueOf(sv)));
+      }
+    }
+    const VecN x_base = x;  // after the force pseudo-measurements
     Eigen::Matrix<double, N, N> p_prior;  // values only: S_jj for the weights
     for (int r = 0; r < ns; ++r)
       for (int q = 0; q < ns; ++q) p_prior(r, q) = ValueOf(p(r, q));
@@ -372,7 +457,7 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
       if (j == 5) v -= T(2.0 * M_PI * std::round(ValueOf(v) / (2.0 * M_PI)));
       // The output row is sparse (an attitude or altitude output is one
       // state): work on its non-zero entries only.
-      std::array<int, kKinFilterStates> nz;
+      std::array<int, kKinAllStates> nz;
       const int nnz = internal::NonZeroIndices(c, j, ns, &nz);
       const T r2 = T(noise.output_rms[j] * noise.output_rms[j]);
       // S_jj of the batch update (prior covariance) for the residual weights.
@@ -381,7 +466,13 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
         for (int b2 = 0; b2 < nnz; ++b2)
           var += ValueOf(c(j, nz[a2])) * p_prior(nz[a2], nz[b2]) * ValueOf(c(j, nz[b2]));
       out->variance(i, j) = var;
-      out->innovation(i, j) = v;
+      // The recorded innovation is conditioned on the force
+      // pseudo-measurements of the same sample (as var is), not on the
+      // other channels (the batch innovation of the Eq. 5 cost).
+      T v_rec = v;
+      if (forces)
+        for (int a2 = 0; a2 < nnz; ++a2) v_rec -= c(j, nz[a2]) * (x_base[nz[a2]] - x_prior[nz[a2]]);
+      out->innovation(i, j) = v_rec;
       // Sequential scalar update on the linearisation at the prior.
       VecN pc = VecN::Zero();
       T e = v, s = r2;
@@ -404,7 +495,7 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
           0.5 * (ValueOf(e) * ValueOf(e) / ValueOf(s) + std::log(ValueOf(s)));
     }
     if (any_delay) {
-      const Vec3<T> gust_upd = x.template tail<kKinGusts>();
+      const Vec3<T> gust_upd = x.template segment<kKinGusts>(kKinStates);
       yhat_after_prev =
           KinematicOutputs<T>(d, KinState<T>(x.template head<kKinStates>()), u.omega, wind, g,
                               &c7_prev, gusts ? &gust_upd : nullptr, gusts ? &cg_prev : nullptr,

@@ -92,6 +92,20 @@ struct KinematicData {
   // share, pulling every delay up by whole samples).
   std::array<bool, kKinOutputs> delayed{};
   int delay_margin = 0;
+  // Aerodynamic-force pseudo-measurements (kinematic_force_model.h): the
+  // controls delta_e, delta_r [rad] (0 where not recorded), the reference
+  // airspeed [m/s] and density ratio of the force model, and per axis (z, y)
+  // whether the maneuver has the channels it needs; the coefficients' start
+  // (a least-squares fit of this maneuver's own channels), their prior
+  // sigmas (0 = held) and the fit's residual rms [m/s^2].
+  Eigen::Matrix<double, Eigen::Dynamic, 2> controls;
+  double force_v0 = 100.0, force_density0 = 1.0;
+  // Per sample s (V/V0)^2 and s V/V0 from the measured airspeed and altitude
+  // (NaN where the airspeed is missing).
+  Eigen::Matrix<double, Eigen::Dynamic, 2> force_scale;
+  std::array<bool, 2> has_force{};
+  std::array<double, 8> force_start{}, force_sigma{};  // 4 slots per axis
+  std::array<double, 2> force_fit_rms{};
 };
 
 template <typename T>

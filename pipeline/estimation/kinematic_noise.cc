@@ -17,12 +17,15 @@ double MedianOf(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// The noise level addressed by coordinate c: outputs first, then inputs, then gusts.
-constexpr int kNumLevels = kKinOutputs + kKinInputs + kKinGusts;
+// The noise level addressed by coordinate c: outputs first, then inputs,
+// then gusts, then the force pseudo-measurements.
+constexpr int kNumLevels = kKinOutputs + kKinInputs + kKinGusts + 4;
 double& Level(KinematicNoise& n, int c) {
   if (c < kKinOutputs) return n.output_rms[c];
   if (c < kKinOutputs + kKinInputs) return n.input_rms[c - kKinOutputs];
-  return n.gust_rms[c - kKinOutputs - kKinInputs];
+  if (c < kKinOutputs + kKinInputs + kKinGusts) return n.gust_rms[c - kKinOutputs - kKinInputs];
+  const int f = c - kKinOutputs - kKinInputs - kKinGusts;
+  return f < 2 ? n.force_rms[f] : n.force_walk[f - 2];
 }
 }  // namespace
 
@@ -79,6 +82,12 @@ NoiseSearchResult MaximiseNoiseLikelihood(const KinematicProblem& problem,
   double best = res.initial_nll;
   std::vector<bool> used(kNumLevels, true);
   for (int a = 0; a < kKinGusts; ++a) used[kKinOutputs + kKinInputs + a] = res.noise.gusts();
+  for (int a = 0; a < 2; ++a)
+    used[kKinOutputs + kKinInputs + kKinGusts + a] =
+        res.noise.forces() && res.noise.force_rms[a] > 0.0;
+  for (int a = 0; a < 2; ++a)
+    used[kKinOutputs + kKinInputs + kKinGusts + 2 + a] =
+        res.noise.forces() && res.noise.force_walk[a] > 0.0;
   for (int j = 0; j < kKinOutputs; ++j) {
     bool any = false;
     for (int k = 0; k < problem.num_maneuvers(); ++k) any |= problem.data(k).has_output[j];
@@ -136,6 +145,33 @@ std::array<double, kKinOutputs> InnovationWeights(const KinematicProblem& proble
     double s = 0.0, c = 0.0;
     for (int k = 0; k < n; ++k) s += sums[k][j], c += sums[k][kKinOutputs + j];
     w[j] = c > 0.0 ? std::sqrt(s / c) : 1.0;
+  }
+  return w;
+}
+
+}  // namespace aeroid
+
+namespace aeroid {
+
+std::array<double, 2> ForceInnovationWeights(const KinematicProblem& problem, int num_threads) {
+  const int n = problem.num_maneuvers();
+  std::vector<std::array<double, 4>> sums(n);
+  ParallelFor(n, num_threads, [&](int k) {
+    sums[k].fill(0.0);
+    KinematicFilterOutput<double> out;
+    if (!problem.RunFilter(k, false, &out)) return;
+    for (int axis = 0; axis < 2; ++axis)
+      for (int i = 0; i < out.force_variance.rows(); ++i)
+        if (out.force_variance(i, axis) > 0.0) {
+          sums[k][axis] += out.force_variance(i, axis);
+          sums[k][2 + axis] += 1.0;
+        }
+  });
+  std::array<double, 2> w;
+  for (int axis = 0; axis < 2; ++axis) {
+    double s = 0.0, c = 0.0;
+    for (int k = 0; k < n; ++k) s += sums[k][axis], c += sums[k][2 + axis];
+    w[axis] = c > 0.0 ? std::sqrt(s / c) : 1.0;
   }
   return w;
 }

@@ -51,5 +51,7 @@ NoiseSearchResult MaximiseNoiseLikelihood(const KinematicProblem& problem,
 // held parameters and noise: the innovation rms the filter expects. Channels
 // no maneuver has keep weight 1.
 std::array<double, kKinOutputs> InnovationWeights(const KinematicProblem& problem, int num_threads);
+// The same for the force pseudo-measurements (z, y), 1 where none is used.
+std::array<double, 2> ForceInnovationWeights(const KinematicProblem& problem, int num_threads);
 
 }  // namespace aeroid

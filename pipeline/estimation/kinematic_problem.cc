@@ -24,6 +24,9 @@ KinematicProblem::KinematicProblem(const std::vector<KinematicData>* data, Kinem
     std::vector<int> c;
     for (int j = 0; j < kKinOutputs; ++j)
       if (d.has_output[j]) c.push_back(j);
+    for (int axis = 0; axis < 2; ++axis)
+      if (noise_.forces() && noise_.force_rms[axis] > 0.0 && d.has_force[axis])
+        c.push_back(kForceZ + axis);
     channels_.push_back(std::move(c));
   }
 }
@@ -75,6 +78,19 @@ bool KinematicProblem::RunFilter(int k, bool want_states,
                                     want_states, out);
 }
 
+namespace {
+// Innovation, variance and weight of channel ch (an output, or a force
+// pseudo-measurement at kKinOutputs + axis) at sample i.
+template <typename T>
+const T& InnovationOf(const KinematicFilterOutput<T>& f, int i, int ch) {
+  return ch < kKinOutputs ? f.innovation(i, ch) : f.force_innovation(i, ch - kKinOutputs);
+}
+template <typename T>
+double VarianceOf(const KinematicFilterOutput<T>& f, int i, int ch) {
+  return ch < kKinOutputs ? f.variance(i, ch) : f.force_variance(i, ch - kKinOutputs);
+}
+}  // namespace
+
 template <typename T>
 void KinematicProblem::FillResiduals(int k, const KinematicFilterOutput<T>& f,
                                      ManeuverResiduals* out) const {
@@ -87,8 +103,8 @@ void KinematicProblem::FillResiduals(int k, const KinematicFilterOutput<T>& f,
   out->measured.assign(r->size(), true);
   for (int i = 0; i < data(k).n; ++i)
     for (int c = 0; c < nc; ++c) {
-      (*r)[i * nc + c] = ValueOf(f.innovation(i, ch[c])) / weights_[ch[c]];
-      out->measured[i * nc + c] = f.variance(i, ch[c]) > 0.0;
+      (*r)[i * nc + c] = ValueOf(InnovationOf(f, i, ch[c])) / Weight(ch[c]);
+      out->measured[i * nc + c] = VarianceOf(f, i, ch[c]) > 0.0;
     }
 }
 
@@ -125,8 +141,8 @@ bool KinematicProblem::Evaluate(int k, const Eigen::VectorXd& global, const Eige
     if (c0 == 0) FillResiduals(k, f, out);
     for (int i = 0; i < data(k).n; ++i) {
       for (int c = 0; c < nc; ++c) {
-        const Jet& v = f.innovation(i, ch[c]);
-        const double w = weights_[ch[c]];
+        const Jet& v = InnovationOf(f, i, ch[c]);
+        const double w = Weight(ch[c]);
         for (int col = c0; col < std::min(np, c0 + kKinJetWidth); ++col) {
           const double dv = v.v[col - c0] / w;
           if (col < ng)

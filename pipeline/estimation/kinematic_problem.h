@@ -62,7 +62,10 @@ class KinematicProblem : public MultiManeuverProblem {
   // The double-precision filter of maneuver k at the held parameter values.
   bool RunFilter(int k, bool want_states, KinematicFilterOutput<double>* out) const;
 
-  // Output channels maneuver k contributes residuals for, in model order.
+  // Channels maneuver k contributes residuals for: the outputs in model
+  // order (0..6), then the force pseudo-measurements it has (kForceZ,
+  // kForceY) when the noise uses them.
+  static constexpr int kForceZ = kKinOutputs, kForceY = kKinOutputs + 1;
   const std::vector<int>& channels(int k) const { return channels_[k]; }
   const KinematicData& data(int k) const { return (*data_)[k]; }
   const KinematicLayout& layout() const { return layout_; }
@@ -70,8 +73,14 @@ class KinematicProblem : public MultiManeuverProblem {
   const std::array<double, kKinOutputs>& weights() const { return weights_; }
   void set_noise(const KinematicNoise& noise) { noise_ = noise; }
   void set_weights(const std::array<double, kKinOutputs>& w) { weights_ = w; }
+  // Weights of the force pseudo-measurements (z, y) [m/s^2], 1 until set.
+  const std::array<double, 2>& force_weights() const { return force_weights_; }
+  void set_force_weights(const std::array<double, 2>& w) { force_weights_ = w; }
 
  private:
+  double Weight(int ch) const {
+    return ch < kKinOutputs ? weights_[ch] : force_weights_[ch - kKinOutputs];
+  }
   template <typename T>
   void FillResiduals(int k, const KinematicFilterOutput<T>& f, ManeuverResiduals* out) const;
 
@@ -79,6 +88,7 @@ class KinematicProblem : public MultiManeuverProblem {
   KinematicLayout layout_;
   KinematicNoise noise_;
   std::array<double, kKinOutputs> weights_;
+  std::array<double, 2> force_weights_ = {1.0, 1.0};
   std::vector<std::vector<int>> channels_;
 };
 

@@ -45,6 +45,7 @@ Fit FitOf(const KinematicProblem& p, int k, KinematicFilterOutput<double>* out) 
   f.ok = p.RunFilter(k, true, out);
   if (!f.ok) return f;
   for (int j : p.channels(k)) {
+    if (j >= kKinOutputs) continue;  // a force pseudo-measurement, not an instrument
     for (int i = 0; i < out->variance.rows(); ++i) {
       if (out->variance(i, j) <= 0.0) continue;
       const double v = out->innovation(i, j);
@@ -107,6 +108,7 @@ KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
   s.rms_before.fill(kNaN);
   s.rms_after.fill(kNaN);
   s.gust_rms.fill(kNaN);
+  s.force_rms.fill(kNaN);
   s.outcome.items = static_cast<int>(maneuvers.size() + failures.size());
 
   // Data of every maneuver that loads; one bad maneuver fails alone.
@@ -151,6 +153,18 @@ KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
   if (options.gust_states) {
     noise0.gust_length = options.gust_scale_length;
     noise0.gust_rms.fill(options.gust_rms);
+    if (options.force_states) {
+      noise0.force_walk.fill(options.force_walk);
+      // Start: the median over maneuvers of the least-squares fit's rms.
+      for (int axis = 0; axis < 2; ++axis) {
+        std::vector<double> rms;
+        for (const KinematicData& d : all)
+          if (d.has_force[axis]) rms.push_back(d.force_fit_rms[axis]);
+        if (rms.empty()) continue;
+        std::nth_element(rms.begin(), rms.begin() + rms.size() / 2, rms.end());
+        noise0.force_rms[axis] = std::max(rms[rms.size() / 2], 1e-3);
+      }
+    }
   }
 
   // Maneuvers whose filter diverges at the start point fail alone.
@@ -188,6 +202,7 @@ KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
   Progress progress("kinematic", options.noise_cycles + 1, "fits");
   for (int cycle = 0; cycle <= options.noise_cycles; ++cycle) {
     problem.set_weights(InnovationWeights(problem, options.num_threads));
+    problem.set_force_weights(ForceInnovationWeights(problem, options.num_threads));
     for (int attempt = 0; attempt < 2; ++attempt) {
       MultiManeuverEstimate est = problem.InitialEstimate();
       est.global_fixed = held;
@@ -284,6 +299,7 @@ KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
       int worst = -1;
       double worst_ratio = 0.0;
       for (int j : problem.channels(k)) {
+        if (j >= kKinOutputs) continue;
         const double ratio = f.rms_after[j] / channel_median[j];
         if (!std::isfinite(ratio)) continue;
         if (ratio > worst_ratio) worst = j, worst_ratio = ratio;
@@ -321,6 +337,10 @@ KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
   }
   for (int a = 0; a < 3; ++a)
     s.gust_rms[a] = problem.noise().gusts() ? problem.noise().gust_rms[a] : kNaN;
+  for (int a = 0; a < 2; ++a)
+    s.force_rms[a] = problem.noise().forces() && problem.noise().force_rms[a] > 0.0
+                         ? problem.noise().force_rms[a]
+                         : kNaN;
   if (problem.noise().gusts()) {
     cal.gust_rms = problem.noise().gust_rms;
     cal.gust_scale_length = problem.noise().gust_length;

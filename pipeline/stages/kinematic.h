@@ -55,6 +55,19 @@ struct KinematicOptions {
   bool gust_states = true;
   double gust_scale_length = 533.4;  // m, Dryden L (1750 ft, MIL-F-8785C above 2000 ft), > 0
   double gust_rms = 0.5;             // m/s, start of the gust rms of each axis, > 0
+  // With gust states: the accelerometers' normal and side force as
+  // pseudo-measurements of the flow at the same instant, through a local
+  // linear force model whose coefficients are filter states per maneuver
+  // (estimation/kinematic_force_model.h), so that the gust is seen at its own
+  // time and not only through the delayed vanes.
+  // Experimental, off by default: on the demo's light turbulence (seed 1)
+  // it took the vanes' delays from 6.1 / 4.2 bounds late to 2.1 / 2.5, but
+  // left k_alpha and b_alpha 3.4-3.6 bounds off (1.3-1.5 without it);
+  // README "Force pseudo-measurements".
+  bool force_states = false;
+  // Start of the constant force terms' random walk, > 0 (estimated with the
+  // other noise levels).
+  double force_walk = 0.1;  // m/s^2 per sqrt(s)
   double flag_ratio = 3.0;           // flag a maneuver whose rms exceeds this x median, > 1
   int max_iterations = 30;           // LM iterations per fit, >= 1
   bool keep_states = true;           // store the reconstructed states
@@ -83,6 +96,12 @@ struct KinematicOptions {
     v("gust_states", gust_states, "turbulence (gust) states in the filter, rms estimated", "");
     v("gust_scale_length", gust_scale_length, "gust scale length L, > 0", "m");
     v("gust_rms", gust_rms, "start value of the gust rms per body axis, > 0", "m/s");
+    v("force_states", force_states,
+      "with gust states: normal and side force as pseudo-measurements of the flow "
+      "(experimental)",
+      "");
+    v("force_walk", force_walk, "start of the force constant terms' random walk, > 0",
+      "m/s^2/sqrt(s)");
     v("flag_ratio", flag_ratio, "flag a maneuver whose rms exceeds this times the median, > 1", "");
     v("max_iterations", max_iterations, "Levenberg-Marquardt iterations per fit, >= 1", "");
     v("keep_states", keep_states, "store the reconstructed states in the artifact", "");
@@ -110,6 +129,8 @@ struct KinematicSummary {
   std::array<double, kKinOutputs> rms_before{}, rms_after{};
   // Estimated gust rms per body axis u, v, w [m/s]; NaN without gust states.
   std::array<double, 3> gust_rms{};
+  // Force pseudo-measurement rms (normal, side) [m/s^2]; NaN = not used.
+  std::array<double, 2> force_rms{};
   std::vector<ItemFailure> flagged;  // inconsistent maneuvers and why
   LmSummary lm;                      // the last fit
   double initial_cost = 0.0, final_cost = 0.0, seconds = 0.0;

@@ -52,6 +52,10 @@ bool KinematicOptions::IsValid(std::string* error) const {
   if (!(gust_scale_length > 0) || !std::isfinite(gust_scale_length))
     return fail("gust_scale_length must be > 0 (m)");
   if (!(gust_rms > 0) || !std::isfinite(gust_rms)) return fail("gust_rms must be > 0 (m/s)");
+  if (!(force_walk > 0) || !std::isfinite(force_walk))
+    return fail("force_walk must be > 0 (m/s^2 per sqrt(s))");
+  if (force_states && !gust_states)
+    return fail("force_states needs gust_states = true (the force informs the gust states)");
   return true;
 }
 
@@ -88,6 +92,9 @@ std::string KinematicSummary::Report(bool console) const {
   if (std::isfinite(gust_rms[0]))
     s += fmt::format("gust rms (body u v w): {:.3g} {:.3g} {:.3g} m/s\n", gust_rms[0], gust_rms[1],
                      gust_rms[2]);
+  if (std::isfinite(force_rms[0]) || std::isfinite(force_rms[1]))
+    s += fmt::format("force pseudo-measurement rms (normal side): {:.3g} {:.3g} m/s^2\n",
+                     force_rms[0], force_rms[1]);
   if (late)
     s += "air-data delays: in turbulence the aircraft's response to a gust (accelerometers, "
          "rates) is correlated with the gust the vanes see, which the kinematic mode's gust "
