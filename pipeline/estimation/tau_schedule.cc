@@ -81,7 +81,7 @@ TauScheduleResult RunTauSchedule(AeroProblem* problem, const TauScheduleOptions&
       if (c.outcome != TauCaseOutcome::kConverged && !c.lm.message.empty())
         c.message += " (" + c.lm.message + ")";
       if (c.cost_jump)
-        c.message += fmt::format("; cost {:.4g} is {:.0f} x the tau = {:g} s case's", c.lm.final_cost,
+        c.message += fmt::format(", but its cost {:.4g} is {:.0f} x the tau = {:g} s case's", c.lm.final_cost,
                                  c.lm.final_cost / prev->lm.final_cost, prev->tau_s);
       result.final_case = static_cast<int>(result.cases.size());
     }

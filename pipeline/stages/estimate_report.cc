@@ -7,10 +7,23 @@
 
 namespace aeroid {
 
+namespace {
+// Every case converged by itself: a schedule that is not "converged" then
+// failed only by a cost jump, which the header must not call non-convergence.
+bool EveryCaseConverged(const std::vector<EstimateCase>& cases) {
+  for (const EstimateCase& c : cases)
+    if (c.outcome != "converged") return false;
+  return !cases.empty();
+}
+}  // namespace
+
 std::string EstimateSummary::Report(bool console) const {
-  std::string s = fmt::format("estimate: {} maneuvers, {} samples, {} cases, {}{}\n", maneuvers,
-                              samples, cases.size(), converged ? "converged" : "NOT converged",
-                              console ? fmt::format(" in {:.1f} s", seconds) : "");
+  const bool jump_only = !converged && EveryCaseConverged(cases);
+  std::string s = fmt::format(
+      "estimate: {} maneuvers, {} samples, {} cases, {}{}\n", maneuvers, samples, cases.size(),
+      converged ? "converged" : jump_only ? "every case converged, but the schedule got worse"
+                                          : "NOT converged",
+      console ? fmt::format(" in {:.1f} s", seconds) : "");
   for (const EstimateCase& c : cases) {
     s += fmt::format("  tau {:>6.3g} s: {:>3} iterations, cost {:.6g}, {};", c.tau_s,
                      c.iterations, c.cost, c.message);
@@ -18,7 +31,7 @@ std::string EstimateSummary::Report(bool console) const {
     s += "\n";
   }
   if (!converged && !schedule_message.empty())
-    s += "  NOT converged: " + schedule_message + "\n";
+    s += (jump_only ? "  the schedule got worse: " : "  NOT converged: ") + schedule_message + "\n";
   s += "  weights W_j (SI):";
   for (const EstimateWeight& w : weights)
     s += fmt::format(" {} {:.3g} ({})", w.channel, w.rms, w.source);
