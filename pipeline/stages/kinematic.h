@@ -62,8 +62,8 @@ struct KinematicOptions {
   // time and not only through the delayed vanes.
   // Experimental, off by default: on the demo's light turbulence (seed 1)
   // it took the vanes' delays from 6.1 / 4.2 bounds late to 2.1 / 2.5, but
-  // left k_alpha and b_alpha 3.4-3.6 bounds off (1.3-1.5 without it);
-  // README "Force pseudo-measurements".
+  // left k_alpha and b_alpha 3.4-3.6 bounds off (1.3-1.5 without it), and
+  // on seed 2 b_beta 8.1 bounds off; README "Force pseudo-measurements".
   bool force_states = false;
   // Start of the constant force terms' random walk, > 0 (estimated with the
   // other noise levels).
