@@ -141,6 +141,9 @@ int main(int argc, char** argv) {
   sim["truth"].as_table()->insert_or_assign("aircraft", aircraft_path);
   sim["truth"].as_table()->insert_or_assign("increment", work + "/truth_increment.toml");
   sim["truth"].as_table()->insert_or_assign("engine_scale", 0.9);
+  // Calm air, as the figures in BENCHMARKS.md were measured (the shipped
+  // twin-jet archive flies in light turbulence since 2026-12-17).
+  sim["turbulence"].as_table()->insert_or_assign("enabled", false);
   std::vector<Maneuver> archive = SimulateAndIngest(sim, work, maneuvers, 2);
   maneuvers = static_cast<int>(archive.size());
   const Aircraft apriori = LoadAircraftConfig(aircraft_path);

@@ -59,6 +59,9 @@ int main(int argc, char** argv) {
     if (auto p = sim["truth"][k].value<std::string>())
       sim["truth"].as_table()->insert_or_assign(k, (sim_dir / *p).lexically_normal().string());
   sim["archive"].as_table()->insert_or_assign("output_rate_hz", rate);
+  // Calm air, as the figures in BENCHMARKS.md were measured (the shipped
+  // twin-jet archive flies in light turbulence since 2026-12-17).
+  sim["turbulence"].as_table()->insert_or_assign("enabled", false);
   fs::remove_all(work);
   fs::create_directories(work);
   std::vector<Maneuver> maneuvers = SimulateAndIngest(sim, work, count, 2);

@@ -1,7 +1,8 @@
 // A new aircraft from the docs alone (README "Bringing a new aircraft"): the
 // generic twin-jet of workflows/aircraft, its synthetic archive written the
 // way a real data system records air data (CAS, Mach, OAT, pressure altitude,
-// no true airspeed: workflows/simulate/twinjet.toml), then every stage with
+// no true airspeed) in the demo's light turbulence
+// (workflows/simulate/twinjet.toml), then every stage with
 // the shipped configs of workflows/*/twinjet.toml and no code of its own,
 // as a user runs them. The truth must come back within the estimates'
 // coloured-residual bounds, and the unflown Mach knot must not be selected.
@@ -196,7 +197,7 @@ TEST(NewAircraft, TwinJetRunsThroughEveryStageWithTheShippedConfigs) {
 // also kept a spurious Cm.de, 6.9 coloured bounds from zero (the straight
 // line's loss of elevator amplitude taken up by Cm.de and Cm.q); seeds 3-6
 // now give the exact set (workflows/structure/twinjet.toml's table).
-TEST(NewAircraft, TheDefaultCriterionSelectsExactlyTheTrueTermsInCalmAir) {
+TEST(NewAircraft, TheDefaultCriterionSelectsExactlyTheTrueTermsInLightTurbulence) {
   const TwinJetRun& r = TwinJet();
   ASSERT_TRUE(r.ok && r.structure.outcome.ok());
   const fs::path old_dir = fs::current_path();
@@ -212,7 +213,7 @@ TEST(NewAircraft, TheDefaultCriterionSelectsExactlyTheTrueTermsInCalmAir) {
   std::sort(expected.begin(), expected.end());
   std::sort(selected.begin(), selected.end());
   EXPECT_EQ(selected, expected) << r.structure.FullReport();
-  EXPECT_FALSE(Selected(r, "Cm.de")) << "the spurious calm-air Cm.de is back";
+  EXPECT_FALSE(Selected(r, "Cm.de")) << "the spurious Cm.de is back";
 }
 
 // Every estimate the structure stage selected, K_e included, within 3
