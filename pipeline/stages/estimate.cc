@@ -92,13 +92,7 @@ bool EstimateOptions::IsValid(std::string* error) const {
   if (taus_s.empty()) return fail("taus_s: give at least one time constant");
   for (double t : taus_s)
     if (!(t > 0.0)) return fail("taus_s: every tau must be > 0 (inf for output error)");
-  if (outputs.empty()) return fail("outputs: list the fitted channels");
-  if (!(velocity_tau_s >= 0.0))
-    return fail("velocity_tau_s must be >= 0 (0 = from the calibration's gusts, inf = the case's tau)");
-  if (noise_channels.size() != noise_rms.size())
-    return fail("noise_channels and noise_rms must have the same length");
-  for (double w : noise_rms)
-    if (!(w > 0.0) || !std::isfinite(w)) return fail("noise_rms: each must be > 0 and finite");
+  if (!IsValidShared(error)) return false;
   if (weights != "fixed" && weights != "ml")
     return fail("weights: '" + weights + "' is not a weight source; use \"fixed\" or \"ml\"");
   if (initial_channels.size() != initial_values.size())
@@ -108,16 +102,11 @@ bool EstimateOptions::IsValid(std::string* error) const {
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
   if (input_noise_draws < 0 || input_noise_draws > 1000)
     return fail("input_noise_draws must be in [0, 1000]");
-  if (sensor_model != "instruments" && sensor_model != "cg")
-    return fail("sensor_model: '" + sensor_model + "' is not instruments or cg");
   for (const std::string& c : instrument_delays)
     if (c != "airspeed" && c != "alpha" && c != "beta")
       return fail("instrument_delays: '" + c + "' has no modelled delay (airspeed, alpha, beta)");
   if (!instrument_delays.empty() && sensor_model != "instruments")
     return fail("instrument_delays: the delays are modelled only with sensor_model = instruments");
-  if (!air_data_delays_s.empty() && air_data_delays_s.size() != 3)
-    return fail("air_data_delays_s: give three delays (airspeed, alpha, beta) or none");
-
   if (min_exciting_samples < 0) return fail("min_exciting_samples must be >= 0");
   if (!structure_selection.empty() && !free_parameters.empty())
     return fail("give free or structure_selection, not both");

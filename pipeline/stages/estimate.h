@@ -22,19 +22,20 @@
 #include "estimation/tau_schedule.h"
 #include "io/provenance.h"
 #include "model/aircraft.h"
+#include "stages/aero_stage_options.h"
 #include "stages/batch.h"
 
 namespace aeroid {
 
-struct EstimateOptions {
+struct EstimateOptions : AeroStageOptions {
   std::string structure;               // model structure TOML (workflows/structures/)
   std::vector<std::string> maneuvers;  // maneuver artifacts (.h5)
   std::string calibration;             // calibration artifact of the kinematic stage, "" = none
   std::string output;                  // model artifact to write (.h5)
   std::vector<double> taus_s = {0.05, 0.5, 1.0, 3.0};              // schedule, s, each > 0
-  std::vector<std::string> outputs = AeroProblemConfig().outputs;  // fitted channels
-  std::vector<std::string> noise_channels;                         // channels with a given W_j ...
-  std::vector<double> noise_rms;             // ... and their rms noise, SI, > 0
+  // The fitted channels, noise levels, corrections, instrument biases, K_e,
+  // prediction, sensor model and delays: AeroStageOptions
+  // (stages/aero_stage_options.h), shared with the structure stage.
   // "fixed": the weights W_j above (given, calibration, data, default) are
   // held; "ml": they only start the maximum-likelihood estimation of the
   // noise covariance with the parameters (estimation/ml_noise.h) in every case.
@@ -47,40 +48,11 @@ struct EstimateOptions {
   // estimated. State outputs only (airspeed, alpha, beta, p, q, r, phi, theta, psi, altitude).
   std::vector<std::string> initial_channels;
   std::vector<double> initial_values;
-  std::vector<std::string> initial_states;   // per-maneuver initial-state corrections
-  std::vector<std::string> output_biases;    // per-maneuver output biases
-  std::vector<std::string> instrument_biases;  // archive-wide instrument biases, estimated
   std::vector<std::string> instrument_delays;  // archive-wide air-data delays, estimated
   int input_noise_draws = 16;  // draws of the inputs' noise counted in the bounds, 0 = exact inputs
-  // Count the calibration's own uncertainty (its covariance, moved along
-  // each direction of its square root) in the bounds; false = the
-  // calibration taken as exact. Only with sensor_model "instruments".
-  bool calibration_uncertainty = true;
-  std::vector<std::string> clamped_states;   // states taken from the measurements
   std::vector<std::string> free_parameters;  // increment parameters to estimate, [] = structure's
   std::string structure_selection;           // structure artifact: its selection is the free set
-  bool estimate_engine_scale = true;         // K_e free in (0, 1]
   double engine_scale_start = 1.0;           // K_e start, (0, 1]
-  std::string prediction = "rk4";          // filter prediction: "rk4", "heun" or "euler" (the paper's)
-  std::string input_interpolation = "cubic";  // rk4's inputs between samples: cubic or linear
-  // Where the outputs are modelled: "instruments" (the default: air data at
-  // their probe and vanes with their delays, accelerations at the
-  // accelerometer; the calibration only removes biases and scale factors)
-  // or "cg" (the calibration moves the data to the CG and undoes the delays).
-  std::string sensor_model = "instruments";
-  // Velocity states' time constant in the filter-error cases, s (inf = the
-  // case's tau, the paper's uniform schedule; see
-  // AeroProblemConfig::velocity_tau_s). 0 = from the calibration's
-  // turbulence (VelocityTauFromGusts: the steady-state Kalman gain of its
-  // gust estimate against the air data's noise; inf in calm air or without
-  // a gust estimate). With the paper's uniform tau the demo's turbulent
-  // estimates scattered 2-3 times their bounds (6 seeds: 78 % within 2
-  // coloured bounds; 96 % with 0.1 s), while in calm air 0.1 s biased
-  // CL(alpha) and CD(alpha) by several bounds (14 seeds: 70 %).
-  double velocity_tau_s = 0.0;
-  // Air-data delays (airspeed, alpha, beta) the filter models, s, each in
-  // [0, 1); [] = the calibration's tau_V, tau_alpha, tau_beta (0 without one).
-  std::vector<double> air_data_delays_s;
   int max_iterations = 30;                   // LM iterations per case, >= 1
   double function_tolerance = 1e-6;          // relative cost decrease that ends a case, (0, 1)
   // Estimates excited by fewer samples (estimation/aero_problem.h,
@@ -99,51 +71,24 @@ struct EstimateOptions {
     v("calibration", calibration, "calibration artifact, \"\" = none", "");
     v("output", output, "model artifact to write", "");
     v("taus_s", taus_s, "tau schedule, each > 0 (inf = output error)", "s");
-    v("outputs", outputs, "fitted channels", "");
-    v("noise_channels", noise_channels, "channels whose noise level is given", "");
-    v("noise_rms", noise_rms, "rms noise of noise_channels (W_j), > 0", "SI");
+    VisitShared(v);  // stages/aero_stage_options.h
     v("weights", weights, "fixed (the noise levels above) or ml (noise covariance estimated)", "");
     v("ml_tolerance", ml_tolerance,
       "with weights = ml: relative change of det R ending the relaxation, (0, 1)", "");
     v("initial_channels", initial_channels, "channels whose start value is given (held)", "");
     v("initial_values", initial_values, "start values of initial_channels", "SI");
-    v("initial_states", initial_states, "per-maneuver initial-state corrections", "");
-    v("output_biases", output_biases, "per-maneuver output biases", "");
     v("input_noise_draws", input_noise_draws,
       "draws of the measured inputs' noise (level estimated from the data) whose scatter of "
       "the estimates the coloured bounds count; 0 = inputs taken as exact",
-      "");
-    v("calibration_uncertainty", calibration_uncertainty,
-      "count the calibration's uncertainty (its covariance) in the coloured bounds; false = "
-      "the calibration taken as exact",
-      "");
-    v("instrument_biases", instrument_biases,
-      "instrument biases shared by every maneuver, estimated beside the aerodynamic parameters "
-      "(what the calibration left; channel names)",
       "");
     v("instrument_delays", instrument_delays,
       "air-data delays (airspeed, alpha, beta) estimated beside the aerodynamic parameters, "
       "from the calibration's values; the kinematic mode takes them late in turbulence",
       "");
-    v("clamped_states", clamped_states, "states replaced by their measurement", "");
     v("free", free_parameters, "increment parameters to estimate, [] = structure's", "");
     v("structure_selection", structure_selection,
       "structure artifact (aeroid-structure) whose selection is the free set, \"\" = none", "");
-    v("estimate_engine_scale", estimate_engine_scale, "estimate K_e in (0, 1]", "");
     v("engine_scale_start", engine_scale_start, "start value of K_e, (0, 1]", "");
-    v("prediction", prediction, "filter prediction: euler (the paper's), heun or rk4", "");
-    v("input_interpolation", input_interpolation,
-      "inputs between samples in the rk4 prediction: cubic (through four samples) or linear "
-      "(FVSysID's and SIDPAC's)",
-      "");
-    v("velocity_tau_s", velocity_tau_s,
-      "time constant of the velocity states in the filter-error cases, at most the case's tau, "
-      ">= 0 (0 = from the calibration's gust estimate, inf = the case's, the paper's uniform tau)",
-      "s");
-    v("sensor_model", sensor_model,
-      "outputs modelled at the instruments (positions, delays) or at the cg: instruments or cg", "");
-    v("air_data_delays_s", air_data_delays_s,
-      "air-data delays of airspeed, alpha, beta, each in [0, 1), [] = the calibration's", "s");
     v("max_iterations", max_iterations, "LM iterations per case, >= 1", "");
     v("function_tolerance", function_tolerance, "relative cost decrease ending a case", "");
     v("min_exciting_samples", min_exciting_samples,

@@ -113,19 +113,7 @@ bool StructureOptions::IsValid(std::string* error) const {
   };
   if (structure.empty()) return fail("structure: give the model structure TOML file");
   if (!(tau_s > 0.0)) return fail("tau_s must be > 0 (inf for output error)");
-  if (!(velocity_tau_s >= 0.0))
-    return fail(
-        "velocity_tau_s must be >= 0 (0 = from the calibration's gusts, inf = the case's tau)");
-  if (outputs.empty()) return fail("outputs: list the fitted channels");
-  if (sensor_model != "instruments" && sensor_model != "cg")
-    return fail("sensor_model: '" + sensor_model + "' is not instruments or cg");
-  if (!air_data_delays_s.empty() && air_data_delays_s.size() != 3)
-    return fail("air_data_delays_s: give three delays (airspeed, alpha, beta) or none");
-
-  if (noise_channels.size() != noise_rms.size())
-    return fail("noise_channels and noise_rms must have the same length");
-  for (double w : noise_rms)
-    if (!(w > 0.0) || !std::isfinite(w)) return fail("noise_rms: each must be > 0 and finite");
+  if (!IsValidShared(error)) return false;
   std::set<std::string> seen;
   for (const std::string& e : equations) {
     if (!FindCoefficient(e))

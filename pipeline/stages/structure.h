@@ -29,13 +29,14 @@
 #include "estimation/aero_problem.h"
 #include "estimation/calibration.h"
 #include "estimation/subset_selection.h"
+#include "stages/aero_stage_options.h"
 #include "io/provenance.h"
 #include "model/aircraft.h"
 #include "stages/batch.h"
 
 namespace aeroid {
 
-struct StructureOptions {
+struct StructureOptions : AeroStageOptions {
   std::string structure;               // model structure TOML (workflows/structures/)
   std::vector<std::string> maneuvers;  // maneuver artifacts (.h5)
   std::string calibration;             // calibration artifact of the kinematic stage, "" = none
@@ -51,44 +52,9 @@ struct StructureOptions {
   // is linearised at the current estimate of the full candidate model; 0 =
   // linearise at the point itself. [0, 1000]
   int fit_iterations = 10;
-  std::vector<std::string> outputs = AeroProblemConfig().outputs;  // fitted channels
-  std::vector<std::string> noise_channels;                         // channels with a given W_j ...
-  std::vector<double> noise_rms;            // ... and their rms noise, SI, > 0
-  std::vector<std::string> initial_states;  // per-maneuver initial-state corrections (eliminated)
-  std::vector<std::string> output_biases;   // per-maneuver output biases (eliminated)
-  std::vector<std::string> clamped_states;  // states taken from the measurements
-  // Instrument biases shared by every maneuver (channel names), held in
-  // every model as K_e is (forced in, never selected), as the estimate
-  // stage's instrument_biases: what the calibration left of them, which
-  // would otherwise be taken up by the candidates (the twin-jet in strong
-  // turbulence: the kinematic stage's airspeed bias 7-9 m/s off, and a
-  // spurious Cm.de, CY.beta and CL.q selected).
-  std::vector<std::string> instrument_biases;
-  bool estimate_engine_scale = true;        // K_e held in every model (not selected)
-  // The kinematic calibration's covariance counts in the coloured t-ratios
-  // (colored_t): the data moved along each direction of its square root, as
-  // the estimate stage's bounds count it (instruments sensor model only).
-  bool calibration_uncertainty = true;
-  std::string prediction = "rk4";         // filter prediction: "rk4", "heun" or "euler" (the paper's)
-  std::string input_interpolation = "cubic";  // rk4's inputs between samples: cubic or linear
-  // Where the outputs are modelled: "instruments" (the default: air data at
-  // their probe and vanes with their delays, accelerations at the
-  // accelerometer; the calibration only removes biases and scale factors)
-  // or "cg" (the calibration moves the data to the CG and undoes the delays).
-  std::string sensor_model = "instruments";
-  // Velocity states' time constant in the filter-error cases, s (inf = the
-  // case's tau, the paper's uniform schedule; see
-  // AeroProblemConfig::velocity_tau_s). 0 = from the calibration's
-  // turbulence (VelocityTauFromGusts: the steady-state Kalman gain of its
-  // gust estimate against the air data's noise; inf in calm air or without
-  // a gust estimate). With the paper's uniform tau the demo's turbulent
-  // estimates scattered 2-3 times their bounds (6 seeds: 78 % within 2
-  // coloured bounds; 96 % with 0.1 s), while in calm air 0.1 s biased
-  // CL(alpha) and CD(alpha) by several bounds (14 seeds: 70 %).
-  double velocity_tau_s = 0.0;
-  // Air-data delays (airspeed, alpha, beta) the filter models, s, each in
-  // [0, 1); [] = the calibration's tau_V, tau_alpha, tau_beta (0 without one).
-  std::vector<double> air_data_delays_s;
+  // The fitted channels, noise levels, corrections, instrument biases, K_e,
+  // prediction, sensor model and delays: AeroStageOptions
+  // (stages/aero_stage_options.h), shared with the estimate stage.
   // Equations searched ("CL", "CD", "CY", "Cl_stab", "Cm", "Cn_stab"); [] =
   // every one with parameters. Parameters of the others stay in the model.
   std::vector<std::string> equations;
@@ -141,32 +107,7 @@ struct StructureOptions {
     v("tau_s", tau_s, "filter time constant of the linearisation, > 0 (inf = output error)", "s");
     v("fit_iterations", fit_iterations,
       "LM iterations of the full candidate model before linearising, 0..1000", "");
-    v("outputs", outputs, "fitted channels", "");
-    v("noise_channels", noise_channels, "channels whose noise level is given", "");
-    v("noise_rms", noise_rms, "rms noise of noise_channels (W_j), > 0", "SI");
-    v("initial_states", initial_states, "per-maneuver initial-state corrections, eliminated", "");
-    v("output_biases", output_biases, "per-maneuver output biases, eliminated", "");
-    v("clamped_states", clamped_states, "states replaced by their measurement", "");
-    v("instrument_biases", instrument_biases,
-      "instrument biases shared by every maneuver, held in every model as K_e (what the "
-      "calibration left; channel names)",
-      "");
-    v("estimate_engine_scale", estimate_engine_scale, "K_e held in every model", "");
-    v("calibration_uncertainty", calibration_uncertainty,
-      "the calibration's covariance counts in the coloured t-ratios", "");
-    v("prediction", prediction, "filter prediction: euler (the paper's), heun or rk4", "");
-    v("input_interpolation", input_interpolation,
-      "inputs between samples in the rk4 prediction: cubic (through four samples) or linear "
-      "(FVSysID's and SIDPAC's)",
-      "");
-    v("velocity_tau_s", velocity_tau_s,
-      "time constant of the velocity states in the filter-error cases, at most the case's tau, "
-      ">= 0 (0 = from the calibration's gust estimate, inf = the case's, the paper's uniform tau)",
-      "s");
-    v("sensor_model", sensor_model,
-      "outputs modelled at the instruments (positions, delays) or at the cg: instruments or cg", "");
-    v("air_data_delays_s", air_data_delays_s,
-      "air-data delays of airspeed, alpha, beta, each in [0, 1), [] = the calibration's", "s");
+    VisitShared(v);  // stages/aero_stage_options.h
     v("equations", equations, "equations searched, [] = every one with parameters", "");
     v("whole_problem", whole_problem, "also search all candidates as one group", "");
     v("max_size", max_size, "largest subset size per equation, -1 = all", "");
