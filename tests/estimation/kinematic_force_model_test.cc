@@ -1,8 +1,8 @@
 // The kinematic filter's aerodynamic-force pseudo-measurements
 // (estimation/kinematic_force_model.h): the force model's gradients against
-// central differences, its least-squares start against a maneuver whose
-// forces the model made exactly, and the filter's Jet derivatives with the
-// force states on against central differences of its innovations.
+// central differences and its least-squares start against a maneuver whose
+// forces the model made exactly (the filter's Jet derivatives with the force
+// states on: kinematic_problem_test.cc).
 #include "estimation/kinematic_force_model.h"
 
 #include <gtest/gtest.h>
@@ -10,7 +10,6 @@
 #include "core/numeric_diff.h"
 #include "estimation/extended_kalman_filter.h"
 #include "estimation/kinematic_data.h"
-#include "estimation/kinematic_problem.h"
 #include "estimation/kinematic_test_case.h"
 
 namespace aeroid {
@@ -77,61 +76,6 @@ TEST(KinematicForceModel, LeastSquaresStartRecoversCoefficientsTheModelMadeExact
     EXPECT_GT(d.force_sigma[k], 0.0) << k;
   }
   EXPECT_LT(d.force_fit_rms[0], 1e-8);
-}
-
-TEST(KinematicForceModel, JetJacobiansMatchCentralDifferencesWithForceStates) {
-  toml::table c = testing_kin::Config(1);
-  testing::SetConfig(&c, "bias", "az", toml::value<double>(0.1));
-  testing::SetConfig(&c, "sensors", "air_data_delay", toml::value<double>(0.05));
-  std::vector<KinematicData> data = {
-      KinematicDataFromManeuver(testing_kin::Maneuvers(c, 6.0)[0], kAllOutputs, false)};
-  ASSERT_TRUE(data[0].has_force[0] && data[0].has_force[1]);
-  KinematicNoise noise;
-  noise.output_rms = {0.1, 0.001, 0.001, 0.001, 0.001, 0.001, 0.5};
-  noise.input_rms = {0.02, 0.02, 0.02, 0.0005, 0.0005, 0.0005};
-  noise.initial_sigma = {0.5, 0.5, 0.5, 0.01, 0.01, 0.01, 1.0};
-  noise.gust_length = 533.4;
-  noise.gust_rms = {0.8, 1.2, 0.6};
-  noise.force_rms = {0.3, 0.2};
-  ASSERT_TRUE(noise.forces());
-  KinematicLayout layout;
-  layout.global = Eigen::VectorXd::Zero(kin::kNumGlobal);
-  for (const char* name : {"b_ay", "b_az", "k_az", "b_q", "k_alpha", "b_alpha", "b_beta", "tau_alpha"})
-    layout.free_global.push_back(FindKinematicGlobal(name));
-  std::sort(layout.free_global.begin(), layout.free_global.end());
-  layout.free_local = {0, 1, 2, 4};
-  Eigen::VectorXd l(kin::kNumLocal);
-  l << KinematicStateFromMeasurements(data[0], 0), 3.0, -2.0, 0.0;
-  layout.local = {l};
-  std::array<double, kKinOutputs> w = {0.1, 0.001, 0.001, 0.001, 0.001, 0.001, 0.5};
-  KinematicProblem problem(&data, layout, noise, w);
-  MultiManeuverEstimate est = problem.InitialEstimate();
-  for (int m = 0; m < problem.num_global(); ++m) est.global[m] = 0.003 * (m + 1);
-  est.global[problem.num_global() - 1] = 0.05 + 0.011;  // tau_alpha, between samples
-  ManeuverResiduals r;
-  ASSERT_TRUE(problem.Evaluate(0, est.global, est.local[0], true, &r));
-  auto fg = [&](const Eigen::VectorXd& g) -> Eigen::VectorXd {
-    ManeuverResiduals rr;
-    EXPECT_TRUE(problem.Evaluate(0, g, est.local[0], false, &rr));
-    return rr.residuals;
-  };
-  auto fl = [&](const Eigen::VectorXd& lv) -> Eigen::VectorXd {
-    ManeuverResiduals rr;
-    EXPECT_TRUE(problem.Evaluate(0, est.global, lv, false, &rr));
-    return rr.residuals;
-  };
-  const Eigen::MatrixXd jg = CentralDifferenceJacobian(fg, est.global, 1e-6);
-  const Eigen::MatrixXd jl = CentralDifferenceJacobian(fl, est.local[0], 1e-6);
-  for (int k = 0; k < jg.cols(); ++k) {
-    const double scale = std::max(1.0, jg.col(k).cwiseAbs().maxCoeff());
-    EXPECT_LT((r.jac_global.col(k) - jg.col(k)).cwiseAbs().maxCoeff() / scale, 2e-5)
-        << KinematicGlobalNames()[layout.free_global[k]];
-  }
-  for (int k = 0; k < jl.cols(); ++k) {
-    const double scale = std::max(1.0, jl.col(k).cwiseAbs().maxCoeff());
-    EXPECT_LT((r.jac_local.col(k) - jl.col(k)).cwiseAbs().maxCoeff() / scale, 2e-5)
-        << KinematicLocalNames()[layout.free_local[k]];
-  }
 }
 
 }  // namespace

@@ -42,6 +42,10 @@ void ExpectJetJacobiansMatchCentralDifferences(const KinematicNoise& noise) {
   layout.local = {l};
   std::array<double, kKinOutputs> w = {0.1, 0.001, 0.001, 0.001, 0.001, 0.001, 0.5};
   KinematicProblem problem(&data, layout, noise, w);
+  if (noise.forces()) {  // the force innovations are among the residuals
+    ASSERT_TRUE(data[0].has_force[0] && data[0].has_force[1]);
+    ASSERT_EQ(problem.channels(0).back(), KinematicProblem::kForceY);
+  }
   MultiManeuverEstimate est = problem.InitialEstimate();
   // Move away from zero so no derivative vanishes by symmetry; the delay sits
   // between samples (the interpolation is piecewise linear).
@@ -90,6 +94,19 @@ TEST(KinematicProblem, JetJacobiansMatchCentralDifferencesWithGustStates) {
   KinematicNoise noise = TestNoise();
   noise.gust_length = 533.4;
   noise.gust_rms = {0.8, 1.2, 0.6};
+  ExpectJetJacobiansMatchCentralDifferences(noise);
+}
+
+TEST(KinematicProblem, JetJacobiansMatchCentralDifferencesWithForceStates) {
+  // The force pseudo-measurements (kinematic_force_model.h) on: their
+  // innovations are residuals too, and the coefficient states' updates go
+  // through every later innovation.
+  KinematicNoise noise = TestNoise();
+  noise.gust_length = 533.4;
+  noise.gust_rms = {0.8, 1.2, 0.6};
+  noise.force_rms = {0.3, 0.2};
+  noise.force_walk = {0.1, 0.05};
+  ASSERT_TRUE(noise.forces());
   ExpectJetJacobiansMatchCentralDifferences(noise);
 }
 
