@@ -97,13 +97,13 @@ void ExpectRecoveredWithinThreeColouredBounds(const KinematicOptions& o, double 
   }
 }
 
-// Disabled: fails on the default path (KinematicOptions as they default,
-// no gust states) in the demo's light turbulence. Measured at b1d778e:
-// b_alpha at seed 1 is 0.0155 +- 0.0011 (coloured) for a truth of 0.012,
-// 3.2 bounds off (3.6 at e312ff3); and the bounds are not informative: b_V
-// +- 1.71 (seed 1) and 0.94 (seed 11) m/s for a 1.5 m/s bias, b_ay +-
-// 0.021 / 0.019 for -0.05, k_alpha +- 0.021 / 0.023 for 0.06, b_beta +-
-// 0.0025 for -0.008 (seed 1). Run with --gtest_also_run_disabled_tests.
+// Disabled: the default options (gust states on since session 5) put every
+// error within 3 coloured bounds on both seeds, but not every bound below
+// 0.3 of its error (measured 2026-12-17 at 5155409): b_V +- 1.54 (seed 1)
+// and 0.66 (seed 11) m/s for a 1.5 m/s bias, b_beta +- 0.0026 rad for
+// 0.008 (seed 1). The test below holds them to 0.5 and excuses b_V, which 2
+// min of turbulent data do not resolve. Run with
+// --gtest_also_run_disabled_tests.
 TEST_F(KinematicStage, DISABLED_RecoversKnownSensorErrorsWithinThreeColouredBoundsInLightTurbulence) {
   ExpectRecoveredWithinThreeColouredBounds(FastOptions(), 0.3, {});
 }
