@@ -97,7 +97,7 @@ void ExpectRecoveredWithinThreeColouredBounds(const KinematicOptions& o, double 
   }
 }
 
-// Disabled: the default options (gust states on since session 5) put every
+// Disabled: the default options (gust states on) put every
 // error within 3 coloured bounds on both seeds, but not every bound below
 // 0.3 of its error (measured 2026-12-17 at 5155409): b_V +- 1.54 (seed 1)
 // and 0.66 (seed 11) m/s for a 1.5 m/s bias, b_beta +- 0.0026 rad for
