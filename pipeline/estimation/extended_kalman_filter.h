@@ -39,6 +39,7 @@
 
 #include <array>
 #include <cmath>
+#include <optional>
 
 #include <ceres/jet.h>
 #include <Eigen/Core>
@@ -157,6 +158,36 @@ int NonZeroIndices(const Eigen::Matrix<T, 7, N>& c, int j, int ns,
   for (int q = 0; q < ns; ++q)
     if (!IsConstantZero(c(j, q))) (*nz)[n++] = q;
   return n;
+}
+
+// Sequential scalar update (exact for a diagonal measurement noise) with a
+// measurement row whose non-zero entries are row(a) at states nz[a], a <
+// nnz, on the first ns states: pc = P c', s = c P c' + r2, x += pc e / s,
+// P -= pc pc' / s (lower half, mirrored). Returns s. Used by the outputs and
+// the force pseudo-measurements alike.
+template <typename T, int N, typename Row>
+T ScalarUpdate(const std::array<int, kKinAllStates>& nz, int nnz, const Row& row, const T& e,
+               const T& r2, int ns, Eigen::Matrix<T, N, 1>* x_inout,
+               Eigen::Matrix<T, N, N>* p_inout) {
+  Eigen::Matrix<T, N, 1>& x = *x_inout;
+  Eigen::Matrix<T, N, N>& p = *p_inout;
+  Eigen::Matrix<T, N, 1> pc = Eigen::Matrix<T, N, 1>::Zero();
+  for (int a = 0; a < nnz; ++a) {
+    const T& ca = row(a);
+    for (int r = 0; r < ns; ++r) pc[r] += p(r, nz[a]) * ca;
+  }
+  T s = r2;
+  for (int a = 0; a < nnz; ++a) s += row(a) * pc[nz[a]];
+  const T s_inv = T(1.0) / s;
+  for (int r = 0; r < ns; ++r) {
+    const T k = pc[r] * s_inv;
+    x[r] += k * e;
+    for (int q = 0; q <= r; ++q) {
+      p(r, q) -= k * pc[q];
+      p(q, r) = p(r, q);
+    }
+  }
+  return s;
 }
 
 // Kinematic block: P <- Phi P Phi' + dt^2 G diag(sigma^2) G' with Phi = I + B,
@@ -404,31 +435,24 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
         for (int a3 = 0; a3 < 3; ++a3) row[a3] = gva[a3], row[kKinStates + a3] = -gva[a3];
         for (int c5 = 0; c5 < kKinForceSlots; ++c5)
           if (d.force_sigma[kKinForceSlots * axis + c5] > 0.0) row[c0 + c5] = gc[c5];
+        std::array<int, kKinAllStates> nz;
+        int nnz = 0;
+        for (int q = 0; q < ns; ++q)
+          if (!IsConstantZero(row[q])) nz[nnz++] = q;
         T e = u.force_cg[axis == 0 ? 2 : 1] - fhat;
-        for (int r = 0; r < ns; ++r) e -= row[r] * (x[r] - x_prior[r]);
-        VecN pc = VecN::Zero();
-        for (int q = 0; q < ns; ++q) {
-          if (IsConstantZero(row[q])) continue;
-          for (int r = 0; r < ns; ++r) pc[r] += p(r, q) * row[q];
-        }
-        T sv = T(noise.force_rms[axis] * noise.force_rms[axis]);
-        for (int r = 0; r < ns; ++r) sv += row[r] * pc[r];
-        const T s_inv = T(1.0) / sv;
-        for (int r = 0; r < ns; ++r) {
-          const T k = pc[r] * s_inv;
-          x[r] += k * e;
-          for (int q = 0; q <= r; ++q) {
-            p(r, q) -= k * pc[q];
-            p(q, r) = p(r, q);
-          }
-        }
+        for (int a2 = 0; a2 < nnz; ++a2) e -= row[nz[a2]] * (x[nz[a2]] - x_prior[nz[a2]]);
+        const T sv = internal::ScalarUpdate(
+            nz, nnz, [&](int a2) -> const T& { return row[nz[a2]]; }, e,
+            T(noise.force_rms[axis] * noise.force_rms[axis]), ns, &x, &p);
         out->force_innovation(i, axis) = e;
         out->force_variance(i, axis) = ValueOf(sv);
         out->neg_log_likelihood +=
             0.5 * (ValueOf(e) * ValueOf(e) / ValueOf(sv) + std::log(ValueOf(sv)));
       }
     }
-    const VecN x_base = x;  // after the force pseudo-measurements
+    // The state after the force pseudo-measurements (only with them).
+    std::optional<VecN> x_base;
+    if (forces) x_base = x;
     Eigen::Matrix<double, N, N> p_prior;  // values only: S_jj for the weights
     for (int r = 0; r < ns; ++r)
       for (int q = 0; q < ns; ++q) p_prior(r, q) = ValueOf(p(r, q));
@@ -471,26 +495,14 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
       // other channels (the batch innovation of the Eq. 5 cost).
       T v_rec = v;
       if (forces)
-        for (int a2 = 0; a2 < nnz; ++a2) v_rec -= c(j, nz[a2]) * (x_base[nz[a2]] - x_prior[nz[a2]]);
+        for (int a2 = 0; a2 < nnz; ++a2)
+          v_rec -= c(j, nz[a2]) * ((*x_base)[nz[a2]] - x_prior[nz[a2]]);
       out->innovation(i, j) = v_rec;
       // Sequential scalar update on the linearisation at the prior.
-      VecN pc = VecN::Zero();
-      T e = v, s = r2;
-      for (int a2 = 0; a2 < nnz; ++a2) {
-        const T& cja = c(j, nz[a2]);
-        for (int r = 0; r < ns; ++r) pc[r] += p(r, nz[a2]) * cja;
-        e -= cja * (x[nz[a2]] - x_prior[nz[a2]]);
-      }
-      for (int a2 = 0; a2 < nnz; ++a2) s += c(j, nz[a2]) * pc[nz[a2]];
-      const T s_inv = T(1.0) / s;
-      for (int r = 0; r < ns; ++r) {
-        const T k = pc[r] * s_inv;
-        x[r] += k * e;
-        for (int q = 0; q <= r; ++q) {  // P -= k pc', symmetric: lower half, mirrored
-          p(r, q) -= k * pc[q];
-          p(q, r) = p(r, q);
-        }
-      }
+      T e = v;
+      for (int a2 = 0; a2 < nnz; ++a2) e -= c(j, nz[a2]) * (x[nz[a2]] - x_prior[nz[a2]]);
+      const T s = internal::ScalarUpdate(
+          nz, nnz, [&](int a2) -> const T& { return c(j, nz[a2]); }, e, r2, ns, &x, &p);
       out->neg_log_likelihood +=
           0.5 * (ValueOf(e) * ValueOf(e) / ValueOf(s) + std::log(ValueOf(s)));
     }
