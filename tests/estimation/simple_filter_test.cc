@@ -95,23 +95,42 @@ TEST(SimpleFilter, JacobianMatchesCentralDifferencesWithRk4Prediction) {
   ExpectJacobianMatchesCentralDifferences(s);
 }
 
-TEST(SimpleFilter, Rk4PredictionWithTheCubicInputsIsTheGenericRk4OnTheLagrangeCubic) {
-  // The independent reference: model/integrator.h's generic RK4 of the
-  // equations of motion with the inputs u(t) the Lagrange cubic through the
-  // samples i-1 .. i+2 (the first and last steps: linear).
+// The RK4 filter's states on the test case (theta[4] = 0.004, K_e 0.9) with
+// the inputs between samples cubic or linear, and the aircraft they fly.
+struct Rk4Run {
   Case c;
+  FilterTrace trace;
+  Aircraft ac;
+  bool default_cubic = false, ran = false;
+};
+Rk4Run RunRk4Filter(bool cubic_inputs) {
+  Rk4Run run;
+  Case& c = run.c;
   c.columns = FilterColumns();
   std::vector<double> theta(c.model.parameter_count(), 0.0);
   theta[4] = 0.004;
   FilterValues v{theta, 0.9, {}, {}};
   FilterSettings s;
   s.prediction = FilterPrediction::kRk4;
-  ASSERT_TRUE(s.cubic_inputs);  // the default
+  run.default_cubic = s.cubic_inputs;
+  s.cubic_inputs = cubic_inputs;
   ManeuverResiduals r;
-  FilterTrace trace;
-  ASSERT_TRUE(RunSimpleFilter(c.aircraft, c.model, c.data, s, c.columns, v, false, &r, &trace));
-  Aircraft ac = WithIncrement(c.aircraft, c.model, theta);
-  ac.engine_scale = 0.9;
+  run.ran = RunSimpleFilter(c.aircraft, c.model, c.data, s, c.columns, v, false, &r, &run.trace);
+  run.ac = WithIncrement(c.aircraft, c.model, theta);
+  run.ac.engine_scale = 0.9;
+  return run;
+}
+
+TEST(SimpleFilter, Rk4PredictionWithTheCubicInputsIsTheGenericRk4OnTheLagrangeCubic) {
+  // The independent reference: model/integrator.h's generic RK4 of the
+  // equations of motion with the inputs u(t) the Lagrange cubic through the
+  // samples i-1 .. i+2 (the first and last steps: linear).
+  const Rk4Run run = RunRk4Filter(true);
+  ASSERT_TRUE(run.default_cubic);  // the default
+  ASSERT_TRUE(run.ran);
+  const Case& c = run.c;
+  const FilterTrace& trace = run.trace;
+  const Aircraft& ac = run.ac;
   const int n = static_cast<int>(c.data.inputs.cols());
   const double dt = c.data.dt;
   StateVector x = trace.states.col(0);
@@ -146,19 +165,11 @@ TEST(SimpleFilter, Rk4PredictionWithLinearInputsIsTheIntegratorsRk4Step) {
   // The independent reference: model/integrator.h's RK4 step of the same
   // aircraft, inputs linear between the samples (input_interpolation =
   // "linear", FVSysID's).
-  Case c;
-  c.columns = FilterColumns();
-  std::vector<double> theta(c.model.parameter_count(), 0.0);
-  theta[4] = 0.004;
-  FilterValues v{theta, 0.9, {}, {}};
-  FilterSettings s;
-  s.prediction = FilterPrediction::kRk4;
-  s.cubic_inputs = false;
-  ManeuverResiduals r;
-  FilterTrace trace;
-  ASSERT_TRUE(RunSimpleFilter(c.aircraft, c.model, c.data, s, c.columns, v, false, &r, &trace));
-  Aircraft ac = WithIncrement(c.aircraft, c.model, theta);
-  ac.engine_scale = 0.9;
+  const Rk4Run run = RunRk4Filter(false);
+  ASSERT_TRUE(run.ran);
+  const Case& c = run.c;
+  const FilterTrace& trace = run.trace;
+  const Aircraft& ac = run.ac;
   StateVector x = trace.states.col(0);
   for (int i = 0; i + 1 < 20; ++i) {
     x = Rk4Step(ac, x, c.data.inputs.col(i), c.data.inputs.col(i + 1), c.data.dt);
