@@ -121,6 +121,20 @@ struct WorseChannel {
   std::string why;
 };
 
+// A maneuver on which the identified model's simulation left the flown
+// trajectory: a flow angle off by more than 5 deg or the airspeed by more than
+// 10 %, at some sample. Its rms, Theil and R^2 are in the totals all the same
+// (it did not diverge), where they dominate; this says where and, as far as
+// is known, why.
+struct Departure {
+  std::string maneuver;
+  bool held_out = false;
+  std::string channel;         // the first channel to leave: alpha, beta or airspeed
+  double time_s = 0.0;         // when it first left, from the maneuver's start
+  double largest_error = 0.0;  // its largest |simulated - measured| over the maneuver, SI
+  std::string why;
+};
+
 enum class ValidateTermination {
   kCompleted,   // every maneuver simulated with every model
   kSomeFailed,  // some maneuvers could not be used (see outcome)
@@ -140,6 +154,9 @@ struct ValidateSummary {
   // per held-out maneuver and channel the same.
   std::vector<std::string> channels_not_better;
   std::vector<WorseChannel> worse;
+  // Maneuvers (held-out and training) whose identified simulation left the
+  // flown trajectory.
+  std::vector<Departure> departures;
   BatchOutcome outcome;
   double seconds = 0.0;
   std::string artifact, report;

@@ -2,6 +2,8 @@
 // schemas/validation.md and schemas/validation.schema.toml).
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "io/artifact.h"
 #include "stages/validate_internal.h"
 
@@ -165,6 +167,28 @@ void WriteValidationArtifact(const std::string& path, const ValidateSummary& s,
   w.WriteStrings("/verdict/worse_maneuver", wm);
   w.WriteStrings("/verdict/worse_channel", wc);
   w.WriteStrings("/verdict/worse_why", why);
+  std::vector<std::string> dm, dc, dwhy;
+  std::vector<int> dheld;
+  const size_t nd = s.departures.size();
+  Eigen::VectorXd dt(nd), de_rad(nd), de_mps(nd);
+  for (size_t k = 0; k < nd; ++k) {
+    const Departure& x = s.departures[k];
+    dm.push_back(x.maneuver);
+    dc.push_back(x.channel);
+    dwhy.push_back(x.why);
+    dheld.push_back(x.held_out ? 1 : 0);
+    dt[k] = x.time_s;
+    const bool speed = x.channel == "airspeed";
+    de_rad[k] = speed ? NAN : x.largest_error;
+    de_mps[k] = speed ? x.largest_error : NAN;
+  }
+  w.WriteStrings("/verdict/departed_maneuver", dm);
+  w.WriteIntVector("/verdict/departed_held_out", dheld, "1");
+  w.WriteStrings("/verdict/departed_channel", dc);
+  w.WriteVector("/verdict/departed_time", dt, "s");
+  w.WriteVector("/verdict/departed_largest_error_angle", de_rad, "rad");
+  w.WriteVector("/verdict/departed_largest_error_airspeed", de_mps, "m/s");
+  w.WriteStrings("/verdict/departed_why", dwhy);
   w.WriteString("/summary", s.BriefReport(false));
   w.Commit();
 }

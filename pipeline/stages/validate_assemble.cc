@@ -149,6 +149,7 @@ ValidateSummary AssembleValidation(const ValidationContext& c, const ValidateOpt
 
   ComputeGroupTotals(options, &s);
   FindWorseChannels(&s);
+  FindDepartures(&s);
   if (!s.outcome.ok()) s.termination = ValidateTermination::kSomeFailed;
   if (!options.output.empty()) {
     WriteValidationArtifact(options.output, s,

@@ -77,6 +77,9 @@ void ComputeGroupTotals(const ValidateOptions& options, ValidateSummary* summary
 // identified model (model 1) is not better than the a priori one (model 0),
 // with what is known about why.
 void FindWorseChannels(ValidateSummary* summary);
+// Fills summary->departures from the maneuvers' measured and simulated
+// histories (after FindWorseChannels).
+void FindDepartures(ValidateSummary* summary);
 
 // Schema aeroid.validation v1 (schemas/validation.md), atomic.
 void WriteValidationArtifact(const std::string& path, const ValidateSummary& summary,

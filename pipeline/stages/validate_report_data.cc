@@ -255,6 +255,16 @@ std::string ReportDataJson(const ValidateOptions& options, const ValidateSummary
                         .Add("rms_apriori", JsonNumber(w.rms_apriori))
                         .Add("why", JsonString(w.why))
                         .str());
+  std::vector<std::string> departures;
+  for (const Departure& d : s.departures)
+    departures.push_back(JsonObject()
+                             .Add("maneuver", JsonString(d.maneuver))
+                             .Add("held_out", d.held_out ? "true" : "false")
+                             .Add("channel", JsonString(d.channel))
+                             .Add("time", JsonNumber(d.time_s))
+                             .Add("largest_error", JsonNumber(d.largest_error))
+                             .Add("why", JsonString(d.why))
+                             .str());
   std::vector<std::string> channels;
   for (size_t c = 0; c < s.channels.size(); ++c)
     channels.push_back(JsonObject()
@@ -273,6 +283,7 @@ std::string ReportDataJson(const ValidateOptions& options, const ValidateSummary
       .Add("channels", JsonList(channels))
       .Add("channels_not_better", JsonArray(s.channels_not_better))
       .Add("worse", JsonList(worse))
+      .Add("departures", JsonList(departures))
       .Add("maneuvers", JsonList(maneuvers))
       .Add("groups", Groups(s))
       .Add("coefficients", Coefficients(apriori, identified, s))

@@ -97,6 +97,11 @@ if (D.held_out === 0) {
 } else if (D.channels_not_better.length === 0 && D.worse.length === 0) {
   verdictText = 'The identified model beats the a priori model on every channel of every held-out maneuver.';
   verdictCls = 'good';
+  const left = D.departures.filter(x => x.held_out).length;
+  if (left) {
+    verdictText += ' But its simulation left the flown trajectory on ' + left + ' of them (listed below).';
+    verdictCls = 'warn';
+  }
 } else {
   verdictText = 'The identified model is not better everywhere on the held-out maneuvers: ' +
     (D.channels_not_better.length ? 'in total on ' + D.channels_not_better.join(', ') + '; ' : '') +
@@ -138,6 +143,17 @@ if (D.worse.length) {
       const u = ch ? ' ' + d.unit : '';
       return [w.maneuver, w.channel, w.rms_identified === null ? '-' : fmt(w.rms_identified * d.f) + u,
               w.rms_apriori === null ? '-' : fmt(w.rms_apriori * d.f) + u, { v: w.why, cls: 'l why' }];
+    }), 2));
+}
+
+if (D.departures.length) {
+  add(el('h3', {}, 'Maneuvers whose identified simulation left the flown trajectory'));
+  add(el('div', { class: 'note' }, 'Alpha or beta more than 5 deg from the measurement, or the airspeed more than 10 %, at some sample. Their errors stay in the totals above, where they dominate rms and R\u00b2. Where the a priori simulation leaves too, the airframe grows any model error: in output error nothing draws a simulation back to the measurements (the estimate stage\'s filter-error fit is the closer test).'));
+  add(table(['maneuver', 'group', 'channel', 'left at', 'largest error', 'why (as far as known)'],
+    D.departures.map(x => {
+      const ch = D.channels.find(c => c.name === x.channel), d = display(ch ? ch.unit : '');
+      return [x.maneuver, x.held_out ? 'held out' : 'training', x.channel, fmt(x.time) + ' s',
+              fmt(x.largest_error * d.f) + (ch ? ' ' + d.unit : ''), { v: x.why, cls: 'l why' }];
     }), 2));
 }
 

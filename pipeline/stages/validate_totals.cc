@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 
+#include "core/units.h"
 #include "stages/validate_internal.h"
 
 namespace aeroid {
@@ -172,6 +173,78 @@ void FindWorseChannels(ValidateSummary* s) {
   }
 }
 
+namespace {
+// Where a run first leaves the flown trajectory (a flow angle more than 5 deg
+// off, or the airspeed more than 10 %): the channel, the sample, and that
+// channel's largest error over the run. channel -1: it never does.
+struct Leave {
+  int channel = -1;
+  Eigen::Index sample = 0;
+  double largest = 0.0;
+};
+constexpr double kLeaveAngle = 5.0 * kDegToRad, kLeaveSpeed = 0.10;
+
+Leave FirstLeave(const ValidateSummary& s, const ManeuverValidation& m, const ModelRun& run) {
+  Leave out;
+  if (run.diverged || run.simulated.cols() != m.measured.cols()) return out;
+  std::vector<int> watched;
+  for (size_t c = 0; c < s.channels.size(); ++c)
+    if (s.channels[c] == "alpha" || s.channels[c] == "beta" || s.channels[c] == "airspeed")
+      watched.push_back(static_cast<int>(c));
+  for (Eigen::Index i = 0; i < m.measured.cols() && out.channel < 0; ++i) {
+    for (int c : watched) {
+      const double y = m.measured(c, i), e = std::abs(run.simulated(c, i) - y);
+      if (!std::isfinite(e)) continue;
+      const double limit = s.channels[c] == "airspeed" ? kLeaveSpeed * std::abs(y) : kLeaveAngle;
+      if (e > limit) {
+        out.channel = c, out.sample = i;
+        break;
+      }
+    }
+  }
+  if (out.channel >= 0) {
+    const Eigen::RowVectorXd e = (run.simulated.row(out.channel) - m.measured.row(out.channel));
+    for (Eigen::Index i = 0; i < e.size(); ++i)
+      if (std::isfinite(e[i])) out.largest = std::max(out.largest, std::abs(e[i]));
+  }
+  return out;
+}
+}  // namespace
+
+void FindDepartures(ValidateSummary* s) {
+  std::set<std::string> trained_conditions;
+  double trained_alpha_max = -INFINITY;
+  for (const ManeuverValidation& m : s->maneuvers) {
+    if (m.held_out) continue;
+    trained_conditions.insert(m.mach_bin + ", " + m.altitude_bin);
+    trained_alpha_max = std::max(trained_alpha_max, m.alpha_max);
+  }
+  for (const ManeuverValidation& m : s->maneuvers) {
+    if (m.runs.size() <= kIdentified) continue;
+    const Leave id = FirstLeave(*s, m, m.runs[kIdentified]);
+    if (id.channel < 0) continue;
+    Departure d{m.id, m.held_out, s->channels[id.channel],
+                id.sample < m.time.size() ? m.time[id.sample] : NAN, id.largest, ""};
+    std::vector<std::string> why;
+    const ModelRun& ap = m.runs[kApriori];
+    if (ap.diverged || FirstLeave(*s, m, ap).channel >= 0)
+      why.push_back(std::string("the a priori model's simulation ") +
+                    (ap.diverged ? "diverged" : "left the trajectory") + " here too");
+    if (m.held_out && !trained_conditions.count(m.mach_bin + ", " + m.altitude_bin))
+      why.push_back(fmt::format(
+          "flight condition (Mach {:.2f}, {:.0f} m) in no training maneuver's bin: extrapolated",
+          m.mach, m.altitude));
+    if (std::isfinite(trained_alpha_max) && m.alpha_max > trained_alpha_max + kDegToRad)
+      why.push_back(fmt::format("alpha flown to {:.1f} deg, beyond the training maneuvers' {:.1f}",
+                                m.alpha_max / kDegToRad, trained_alpha_max / kDegToRad));
+    if (why.empty())
+      why.push_back(
+          "the a priori model stayed on the trajectory: model error of the identified increment");
+    for (size_t i = 0; i < why.size(); ++i) d.why += (i ? "; " : "") + why[i];
+    s->departures.push_back(std::move(d));
+  }
+}
+
 std::string ValidateSummary::BriefReport(bool with_time) const {
   std::string r = fmt::format(
       "validate: {} maneuvers ({} held out, {} training), {} models, {} channels{}: {}\n",
@@ -226,6 +299,31 @@ std::string ValidateSummary::BriefReport(bool with_time) const {
     if (worse.size() > kShown)
       r += fmt::format("      ... and {} more (all in the artifact's /verdict and the report)\n",
                        worse.size() - kShown);
+  }
+  if (!departures.empty()) {
+    int held = 0;
+    for (const Departure& d : departures) held += d.held_out ? 1 : 0;
+    r += fmt::format(
+        "  departures: the identified model's simulation left the flown trajectory (alpha or beta "
+        "more than 5 deg off, or the airspeed 10 %) on {} of {} held-out and {} of {} training "
+        "maneuvers; their errors are in the totals above, where they dominate rms and R^2:\n",
+        held, held_out, static_cast<int>(departures.size()) - held, training);
+    constexpr size_t kShown = 10;
+    for (size_t i = 0; i < departures.size() && i < kShown; ++i) {
+      const Departure& d = departures[i];
+      const bool angle = d.channel != "airspeed";
+      r += fmt::format("    {} ({}): {} from {:.1f} s, up to {:.3g} {}{}: {}\n", d.maneuver,
+                       d.held_out ? "held out" : "training", d.channel, d.time_s, d.largest_error,
+                       angle ? "rad" : "m/s",
+                       angle ? fmt::format(" ({:.1f} deg)", d.largest_error / kDegToRad) : "",
+                       d.why);
+    }
+    if (departures.size() > kShown)
+      r += fmt::format("    ... and {} more (all in the artifact's /verdict and the report)\n",
+                       departures.size() - kShown);
+    r += "    where the a priori simulation leaves too, the airframe grows any model error: in "
+         "output error nothing draws a simulation back to the measurements (the estimate stage's "
+         "filter-error fit is the closer test)\n";
   }
   if (!outcome.ok()) r += "  " + outcome.Report() + "\n";
   if (with_time && !artifact.empty()) r += "  wrote " + artifact + "\n";

@@ -20,7 +20,7 @@ aeroid_add_test(aeroid_new_aircraft_test
   SOURCES new_aircraft_test.cc
   LIBS aeroid_stages)
 aeroid_add_test(aeroid_validate_stage_test
-  SOURCES validate_test.cc
+  SOURCES validate_test.cc validate_departures_test.cc
   LIBS aeroid_stages aeroid_test_simulate)
 aeroid_add_test(aeroid_reproducible_test
   SOURCES reproducible_test.cc
