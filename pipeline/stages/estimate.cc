@@ -59,7 +59,9 @@ std::vector<std::pair<std::string, double>> CalibrationNoiseLevels(const Calibra
   return out;
 }
 
-AeroProblemConfig ProblemConfig(const EstimateOptions& o) {
+}  // namespace
+
+AeroProblemConfig EstimateProblemConfig(const EstimateOptions& o) {
   AeroProblemConfig c;
   c.outputs = o.outputs;
   c.initial_states = o.initial_states;
@@ -80,8 +82,6 @@ AeroProblemConfig ProblemConfig(const EstimateOptions& o) {
     c.initial_outputs.emplace_back(o.initial_channels[i], o.initial_values[i]);
   return c;
 }
-
-}  // namespace
 
 bool EstimateOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& m) {
@@ -114,7 +114,7 @@ bool EstimateOptions::IsValid(std::string* error) const {
     return fail("function_tolerance must be in (0, 1)");
   if (!(ml_tolerance > 0.0 && ml_tolerance < 1.0)) return fail("ml_tolerance must be in (0, 1)");
   try {
-    ValidateAeroProblemConfig(ProblemConfig(*this), "estimate options");
+    ValidateAeroProblemConfig(EstimateProblemConfig(*this), "estimate options");
   } catch (const InputError& e) {
     return fail(e.what());
   }
@@ -227,7 +227,7 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
   const std::vector<InputRecord> aircraft_inputs = AircraftConfigInputs(apriori_aircraft.source);
   inputs.insert(inputs.begin(), aircraft_inputs.begin(), aircraft_inputs.end());
 
-  AeroProblemConfig config = ProblemConfig(options);
+  AeroProblemConfig config = EstimateProblemConfig(options);
   // The calibration's uncertainty: the data as each direction of its
   // covariance's square root would have left them (with sensor_model "cg"
   // the calibration also moved the data to the CG, which this does not

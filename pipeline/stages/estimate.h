@@ -169,6 +169,12 @@ struct EstimateSummary {
   std::string Report(bool console) const;
 };
 
+// The aerodynamic problem the options pose (outputs, initial values, clamped
+// states, prediction, sensor model, delays, biases ...): the estimate stage's
+// and, from a model artifact's recorded options, the validation's, so that a
+// validation simulates what the estimation fitted.
+AeroProblemConfig EstimateProblemConfig(const EstimateOptions& options);
+
 // Reads the maneuvers (a bad one fails alone), applies the calibration and
 // takes its noise levels as the weights W_j of the channels noise_rms does
 // not give, runs the schedule, writes the artifact. InputError for bad options, a bad

@@ -25,6 +25,7 @@
 #include "model/atmosphere.h"
 #include "model/model_structure.h"
 #include "stages/calibrated_maneuvers.h"
+#include "stages/estimate.h"
 #include "stages/validate_internal.h"
 
 namespace aeroid {
@@ -44,12 +45,14 @@ EstimationSetup ReadEstimationSetup(const std::string& path) {
   auto read = [&](const char* key, auto* value) {
     if (const toml::node* n = t.get(key)) internal::ReadTomlValue(*n, where + " " + key, value);
   };
-  read("outputs", &s.config.outputs);
-  read("initial_states", &s.config.initial_states);
-  read("output_biases", &s.config.output_biases);
-  read("clamped_states", &s.config.clamped_states);
-  read("prediction", &s.config.prediction);
-  read("input_interpolation", &s.config.input_interpolation);
+  // The estimation's own options, read field by field as the estimate stage
+  // declares them (a key it no longer has is ignored: older artifacts), and
+  // posed by its own function: the same outputs, initial values, clamped
+  // states, prediction, input interpolation, sensor model and delays.
+  EstimateOptions o;
+  internal::TomlFieldReader reader{t, where, {}, RenamedKeysOf<EstimateOptions>(t, where)};
+  o.VisitFields(reader);
+  s.config = EstimateProblemConfig(o);
   s.config.estimate_engine_scale = false;  // K_e is the model's, not estimated here
   return s;
 }
@@ -62,6 +65,9 @@ ModelSetup ModelFromArtifact(const ModelArtifact& a, const std::string& name) {
                      "Run the estimate stage again");
   for (size_t k = 0; k < a.maneuvers.size(); ++k)
     if (a.local_values.cols() > 0) m.locals[a.maneuvers[k]] = a.local_values.row(k).transpose();
+  for (size_t k = 0; k < a.estimate_names.size(); ++k)
+    if (a.estimate_names[k].starts_with("delay.") || a.estimate_names[k].starts_with("bias."))
+      m.instruments[a.estimate_names[k]] = a.estimate_values[k];
   return m;
 }
 
@@ -125,12 +131,13 @@ ValidationContext PrepareValidation(const ValidateOptions& options, const Aircra
   apriori.model.SetParameterValues(zero);
   apriori.engine_scale = apriori_aircraft.engine_scale;
   apriori.source.clear();
-  apriori.locals.clear();
+  apriori.locals.clear();  // its instruments stay the identified model's
   c.models.push_back(std::move(apriori));
   c.models.push_back(ModelFromArtifact(c.identified, "identified"));
   c.model_inputs.push_back({options.model, Sha256OfFile(options.model), "model"});
   for (const std::string& path : options.compare_models) {
     c.models.push_back(ModelFromArtifact(ReadModelArtifact(path), Stem(path)));
+    if (c.models.back().instruments.empty()) c.models.back().instruments = c.models[1].instruments;
     c.model_inputs.push_back({path, Sha256OfFile(path), "compare_model"});
   }
   // Calibration noise levels of the kinematic mode's outputs are the
@@ -182,6 +189,11 @@ ValidationPart SimulateManeuver(const ValidationContext& c, const Aircraft& apri
       const auto it = c.models[j].locals.find(problem.data(0).id);
       if (it != c.models[j].locals.end() && it->second.size() == estimate.local[0].size())
         estimate.local[0] = it->second;
+      const std::vector<std::string> names = problem.GlobalNames();
+      for (size_t g = 0; g < names.size(); ++g)
+        if (const auto v = c.models[j].instruments.find(names[g]);
+            v != c.models[j].instruments.end())
+          estimate.global[static_cast<Eigen::Index>(g)] = v->second;
       ManeuverResiduals r;
       FilterTrace trace;
       run.diverged = !problem.Simulate(0, estimate, &r, &trace);
@@ -214,8 +226,8 @@ bool ValidateOptions::IsValid(std::string* error) const {
   };
   if (whiteness_lags < 1) return fail("whiteness_lags must be >= 1");
   if (report_max_points < 50) return fail("report_max_points must be >= 50");
-  if (!prediction.empty() && prediction != "euler" && prediction != "heun")
-    return fail("prediction must be euler, heun or \"\" (the model's)");
+  if (!prediction.empty() && prediction != "euler" && prediction != "heun" && prediction != "rk4")
+    return fail("prediction must be euler, heun, rk4 or \"\" (the model's)");
   for (const auto* bins : {&mach_bins, &altitude_bins_m}) {
     if (bins->size() < 2) return fail("mach_bins / altitude_bins_m: give at least two edges");
     for (size_t i = 1; i < bins->size(); ++i)

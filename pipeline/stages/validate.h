@@ -48,7 +48,7 @@ struct ValidateOptions {
   std::string plotly_js;
   // Fitted channels; [] = those the identified model was estimated on.
   std::vector<std::string> outputs;
-  // Filter prediction, "" = the identified model's (euler or heun).
+  // Filter prediction, "" = the identified model's (euler, heun or rk4).
   std::string prediction;
   int whiteness_lags = 20;  // autocorrelation lags of the whiteness test, >= 1
   std::vector<double> mach_bins = {0.0, 0.3, 0.5, 0.7, 0.9, 1.2};  // bin edges, increasing

@@ -29,6 +29,10 @@ struct ModelSetup {
   IncrementModel model;
   double engine_scale = 1.0;
   std::map<std::string, Eigen::VectorXd> locals;  // maneuver id -> locals (config layout)
+  // The instrument parameters its estimation gave (estimate names "delay.*"
+  // and "bias.*", SI): every model of a validation simulates the same
+  // instruments, the identified model's unless a compared artifact has its own.
+  std::map<std::string, double> instruments;
 };
 
 // Everything a validation needs before the maneuvers: the identified model,

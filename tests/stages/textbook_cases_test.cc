@@ -9,6 +9,7 @@
 //     the ML noise equal to the residuals', an output-error fit far better
 //     than the equation-error start).
 // Both read ../shared and skip, saying so, when it is absent.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -30,6 +31,7 @@
 #include "model/model_structure.h"
 #include "stages/estimate.h"
 #include "stages/ingest.h"
+#include "stages/validate.h"
 #include "support/test_support.h"
 
 namespace aeroid {
@@ -177,6 +179,41 @@ TEST(TextbookCases, Hfb320OutputErrorMatchesFvsysidTestCase4) {
         if (f.channel == wt.channel) EXPECT_NEAR(wt.rms, f.rms, 1e-3 * f.rms) << f.channel;
   }
   SetProgressSink(old);
+}
+
+TEST(TextbookCases, ValidationOfTheTextbookModelSimulatesTheFitTheEstimationMade) {
+  // The validation stage reads how the model was estimated from its artifact
+  // and must pose the same problem: the book's x0 held (the lateral states at
+  // 0, which this longitudinal model has no moments to hold), the fixed
+  // density, RK4 with linear inputs, the qdot output. It took only the
+  // outputs, prediction and clamped states once and the identified model
+  // then diverged in validation.
+  AEROID_REQUIRE_SHARED_FILE(record, "data/flight/hfb320/hfb320_1_10.asc");
+  ProgressSink old = SetProgressSink({});
+  const std::string dir = testing::ScratchDir();
+  IngestHfb320(record, dir);
+  Workflow w = ReadWorkflow("hfb320_output_error.toml", {dir + "/maneuvers/hfb320_1_10.h5"},
+                            dir + "/model.h5");
+  const EstimateSummary s = RunEstimate(w.options, w.aircraft);
+  ASSERT_TRUE(s.converged) << s.BriefReport();
+  ASSERT_EQ(s.maneuver_fits.size(), 1u);
+  const ManeuverOutputFit& fit = s.maneuver_fits[0];
+  ValidateOptions v;
+  v.maneuvers = w.options.maneuvers;
+  v.model = w.options.output;
+  v.num_threads = 1;
+  const ValidateSummary vs = RunValidate(v, w.aircraft);
+  SetProgressSink(old);
+  ASSERT_EQ(vs.maneuvers.size(), 1u) << vs.BriefReport();
+  const ModelRun& run = vs.maneuvers[0].runs.at(1);
+  ASSERT_FALSE(run.diverged) << vs.BriefReport();
+  ASSERT_EQ(fit.channels.size(), 7u);
+  for (size_t c = 0; c < fit.channels.size(); ++c) {
+    const auto at = std::find(vs.channels.begin(), vs.channels.end(), fit.channels[c]);
+    ASSERT_NE(at, vs.channels.end()) << fit.channels[c];
+    EXPECT_NEAR(run.channels[at - vs.channels.begin()].rms, fit.rms[c], 1e-9 * fit.rms[c])
+        << fit.channels[c] << "\n" << vs.BriefReport();
+  }
 }
 
 // SIDPAC's Twin Otter demonstration (totter_demo.m, maneuver
