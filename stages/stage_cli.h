@@ -43,7 +43,8 @@ struct StageCliSpec {
   std::multimap<std::string, std::string> aliases;
 };
 
-// Runs a stage main's body: an InputError is printed as "<program>: ..." and
+// Runs a stage main's body (with glibc's allocator told to keep its memory:
+// a stage is a short process); an InputError is printed as "<program>: ..." and
 // gives exit code 3 (bad input).
 int StageMain(const std::string& program, const std::function<int()>& body);
 
