@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "estimation/increment_binding.h"
 #include "estimation/increment_point.h"
+#include "estimation/rk4_transition.h"
 #include "model/equations_of_motion.h"
 #include "model/frames.h"
 #include "model/increment_forces.h"
@@ -20,7 +21,16 @@ namespace {
 // rows, skipping the many exact zeros of the equations' and the outputs'
 // Jacobians (nothing depends on north and east; a rate or attitude output
 // reads one state).
-using Sens = Eigen::Matrix<double, kStateSize, Eigen::Dynamic, Eigen::RowMajor>;
+using Sens = Sensitivities;
+
+// The products run on 4 doubles at a time where the processor has AVX2 (a
+// clone per instruction set, picked at load time); the arithmetic per
+// element is the same in every clone (no FMA, no reassociation).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define AEROID_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define AEROID_VECTOR_CLONES
+#endif
 
 // out = m * s over the non-zero entries of m and of s's rows (a
 // longitudinal case's lateral sensitivities stay zero), on the raw rows:
@@ -28,7 +38,7 @@ using Sens = Eigen::Matrix<double, kStateSize, Eigen::Dynamic, Eigen::RowMajor>;
 // row of a dozen columns. Up to 16 columns the row length is a constant the
 // compiler unrolls.
 template <int kCols, typename M, typename Out>
-void SparseTimesOf(const M& m, const Sens& s, int nc, Out* out) {
+AEROID_VECTOR_CLONES void SparseTimesOf(const M& m, const Sens& s, int nc, Out* out) {
   const int n = kCols > 0 ? kCols : nc;
   std::array<int, kStateSize> live;  // the rows of s with a non-zero
   int num_live = 0;
@@ -66,6 +76,15 @@ void SparseTimes(const M& m, const Sens& s, Out* out) {
   const int nc = static_cast<int>(s.cols());
   kKernels[nc < static_cast<int>(kKernels.size()) ? nc : 0](m, s, nc, out);
 }
+
+// RK4's sensitivities go by the step's transition (rk4_transition.h) from
+// this many columns on, for nd directions: per step the stagewise form
+// multiplies S (nc columns) four times, the transition runs the stages on
+// at most 10 + 4 nd columns (three products on up to 10 + 3 nd) and
+// multiplies S once. On the HFB-320 case (11 columns, nd = 3) the
+// transition costs more instructions, on bench_estimate's 90 columns
+// (nd = 6) far fewer (BENCHMARKS.md, bench_estimate).
+int TransitionMinColumns(int nd) { return 2 * (Rk4Transition::kMaxLive + 2 * nd); }
 
 constexpr double kMinAirspeed = 1.0;     // m/s
 constexpr double kMaxAbsTheta = 1.5533;  // rad, 89 deg
@@ -231,10 +250,47 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
         static_cast<int>(model.parameter_coefficient(columns.increment_parameters[c]));
     coefficient_used[column_coefficient[c]] = true;
   }
+  // RK4 with many columns propagates its sensitivities by the step's
+  // transition (rk4_transition.h): the stages on |L| + 4 nd columns, then
+  // one product with S, instead of four products with S of nc columns. Its
+  // directions: one per coefficient the free parameters belong to, and K_e.
+  std::array<int, kCoefficientCount> coefficient_slot;
+  coefficient_slot.fill(-1);
+  int num_directions = 0;
+  for (int coef = 0; coef < kCoefficientCount; ++coef)
+    if (coefficient_used[coef]) coefficient_slot[coef] = num_directions++;
+  if (columns.engine_scale) ++num_directions;
+  const bool use_transition = want_jacobians && settings.prediction == FilterPrediction::kRk4 &&
+                              nc >= TransitionMinColumns(num_directions);
+  Rk4Transition transition;
+  Rk4Transition::Directions directions = Rk4Transition::Directions::Zero();
+  std::vector<int> slot(use_transition ? nc : 0, -1);  // direction of each column, -1: none
+  std::vector<Rk4Transition::ColumnRun> runs;
+  std::array<std::vector<double>, 4> stage_gradient;  // g_k per column (1 for K_e)
+  Sens s_next;
+  if (use_transition) {
+    for (int c = 0; c < ninc; ++c) slot[c] = coefficient_slot[column_coefficient[c]];
+    if (columns.engine_scale) slot[col_ke] = num_directions - 1;
+    runs = Rk4Transition::RunsOf(slot);
+    for (auto& g : stage_gradient) {
+      g.assign(nc, 0.0);
+      if (columns.engine_scale) g[col_ke] = 1.0;
+    }
+  }
+  // The rows of omega_dot's sensitivities are outputs (pdot, qdot, rdot; the
+  // accelerometer away from the CG) beside the prediction.
+  const bool accelerometer_offset = !data.sensors.accelerometer.isZero();
+  const bool rate_rows =
+      accelerometer_offset || std::any_of(data.fitted.begin(), data.fitted.end(), [](AeroOutput o) {
+        return static_cast<int>(o) >= kFirstAngularAccelerationOutput;
+      });
   // xdot at (xs, u) and the sensitivities' rate A S + B; with `accel` also
-  // the specific-force outputs and their Jacobian.
+  // the specific-force outputs and their Jacobian. With `stage` >= 0 (the
+  // transition's stage 0..3) the rate is not formed: the stage's A and
+  // directions go to `transition` (stage 0 starts it from s), and with
+  // `accel` only the rows of omega_dot are formed, if outputs need them.
   auto dynamics = [&](const StateVector& xs, const Sens& s, StateVector* xdot_out, Sens* sdot,
-                      bool accel) {
+                      bool accel, int stage) {
     // Only the state columns are needed: K_e and the coefficient columns come
     // in closed form, the input columns are never used.
     // The increment is evaluated once, by `point`: its flight-variable
@@ -261,16 +317,40 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
         if (t(r, coef) != 0.0) d_stab.col(coef) += t(r, coef) * jac.d_increment.col(r);
     }
     if (accel) SparseTimes(jac.d_specific_force, s, &dy_accel);
-    SparseTimes(jac.d_state, s, sdot);
+    if (stage >= 0) {
+      for (int coef = 0; coef < kCoefficientCount; ++coef)
+        if (coefficient_slot[coef] >= 0)
+          directions.col(coefficient_slot[coef]) = d_stab.block<kStateSize, 1>(0, coef);
+      if (columns.engine_scale)
+        directions.col(num_directions - 1) = jac.d_engine_scale.head<kStateSize>();
+      double* g = stage_gradient[stage].data();
+      for (int c = 0; c < ninc; ++c)
+        g[c] = eval.d_coefficient_d_parameter[columns.increment_parameters[c]];
+      if (stage == 0) transition.Begin(s, num_directions, data.dt);
+      transition.Stage(stage, jac.d_state, directions);
+      if (accel && rate_rows) {
+        auto rows = sdot->middleRows<3>(kStateP);
+        SparseTimes(jac.d_state.middleRows<3>(kStateP), s, &rows);
+      }
+    } else {
+      SparseTimes(jac.d_state, s, sdot);
+    }
+    const bool rates_only = stage >= 0;
     for (int c = 0; c < ninc; ++c) {
       const double g = eval.d_coefficient_d_parameter[columns.increment_parameters[c]];
       if (g == 0.0) continue;
       const int coef = column_coefficient[c];
-      sdot->col(c) += g * d_stab.block<kStateSize, 1>(0, coef);
+      if (!rates_only)
+        sdot->col(c) += g * d_stab.block<kStateSize, 1>(0, coef);
+      else if (accel && rate_rows)
+        sdot->col(c).segment<3>(kStateP) += g * d_stab.block<3, 1>(kStateP, coef);
       if (accel) dy_accel.col(c) += g * d_stab.block<3, 1>(kStateSize, coef);
     }
     if (columns.engine_scale) {
-      sdot->col(col_ke) += jac.d_engine_scale.head<kStateSize>();
+      if (!rates_only)
+        sdot->col(col_ke) += jac.d_engine_scale.head<kStateSize>();
+      else if (accel && rate_rows)
+        sdot->col(col_ke).segment<3>(kStateP) += jac.d_engine_scale.segment<3>(kStateP);
       if (accel) dy_accel.col(col_ke) += jac.d_engine_scale.tail<3>();
     }
     if (accel) {
@@ -284,7 +364,6 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
   StateOutputs h;
   AirDataDelayLine delay(data.sensors, data.dt, want_jacobians ? nc : 0, num_delays > 0);
   std::array<double, 3> delay_rate{};
-  const bool accelerometer_offset = !data.sensors.accelerometer.isZero();
   Eigen::Matrix3d acc_d_omega, acc_d_omega_dot;
   Eigen::Matrix<double, kStateOutputCount, 1> h_value;
   // One sample's Jacobian rows.
@@ -330,7 +409,8 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
     // Dynamics at the updated state: accelerations now, prediction next.
     u = data.inputs.col(i);
     StateVector xdot;
-    if (!dynamics(x, sens, &xdot, &a_sens, true)) return false;
+    if (!dynamics(x, sens, &xdot, &a_sens, true, use_transition && i + 1 < n ? 0 : -1))
+      return false;
     if (accelerometer_offset) {  // f + omegadot x r + omega x (omega x r)
       const Eigen::Vector3d omega = x.segment<3>(kStateP), omega_dot = xdot.segment<3>(kStateP);
       yhat.segment<3>(kFirstSpecificForceOutput) +=
@@ -388,7 +468,7 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
         if (want_jacobians) s_mid = sens + data.dt * a_sens;
         u = data.inputs.col(i + 1);
         StateVector xdot_mid;
-        if (StageDiverged(x_mid, wind) || !dynamics(x_mid, s_mid, &xdot_mid, &b_sens, false))
+        if (StageDiverged(x_mid, wind) || !dynamics(x_mid, s_mid, &xdot_mid, &b_sens, false, -1))
           return false;
         x += 0.5 * data.dt * (xdot + xdot_mid);
         if (want_jacobians) sens += 0.5 * data.dt * (a_sens + b_sens);
@@ -399,7 +479,7 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
         // Jacobian stays exact for the discrete filter.
         const double h2 = 0.5 * data.dt;
         StateVector k_sum = xdot, k_stage;
-        if (want_jacobians) rk_sum = a_sens;
+        if (want_jacobians && !use_transition) rk_sum = a_sens;
         if (settings.cubic_inputs && i >= 1 && i + 2 < n)
           u = (9.0 * (data.inputs.col(i) + data.inputs.col(i + 1)) - data.inputs.col(i - 1) -
                data.inputs.col(i + 2)) /
@@ -408,25 +488,46 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
           u = 0.5 * (data.inputs.col(i) + data.inputs.col(i + 1));
         const StateVector* k_prev = &xdot;
         const Sens* sk_prev = &a_sens;
-        for (int stage = 1; stage <= 3; ++stage) {
-          const double step = stage == 3 ? data.dt : h2;
-          if (stage == 3) u = data.inputs.col(i + 1);
-          x_mid = x + step * *k_prev;
-          if (want_jacobians) s_mid = sens + step * *sk_prev;
-          if (StageDiverged(x_mid, wind) || !dynamics(x_mid, s_mid, &k_stage, &b_sens, false))
-            return false;
-          const double w = stage == 3 ? 1.0 : 2.0;
-          k_sum += w * k_stage;
-          if (want_jacobians) rk_sum += w * b_sens;
-          rk_k = k_stage;
-          k_prev = &rk_k;
-          if (want_jacobians) {
-            rk_s = b_sens;
-            sk_prev = &rk_s;
+        if (use_transition) {
+          for (int stage = 1; stage <= 3; ++stage) {
+            const double step = stage == 3 ? data.dt : h2;
+            if (stage == 3) u = data.inputs.col(i + 1);
+            x_mid = x + step * *k_prev;
+            if (StageDiverged(x_mid, wind) ||
+                !dynamics(x_mid, sens, &k_stage, nullptr, false, stage))
+              return false;
+            k_sum += (stage == 3 ? 1.0 : 2.0) * k_stage;
+            rk_k = k_stage;
+            k_prev = &rk_k;
           }
+          x += (data.dt / 6.0) * k_sum;
+          transition.Apply(sens, runs,
+                           {stage_gradient[0].data(), stage_gradient[1].data(),
+                            stage_gradient[2].data(), stage_gradient[3].data()},
+                           &s_next);
+          sens.swap(s_next);
+        } else {
+          for (int stage = 1; stage <= 3; ++stage) {
+            const double step = stage == 3 ? data.dt : h2;
+            if (stage == 3) u = data.inputs.col(i + 1);
+            x_mid = x + step * *k_prev;
+            if (want_jacobians) s_mid = sens + step * *sk_prev;
+            if (StageDiverged(x_mid, wind) ||
+                !dynamics(x_mid, s_mid, &k_stage, &b_sens, false, -1))
+              return false;
+            const double w = stage == 3 ? 1.0 : 2.0;
+            k_sum += w * k_stage;
+            if (want_jacobians) rk_sum += w * b_sens;
+            rk_k = k_stage;
+            k_prev = &rk_k;
+            if (want_jacobians) {
+              rk_s = b_sens;
+              sk_prev = &rk_s;
+            }
+          }
+          x += (data.dt / 6.0) * k_sum;
+          if (want_jacobians) sens += (data.dt / 6.0) * rk_sum;
         }
-        x += (data.dt / 6.0) * k_sum;
-        if (want_jacobians) sens += (data.dt / 6.0) * rk_sum;
       }
     }
   }

@@ -14,6 +14,7 @@
 #include "model/equations_of_motion.h"
 #include "estimation/increment_binding.h"
 #include "model/integrator.h"
+#include "model/model_structure.h"
 #include "support/test_support.h"
 
 namespace aeroid {
@@ -23,10 +24,10 @@ using testing_aero::StructureWithZeros;
 
 struct Case {
   Aircraft aircraft = testing_aero::Baseline();
-  IncrementModel model = StructureWithZeros();
+  IncrementModel model;
   FilterData data;
   FilterColumns columns;
-  Case() {
+  explicit Case(IncrementModel m = StructureWithZeros()) : model(std::move(m)) {
     const std::vector<Maneuver> ms =
         testing_aero::SyntheticArchive(1, 4.0);
     AeroProblemConfig config;
@@ -93,6 +94,78 @@ TEST(SimpleFilter, JacobianMatchesCentralDifferencesWithRk4Prediction) {
   FilterSettings s = FilterSettings::Uniform(1.0);
   s.prediction = FilterPrediction::kRk4;
   ExpectJacobianMatchesCentralDifferences(s);
+}
+
+// 42 increment parameters over five coefficients, K_e, 5 initial states and
+// 4 biases: 52 columns, enough for RK4 to propagate the sensitivities by
+// the step's transition (rk4_transition.h; from 2 (10 + 2 nd) = 44 columns
+// with nd = 6 directions) instead of stage by stage.
+TEST(SimpleFilter, JacobianMatchesCentralDifferencesWithRk4PredictionOnManyColumns) {
+  const IncrementModel model = LoadModelStructureString(R"(
+format = "aeroid-model-structure-1"
+name = "many columns"
+[reference]
+wing_area = 50.0
+span = 20.0
+chord = 2.7
+[knots]
+alpha = {values = [-2, 2, 6, 10, 14], unit = "deg"}
+mach = {values = [0.3, 0.4, 0.5, 0.6, 0.7]}
+[[term]]
+coefficient = "CL"
+name = "alpha_mach"
+inputs = ["alpha", "mach"]
+knots = ["alpha", "mach"]
+[[term]]
+coefficient = "CD"
+name = "alpha"
+inputs = ["alpha"]
+knots = ["alpha"]
+[[term]]
+coefficient = "Cm"
+name = "alpha"
+inputs = ["alpha"]
+knots = ["alpha"]
+[[term]]
+coefficient = "Cm"
+name = "q"
+inputs = ["alpha"]
+knots = ["alpha"]
+multiplier = "q_hat"
+[[term]]
+coefficient = "Cl_stab"
+name = "Clp"
+multiplier = "p_hat"
+[[term]]
+coefficient = "Cn_stab"
+name = "Cnb"
+multiplier = "beta"
+)",
+                                                        "many columns");
+  const Case c(model);
+  ASSERT_EQ(c.columns.num_global() + c.columns.num_local(), 52);
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(52);
+  for (int j = 0; j < 25; ++j) z[j] = 0.01 * ((j * 7) % 5 - 2);  // CL.alpha_mach
+  for (int j = 25; j < 30; ++j) z[j] = 0.002 * (j - 27);        // CD.alpha
+  z[32] = -0.02;                                                  // Cm.alpha[2]
+  for (int j = 35; j < 40; ++j) z[j] = -3.0;                      // Cm.q
+  z[40] = -0.3;                                                   // Clp
+  z[41] = 0.05;                                                   // Cnb
+  z[42] = 0.9;                                                    // K_e
+  z.tail(9) << 0.3, -0.2, 0.001, 0.002, 0.01, 0.001, 0.2, 0.05, -0.002;
+  FilterSettings s = FilterSettings::Uniform(1.0);
+  s.prediction = FilterPrediction::kRk4;
+  const int ng = c.columns.num_global(), nl = c.columns.num_local();
+  std::vector<double> theta(z.data(), z.data() + c.model.parameter_count());
+  FilterValues v{theta, z[ng - 1], z.tail(nl), {}};
+  ManeuverResiduals r;
+  ASSERT_TRUE(RunSimpleFilter(c.aircraft, c.model, c.data, s, c.columns, v, true, &r));
+  Eigen::MatrixXd analytic(r.residuals.size(), ng + nl);
+  analytic << r.jac_global, r.jac_local;
+  const Eigen::MatrixXd numeric = CentralDifferenceJacobian(
+      [&](const Eigen::VectorXd& p) { return c.Residuals(s, p); }, z);
+  EXPECT_LT(MaxRelativeError(analytic, numeric), 2e-5);
+  EXPECT_GT(analytic.leftCols(25).cwiseAbs().maxCoeff(), 1.0);  // the spline columns move
 }
 
 // The RK4 filter's states on the test case (theta[4] = 0.004, K_e 0.9) with
