@@ -22,19 +22,18 @@ void ApplyChannelWeights(const FilterData& d, ManeuverResiduals* r) {
   AEROID_CHECK(nout > 0 && r->residuals.size() % nout == 0);
   std::vector<double> w(nout);
   for (int j = 0; j < nout; ++j) w[j] = 1.0 / d.weight[j];
-  // Sample by sample, channel by channel: the same products as w[row % nout]
-  // without an integer division per element (a twentieth of an evaluation
-  // of 90 columns).
+  // Each row's 1 / W laid out once, then whole columns by it: the same
+  // products as w[row % nout] element by element (which, with an integer
+  // division per element, was a twentieth of an evaluation of 90 columns).
   const Eigen::Index rows = r->residuals.size();
-  auto weigh = [&](double* column) {
-    for (Eigen::Index i0 = 0; i0 < rows; i0 += nout)
-      for (int j = 0; j < nout; ++j) column[i0 + j] *= w[j];
-  };
-  weigh(r->residuals.data());
+  Eigen::VectorXd row_w(rows);
+  for (Eigen::Index i0 = 0; i0 < rows; i0 += nout)
+    for (int j = 0; j < nout; ++j) row_w[i0 + j] = w[j];
+  r->residuals.array() *= row_w.array();
   for (Eigen::MatrixXd* jac : {&r->jac_global, &r->jac_local}) {
     if (jac->size() == 0) continue;
     AEROID_CHECK(jac->rows() == rows);
-    for (Eigen::Index c = 0; c < jac->cols(); ++c) weigh(jac->col(c).data());
+    jac->array().colwise() *= row_w.array();
   }
 }
 
