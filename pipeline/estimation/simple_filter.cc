@@ -366,8 +366,11 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
   std::array<double, 3> delay_rate{};
   Eigen::Matrix3d acc_d_omega, acc_d_omega_dot;
   Eigen::Matrix<double, kStateOutputCount, 1> h_value;
-  // One sample's Jacobian rows.
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jac_block(
+  // One sample's Jacobian rows, column-major like the maneuver's Jacobian,
+  // so that each of its columns is stored as one contiguous piece (the
+  // row-major block was read down its columns, an element at a time: half
+  // the filter's own time on 90 columns).
+  Eigen::MatrixXd jac_block(
       nout, want_jacobians ? nc : 0);
   MeasuredState m;  // of the current sample, when the states are updated
   for (int i = 0; i < n; ++i) {
