@@ -24,6 +24,7 @@
 
 #include "core/parallel.h"
 #include "estimation/increment_binding.h"
+#include "estimation/maneuver_normal_equations.h"
 #include "estimation/tau_schedule.h"
 #include "io/maneuver_artifact.h"
 #include "io/options_toml.h"
@@ -180,8 +181,7 @@ int main(int argc, char** argv) {
       ParallelFor(maneuvers, threads, [&](int k) {
         ManeuverResiduals r;
         problem->Evaluate(k, start.global, start.local[k], true, &r);
-        Eigen::MatrixXd h = Eigen::MatrixXd::Zero(ng, ng);
-        h.selfadjointView<Eigen::Lower>().rankUpdate(r.jac_global.transpose());
+        const Eigen::MatrixXd h = internal::SymmetricGram(r.jac_global);  // as EvaluateNormals
         costs[k] = 0.5 * r.residuals.squaredNorm() + 1e-300 * h(0, 0);
       });
       best = std::min(best, Seconds(t0));

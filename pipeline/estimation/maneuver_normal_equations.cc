@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -52,16 +53,64 @@ Eigen::MatrixXd SolveLocal(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return eig.eigenvectors() * inv.asDiagonal() * (eig.eigenvectors().transpose() * b);
 }
 
-// J^T J from its lower triangle.
-Eigen::MatrixXd SymmetricGram(const Eigen::MatrixXd& j) {
-  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(j.cols(), j.cols());
-  if (j.cols() == 0 || j.rows() == 0) return g;
-  g.selfadjointView<Eigen::Lower>().rankUpdate(j.transpose());
-  g.triangularView<Eigen::StrictlyUpper>() = g.transpose();
-  return g;
+// Four doubles as one value: GCC's generic vectors, which the AVX2 clone
+// below runs as one register and the default one (SSE2) as two; the
+// arithmetic per lane is the same in both, so are the bits.
+typedef double Lanes4 __attribute__((vector_size(32)));
+inline void LoadLanes(const double* p, Lanes4* v) { std::memcpy(v, p, sizeof *v); }
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define AEROID_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define AEROID_VECTOR_CLONES
+#endif
+
+// g = j^T j (n x n, column-major, both triangles) of the column-major m x n
+// j. Entry (a, b) is the dot product of columns a and b in four partial
+// sums (rows 0, 1, 2, 3 mod 4), then (s0 + s1) + (s2 + s3), then the rows
+// after the last multiple of four; four by two columns per pass over the
+// rows. On 7813 x 90 (a bench_estimate maneuver) 4.5 ms against 12-14 ms
+// for Eigen's blocked rank update (the build has no -march, so Eigen runs
+// SSE2; the default clone is about as fast as Eigen).
+AEROID_VECTOR_CLONES void GramOf(const double* j, Eigen::Index m, Eigen::Index n, double* g) {
+  const Eigen::Index m4 = m - m % 4;
+  for (Eigen::Index b = 0; b < n; b += 2) {
+    const Eigen::Index yb[2] = {b, std::min(b + 1, n - 1)};
+    for (Eigen::Index a = b; a < n; a += 4) {
+      Eigen::Index xa[4];  // past the last column: the last one again
+      for (int p = 0; p < 4; ++p) xa[p] = std::min(a + p, n - 1);
+      const double* x[4] = {j + xa[0] * m, j + xa[1] * m, j + xa[2] * m, j + xa[3] * m};
+      const double* y[2] = {j + yb[0] * m, j + yb[1] * m};
+      Lanes4 s[4][2] = {};
+      for (Eigen::Index i = 0; i < m4; i += 4) {
+        Lanes4 y0, y1, xp;
+        LoadLanes(y[0] + i, &y0);
+        LoadLanes(y[1] + i, &y1);
+        for (int p = 0; p < 4; ++p) {
+          LoadLanes(x[p] + i, &xp);
+          s[p][0] += xp * y0;
+          s[p][1] += xp * y1;
+        }
+      }
+      for (int p = 0; p < 4; ++p)
+        for (int q = 0; q < 2; ++q) {
+          double t = (s[p][q][0] + s[p][q][1]) + (s[p][q][2] + s[p][q][3]);
+          for (Eigen::Index i = m4; i < m; ++i) t += x[p][i] * y[q][i];
+          g[xa[p] + yb[q] * n] = t;
+          g[yb[q] + xa[p] * n] = t;
+        }
+    }
+  }
 }
 
 }  // namespace
+
+Eigen::MatrixXd SymmetricGram(const Eigen::MatrixXd& j) {
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(j.cols(), j.cols());
+  if (j.cols() == 0 || j.rows() == 0) return g;
+  GramOf(j.data(), j.rows(), j.cols(), g.data());
+  return g;
+}
 
 Eigen::MatrixXd Damped(const Eigen::MatrixXd& h, double lambda) {
   Eigen::MatrixXd a = h;

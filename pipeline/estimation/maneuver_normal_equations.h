@@ -66,6 +66,11 @@ Eigen::VectorXd BackSubstituteLocal(const ManeuverNormals& n, const Eigen::Vecto
 // projected off the local columns is Jg - Jl X.
 Eigen::MatrixXd LocalEliminationGain(const ManeuverNormals& n);
 
+// J^T J (both triangles, symmetric to the bit) of a column-major J, each
+// entry a dot product of two columns in four interleaved partial sums: the
+// same bits for any thread count and on any x86-64, AVX2 or not.
+Eigen::MatrixXd SymmetricGram(const Eigen::MatrixXd& j);
+
 // (H + lambda * diag(H)) with a floor on the diagonal so unexcited parameters stay regular.
 Eigen::MatrixXd Damped(const Eigen::MatrixXd& h, double lambda);
 
