@@ -61,19 +61,26 @@ void Rk4Transition::Stage(int k, const StateMatrix& a, const Directions& d) {
     Times(a, nl + k * nd_);
   }
   k_.block(0, nl + k * nd_, kStateSize, nd_) = d.leftCols(nd_);
-  // The weighted sum: the columns earlier stages reached, then the new ones.
+  // In one pass per row: the weighted sum (the columns earlier stages
+  // reached, then the new ones; after the last stage times dt / 6: X and
+  // the P_k) and the next stage's argument I_L + step K_k.
   const int reached = k == 0 ? 0 : nl + k * nd_, width = nl + (k + 1) * nd_;
   const double w = (k == 0 || k == 3) ? 1.0 : 2.0;
-  sum_.leftCols(reached) += w * k_.leftCols(reached);
-  sum_.middleCols(reached, width - reached) = w * k_.middleCols(reached, width - reached);
-  if (k == 3) {
-    sum_ *= dt_ / 6.0;  // X and the P_k
-    return;
+  const double step = k < 2 ? 0.5 * dt_ : dt_, sixth = dt_ / 6.0;
+  for (int r = 0; r < kStateSize; ++r) {
+    const double* kr = k_.row(r).data();
+    double* sr = sum_.row(r).data();
+    double* zr = z_.row(r).data();
+    for (int c = 0; c < reached; ++c) sr[c] += w * kr[c];
+    for (int c = reached; c < width; ++c) sr[c] = w * kr[c];
+    if (k == 3) {
+      for (int c = 0; c < width; ++c) sr[c] *= sixth;
+    } else {
+      for (int c = 0; c < width; ++c) zr[c] = step * kr[c];
+    }
   }
-  // The next stage's argument: I_L + step K_k.
-  const double step = k < 2 ? 0.5 * dt_ : dt_;
-  z_.leftCols(width) = step * k_.leftCols(width);
-  for (int l = 0; l < nl; ++l) z_(live_[l], l) += 1.0;
+  if (k < 3)
+    for (int l = 0; l < nl; ++l) z_(live_[l], l) += 1.0;
 }
 
 std::vector<Rk4Transition::ColumnRun> Rk4Transition::RunsOf(std::span<const int> slot) {
