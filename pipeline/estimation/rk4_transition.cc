@@ -95,8 +95,10 @@ std::vector<Rk4Transition::ColumnRun> Rk4Transition::RunsOf(std::span<const int>
   return runs;
 }
 
-AEROID_VECTOR_CLONES void Rk4Transition::Apply(const Sensitivities& s, std::span<const ColumnRun> runs,
-                          const std::array<const double*, 4>& g, Sensitivities* out) const {
+AEROID_VECTOR_CLONES void Rk4Transition::Apply(const Sensitivities& s,
+                                               std::span<const ColumnRun> runs,
+                                               const std::array<const double*, 4>& g,
+                                               Sensitivities* out) const {
   const int nc = static_cast<int>(s.cols()), nl = num_live_, nd = nd_;
   AEROID_CHECK(out != &s);
   out->resize(kStateSize, nc);

@@ -66,8 +66,8 @@ class Rk4Transition {
 
  private:
   static constexpr int kMaxWidth = kMaxLive + 4 * kMaxDirections;
-  using Work = Eigen::Matrix<double, kStateSize, Eigen::Dynamic, Eigen::RowMajor, kStateSize,
-                             kMaxWidth>;
+  using Work =
+      Eigen::Matrix<double, kStateSize, Eigen::Dynamic, Eigen::RowMajor, kStateSize, kMaxWidth>;
   // k_ = a z_ over the first `width` columns, skipping a's zeros.
   void Times(const StateMatrix& a, int width);
 

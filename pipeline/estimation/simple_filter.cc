@@ -370,8 +370,7 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
   // so that each of its columns is stored as one contiguous piece (the
   // row-major block was read down its columns, an element at a time: half
   // the filter's own time on 90 columns).
-  Eigen::MatrixXd jac_block(
-      nout, want_jacobians ? nc : 0);
+  Eigen::MatrixXd jac_block(nout, want_jacobians ? nc : 0);
   MeasuredState m;  // of the current sample, when the states are updated
   for (int i = 0; i < n; ++i) {
     // Outputs of the predicted state.
@@ -515,8 +514,7 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
             if (stage == 3) u = data.inputs.col(i + 1);
             x_mid = x + step * *k_prev;
             if (want_jacobians) s_mid = sens + step * *sk_prev;
-            if (StageDiverged(x_mid, wind) ||
-                !dynamics(x_mid, s_mid, &k_stage, &b_sens, false, -1))
+            if (StageDiverged(x_mid, wind) || !dynamics(x_mid, s_mid, &k_stage, &b_sens, false, -1))
               return false;
             const double w = stage == 3 ? 1.0 : 2.0;
             k_sum += w * k_stage;

@@ -21,8 +21,8 @@ Eigen::MatrixXd RandomJacobian(Eigen::Index m, Eigen::Index n, unsigned seed) {
 TEST(SymmetricGram, IsJTransposeJOnEveryShapeOfBlock) {
   // Column counts that leave one, two or three columns after the four by
   // two blocks, and row counts that are not multiples of four.
-  const std::pair<Eigen::Index, Eigen::Index> shapes[] = {
-      {1003, 7}, {4, 1}, {3, 2}, {601, 90}, {10, 5}, {17, 6}, {1, 3}};
+  const std::pair<Eigen::Index, Eigen::Index> shapes[] = {{1003, 7}, {4, 1},  {3, 2}, {601, 90},
+                                                          {10, 5},   {17, 6}, {1, 3}};
   for (auto [m, n] : shapes) {
     const Eigen::MatrixXd j = RandomJacobian(m, n, static_cast<unsigned>(m + n));
     const Eigen::MatrixXd g = SymmetricGram(j);
