@@ -37,3 +37,7 @@ target_compile_definitions(bench_simulate PRIVATE AEROID_SOURCE_DIR="${PROJECT_S
 add_executable(bench_coverage bench_coverage.cc)
 target_link_libraries(bench_coverage PRIVATE aeroid_stages CLI11::CLI11 fmt::fmt)
 target_compile_definitions(bench_coverage PRIVATE AEROID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_pipeline bench_pipeline.cc)
+target_link_libraries(bench_pipeline PRIVATE aeroid_stages CLI11::CLI11 fmt::fmt)
+target_compile_definitions(bench_pipeline PRIVATE AEROID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
