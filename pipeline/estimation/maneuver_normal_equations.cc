@@ -181,7 +181,8 @@ ReducedSystem ReduceToGlobals(const std::vector<ManeuverNormals>& normals,
   Eigen::VectorXd diag_h = Eigen::VectorXd::Zero(g);
   for (int k = 0; k < m; ++k)
     if (!skip[k] && normals[k].ok) diag_h += normals[k].h_gg.diagonal();
-  const double floor = 1e-9 * std::max(diag_h.maxCoeff(), 1e-300);
+  // (No globals: a problem of local parameters alone; maxCoeff needs one.)
+  const double floor = g > 0 ? 1e-9 * std::max(diag_h.maxCoeff(), 1e-300) : 0.0;
   for (int i = 0; i < g; ++i) {
     if (i < static_cast<int>(global_fixed.size()) && global_fixed[i]) {
       sys.s.row(i).setZero();

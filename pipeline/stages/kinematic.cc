@@ -58,6 +58,25 @@ Fit FitOf(const KinematicProblem& p, int k, KinematicFilterOutput<double>* out) 
   return f;
 }
 
+// The maneuvers of the noise cycles: the n whose ids hash lowest (FNV-1a,
+// ties by position), in input order. A fixed pseudo-random sample: the same
+// maneuvers whatever the input order, spread over the archive's maneuver
+// types and flight conditions (every k-th maneuver would pick only some types
+// of an archive flown in test blocks).
+std::vector<int> NoiseCycleSubset(const std::vector<KinematicData>& data, int n) {
+  std::vector<std::pair<uint64_t, int>> keyed;
+  for (int k = 0; k < static_cast<int>(data.size()); ++k) {
+    uint64_t h = 14695981039346656037ull;
+    for (const unsigned char c : data[k].id) h = (h ^ c) * 1099511628211ull;
+    keyed.push_back({h, k});
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<int> pick;
+  for (int i = 0; i < n; ++i) pick.push_back(keyed[i].second);
+  std::sort(pick.begin(), pick.end());
+  return pick;
+}
+
 std::vector<int> Indices(const std::vector<std::string>& names, int (*find)(const std::string&)) {
   std::vector<int> idx;
   for (const auto& n : names) idx.push_back(find(n));
@@ -192,40 +211,78 @@ KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
     return s;
   }
 
-  KinematicProblem problem(&data, layout, noise0, {1, 1, 1, 1, 1, 1, 1});
   const KinematicLayout start_layout = layout;
   LmOptions lm;
   lm.max_iterations = options.max_iterations;
   lm.num_threads = options.num_threads;
-  std::vector<bool> held(problem.num_global(), false);  // unidentifiable -> held at start
+  std::vector<bool> held(layout.free_global.size(), false);  // unidentifiable -> held at start
   ParameterStatistics stats;
   Progress progress("kinematic", options.noise_cycles + 1, "fits");
-  for (int cycle = 0; cycle <= options.noise_cycles; ++cycle) {
-    problem.set_weights(InnovationWeights(problem, options.num_threads));
-    problem.set_force_weights(ForceInnovationWeights(problem, options.num_threads));
+  // One cycle on `p`: weights from its filter, the LM fit (refitted once
+  // with the unidentifiable parameters held at their start), and, unless it
+  // is the last, the noise-likelihood update.
+  auto cycle = [&](KinematicProblem& p, bool last) {
+    p.set_weights(InnovationWeights(p, options.num_threads));
+    p.set_force_weights(ForceInnovationWeights(p, options.num_threads));
     for (int attempt = 0; attempt < 2; ++attempt) {
-      MultiManeuverEstimate est = problem.InitialEstimate();
+      MultiManeuverEstimate est = p.InitialEstimate();
       est.global_fixed = held;
-      s.lm = SolveMultiManeuver(problem, lm, &est);
-      problem.Adopt(est);
-      stats = ComputeParameterStatistics(problem, est, lm);
+      s.lm = SolveMultiManeuver(p, lm, &est);
+      p.Adopt(est);
+      stats = ComputeParameterStatistics(p, est, lm);
       bool newly = false;
       for (int m : stats.unidentifiable) newly |= !held[m], held[m] = true;
       if (!newly) break;
       // Not silently estimated: put the unidentifiable ones back and refit.
-      MultiManeuverEstimate reset = problem.InitialEstimate();
-      for (int m = 0; m < problem.num_global(); ++m)
+      MultiManeuverEstimate reset = p.InitialEstimate();
+      for (int m = 0; m < p.num_global(); ++m)
         if (held[m]) reset.global[m] = start_layout.global[start_layout.free_global[m]];
-      problem.Adopt(reset);
+      p.Adopt(reset);
     }
-    if (cycle < options.noise_cycles) {
+    if (!last) {
       NoiseSearchOptions no;
       no.sweeps = options.noise_sweeps;
       no.num_threads = options.num_threads;
-      problem.set_noise(MaximiseNoiseLikelihood(problem, no).noise);
+      p.set_noise(MaximiseNoiseLikelihood(p, no).noise);
     }
     progress.Advance();
+  };
+  // The noise cycles on a fixed subset when the archive is larger
+  // (noise_cycle_maneuvers); the last fit on every maneuver, from the
+  // subset's instrument parameters, initial states and noise levels.
+  const int n_all = static_cast<int>(data.size());
+  const int n_sub = options.noise_cycle_maneuvers;
+  KinematicNoise noise = noise0;
+  if (options.noise_cycles > 0 && n_sub > 0 && n_all > n_sub) {
+    const std::vector<int> pick = NoiseCycleSubset(data, n_sub);
+    std::vector<KinematicData> sub_data;
+    KinematicLayout sub_layout = layout;
+    sub_layout.local.clear();
+    for (int k : pick) sub_data.push_back(data[k]), sub_layout.local.push_back(layout.local[k]);
+    KinematicProblem sub(&sub_data, sub_layout, noise0, {1, 1, 1, 1, 1, 1, 1});
+    for (int c = 0; c < options.noise_cycles; ++c) cycle(sub, false);
+    layout.global = sub.layout().global;
+    for (int i = 0; i < n_sub; ++i) layout.local[pick[i]] = sub.layout().local[i];
+    noise = sub.noise();
+    s.noise_cycle_maneuvers = n_sub;
+    // The other maneuvers' initial states at the subset's instrument
+    // parameters, fitted alone first (one Jet pass per evaluation instead of
+    // one per 8 columns of globals and locals), so that the last fit starts
+    // near its optimum and needs fewer iterations of all columns.
+    KinematicLayout locals_layout = layout;
+    locals_layout.free_global.clear();
+    KinematicProblem locals(&data, locals_layout, noise, {1, 1, 1, 1, 1, 1, 1});
+    locals.set_weights(InnovationWeights(locals, options.num_threads));
+    locals.set_force_weights(ForceInnovationWeights(locals, options.num_threads));
+    MultiManeuverEstimate est = locals.InitialEstimate();
+    SolveMultiManeuver(locals, lm, &est);
+    locals.Adopt(est);
+    layout.local = locals.layout().local;
   }
+  KinematicProblem problem(&data, layout, noise, {1, 1, 1, 1, 1, 1, 1});
+  for (int c = s.noise_cycle_maneuvers > 0 ? options.noise_cycles : 0; c <= options.noise_cycles;
+       ++c)
+    cycle(problem, c == options.noise_cycles);
   progress.Finish();
 
   // Fit statistics before (start values, final noise and weights) and after.

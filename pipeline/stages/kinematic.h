@@ -40,6 +40,18 @@ struct KinematicOptions {
   double max_delay = 0.5;
   int noise_cycles = 2;                 // noise-likelihood updates between LM fits, >= 0
   int noise_sweeps = 1;                 // golden-section sweeps per noise update, >= 1
+  // Maneuvers the noise cycles use (every fit before the last and every
+  // noise-likelihood update) when there are more: a fixed pseudo-random
+  // subset (the ids that hash lowest); the last fit uses every maneuver,
+  // starting from the subset's instrument parameters and noise levels, the
+  // others' initial states fitted alone first. 0 = all (the default). On
+  // large archives the noise cycles are most of the stage's cost; on the
+  // 100-maneuver bench_pipeline archive, 50 halved the stage's CPU time and
+  // graded as well against the truth on that one seed (mean |error| / bound
+  // 0.85 against 0.90 for all, but k_alpha 2.1 bounds off against 0.4): not
+  // yet enough to make it the default (BENCHMARKS.md "End-to-end pipeline").
+  // >= 0.
+  int noise_cycle_maneuvers = 0;
   double initial_velocity_sigma = 1.0;  // m/s, initial-state std of u v w, > 0
   double initial_angle_sigma = 0.01;    // rad, of phi theta psi, > 0
   double initial_altitude_sigma = 5.0;  // m, of h, > 0
@@ -90,6 +102,10 @@ struct KinematicOptions {
       "s");
     v("noise_cycles", noise_cycles, "noise-likelihood updates between fits, >= 0", "");
     v("noise_sweeps", noise_sweeps, "golden-section sweeps per noise update, >= 1", "");
+    v("noise_cycle_maneuvers", noise_cycle_maneuvers,
+      "maneuvers (a fixed pseudo-random subset) the noise cycles use when there are more, the "
+      "last fit all; 0 = all, >= 0",
+      "");
     v("initial_velocity_sigma", initial_velocity_sigma, "initial std of u v w, > 0", "m/s");
     v("initial_angle_sigma", initial_angle_sigma, "initial std of phi theta psi, > 0", "rad");
     v("initial_altitude_sigma", initial_altitude_sigma, "initial std of h, > 0", "m");
@@ -123,6 +139,8 @@ struct KinematicEstimateLine {
 struct KinematicSummary {
   BatchOutcome outcome;  // maneuvers loaded / failed (with reasons)
   int maneuvers_used = 0, num_free_global = 0, num_free_local = 0, rank = 0;
+  // Maneuvers the noise cycles used (KinematicOptions::noise_cycle_maneuvers); 0 = all.
+  int noise_cycle_maneuvers = 0;
   std::vector<KinematicEstimateLine> estimates;  // the free instrument parameters
   std::vector<std::string> unidentifiable;       // free parameters the data could not tell
   // Innovation rms per output channel over all maneuvers, before / after.

@@ -45,6 +45,7 @@ bool KinematicOptions::IsValid(std::string* error) const {
   if (!(max_delay > 0) || !std::isfinite(max_delay)) return fail("max_delay must be > 0 (s)");
   if (noise_cycles < 0) return fail("noise_cycles must be >= 0");
   if (noise_sweeps < 1) return fail("noise_sweeps must be >= 1");
+  if (noise_cycle_maneuvers < 0) return fail("noise_cycle_maneuvers must be >= 0 (0 = all)");
   if (!(initial_velocity_sigma > 0) || !(initial_angle_sigma > 0) || !(initial_altitude_sigma > 0))
     return fail("initial_*_sigma must be > 0");
   if (!(flag_ratio > 1.0)) return fail("flag_ratio must be > 1");
@@ -65,6 +66,9 @@ std::string KinematicSummary::Report(bool console) const {
       "parameters, {} per maneuver, rank {}\n",
       maneuvers_used, outcome.items, outcome.failures.size(), num_free_global, num_free_local,
       rank);
+  if (noise_cycle_maneuvers > 0)
+    s += fmt::format("noise cycles on {} of the {} maneuvers (a fixed subset), the last fit on all\n",
+                     noise_cycle_maneuvers, maneuvers_used);
   s += fmt::format("cost {:.6g} -> {:.6g} ({}){}\n", initial_cost, final_cost,
                    lm.message.empty() ? "no fit" : lm.message,
                    console ? fmt::format(", {:.2f} s", seconds) : "");

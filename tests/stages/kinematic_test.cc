@@ -163,6 +163,55 @@ TEST_F(KinematicStage, GivesIdenticalNumbersOnOneAndTwoThreads) {
   EXPECT_EQ(a.final_cost, b.final_cost);
 }
 
+TEST_F(KinematicStage, FitsAnArchiveNoLargerThanTheNoiseCycleSubsetExactlyAsWithoutOne) {
+  KinematicOptions o = FastOptions();
+  const auto ms = Archive(3, 3, 20.0);
+  o.noise_cycle_maneuvers = 0;
+  const KinematicSummary all = RunKinematicOnManeuvers(o, ms);
+  o.noise_cycle_maneuvers = 3;
+  const KinematicSummary same = RunKinematicOnManeuvers(o, ms);
+  EXPECT_EQ(same.noise_cycle_maneuvers, 0);
+  ASSERT_EQ(all.estimates.size(), same.estimates.size());
+  for (size_t i = 0; i < all.estimates.size(); ++i) {
+    EXPECT_EQ(all.estimates[i].value, same.estimates[i].value) << all.estimates[i].name;
+    EXPECT_EQ(all.estimates[i].crlb_colored, same.estimates[i].crlb_colored);
+  }
+  EXPECT_EQ(all.calibration.output_noise, same.calibration.output_noise);
+  EXPECT_EQ(all.final_cost, same.final_cost);
+}
+
+TEST_F(KinematicStage, RunsTheNoiseCyclesOnASubsetAndTheLastFitOnEveryManeuver) {
+  // Four maneuvers, the noise cycle on two of them: the last fit's estimates are those of the fit on all four to a
+  // fraction of a bound (the two differ only in the noise levels, which two
+  // maneuvers already fix), and the summary says what was done.
+  KinematicOptions o = FastOptions();
+  o.gust_states = true;
+  const auto ms = Archive(1, 4, 0.0);
+  o.noise_cycle_maneuvers = 0;
+  const KinematicSummary all = RunKinematicOnManeuvers(o, ms);
+  o.noise_cycle_maneuvers = 2;
+  const KinematicSummary sub = RunKinematicOnManeuvers(o, ms);
+  EXPECT_EQ(sub.noise_cycle_maneuvers, 2);
+  EXPECT_NE(sub.BriefReport().find("noise cycles on 2 of the 4 maneuvers"), std::string::npos)
+      << sub.BriefReport();
+  ASSERT_EQ(sub.maneuvers_used, 4);
+  ASSERT_EQ(sub.estimates.size(), all.estimates.size());
+  for (size_t i = 0; i < all.estimates.size(); ++i) {
+    const auto &a = all.estimates[i], &b = sub.estimates[i];
+    EXPECT_LT(std::abs(a.value - b.value), 0.5 * a.crlb_colored)
+        << a.name << ": " << a.value << " (all) vs " << b.value << " (subset) +- "
+        << a.crlb_colored;
+    // The bounds follow the noise levels, here from two 30 s maneuvers.
+    EXPECT_LT(b.crlb_colored, 1.5 * a.crlb_colored) << a.name;
+    EXPECT_GT(b.crlb_colored, a.crlb_colored / 1.5) << a.name;
+  }
+  // The noise levels differ (they come from two maneuvers); the last fit
+  // is of all four: as many residuals as the fit on all.
+  EXPECT_NE(sub.calibration.output_noise, all.calibration.output_noise);
+  EXPECT_EQ(sub.lm.num_residuals, all.lm.num_residuals);
+  ASSERT_EQ(sub.calibration.maneuvers.size(), 4u);
+}
+
 TEST_F(KinematicStage, FlagsTheManeuverWithADifferentAlphaVaneAndFailsTheOneWithoutRates) {
   // Calm air: in light turbulence the default filter (no gust states) leaves
   // alpha innovations of 0.27 deg rms and absorbs the bent vane below (no
