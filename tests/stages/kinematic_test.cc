@@ -180,6 +180,24 @@ TEST_F(KinematicStage, FitsAnArchiveNoLargerThanTheNoiseCycleSubsetExactlyAsWith
   EXPECT_EQ(all.final_cost, same.final_cost);
 }
 
+TEST_F(KinematicStage, GivesIdenticalNumbersOnOneAndTwoThreadsWithANoiseCycleSubset) {
+  KinematicOptions o = FastOptions();
+  o.noise_cycle_maneuvers = 2;
+  const auto ms = Archive(3, 3, 20.0);
+  o.num_threads = 1;
+  const KinematicSummary a = RunKinematicOnManeuvers(o, ms);
+  o.num_threads = 2;
+  const KinematicSummary b = RunKinematicOnManeuvers(o, ms);
+  ASSERT_EQ(a.noise_cycle_maneuvers, 2);
+  ASSERT_EQ(a.estimates.size(), b.estimates.size());
+  for (size_t i = 0; i < a.estimates.size(); ++i) {
+    EXPECT_EQ(a.estimates[i].value, b.estimates[i].value) << a.estimates[i].name;
+    EXPECT_EQ(a.estimates[i].crlb_colored, b.estimates[i].crlb_colored);
+  }
+  EXPECT_EQ(a.calibration.output_noise, b.calibration.output_noise);
+  EXPECT_EQ(a.final_cost, b.final_cost);
+}
+
 TEST_F(KinematicStage, RunsTheNoiseCyclesOnASubsetAndTheLastFitOnEveryManeuver) {
   // Four maneuvers, the noise cycle on two of them: the last fit's estimates are those of the fit on all four to a
   // fraction of a bound (the two differ only in the noise levels, which two
