@@ -341,7 +341,7 @@ int main(int argc, char** argv) {
     // The calibration against the archive's truth (the model's terms are not
     // the truth increment's, so only the instrument parameters are graded).
     if (find("kinematic"))
-      std::printf("\n%s", GradingReport("calibration against the archive's truth",
+      std::printf("\n%s", GradingReport("calibration",
                                         GradeCalibrationAgainstTruth(calibration,
                                                                      (w / "archive" / "truth").string()))
                               .c_str());
