@@ -116,7 +116,16 @@ ParameterStatistics ComputeParameterStatistics(const MultiManeuverProblem& probl
   for (int a = 0; a < p; ++a)
     for (int b = 0; b < p; ++b) s(a, b) = sys.s(free_index[a], free_index[b]);
   Eigen::VectorXd scale(p);
-  for (int a = 0; a < p; ++a) scale[a] = s(a, a) > 0 ? 1.0 / std::sqrt(s(a, a)) : 0.0;
+  // Information the per-maneuver parameters leave to a global one: its
+  // reduced diagonal against its own. A global that some local reproduces
+  // exactly (a heading bias and the free initial heading) keeps only the
+  // rounding of the elimination, of order 1e-16 of its own; the unit
+  // diagonal of c below would make that residue look like information.
+  Eigen::VectorXd own = Eigen::VectorXd::Zero(g);
+  for (int k = 0; k < m; ++k)
+    if (!skip[k] && normals[k].ok) own += normals[k].h_gg.diagonal();
+  for (int a = 0; a < p; ++a)
+    scale[a] = s(a, a) > 1e-10 * own[free_index[a]] ? 1.0 / std::sqrt(s(a, a)) : 0.0;
   Eigen::MatrixXd c = scale.asDiagonal() * s * scale.asDiagonal();
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(c);
   const Eigen::VectorXd& ev = eig.eigenvalues();
