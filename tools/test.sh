@@ -21,6 +21,7 @@ sanitize=OFF
 sanitize_thread=OFF
 targets=()
 tests=()
+timeout=600
 case "${AEROID_SANITIZE:-0}" in
   1) sanitize=ON; build=${AEROID_BUILD_DIR:-build-sanitize} ;;
   thread)
@@ -30,6 +31,9 @@ case "${AEROID_SANITIZE:-0}" in
              aeroid_kinematic_stage_test aeroid_estimate_stage_test aeroid_simulate_test
              aeroid_reproducible_test)
     tests=(-R '^(Parallel|Artifact|PublishBatch|IngestStage|KinematicStage|Estimate|SimulateTest|Reproducible)\.')
+    # Under TSan the turbulent kinematic fit and the every-stage byte test
+    # take over 10 min each on 2 shared cores (no race reported in that time).
+    timeout=3600
     # TBB's own synchronisation is not instrumented (tools/tsan.supp).
     export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tools/tsan.supp ${TSAN_OPTIONS:-}"
     ;;
@@ -37,7 +41,7 @@ esac
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DAEROID_SANITIZE=$sanitize \
   -DAEROID_SANITIZE_THREAD=$sanitize_thread
 cmake --build "$build" -j2 "${targets[@]}"
-(cd "$build" && ctest -j2 --output-on-failure --timeout 600 "${tests[@]}")
+(cd "$build" && ctest -j2 --output-on-failure --timeout "$timeout" "${tests[@]}")
 if [[ -n "${AEROID_FUZZ_SECONDS:-}" ]]; then
   tools/fuzz.sh --seconds "$AEROID_FUZZ_SECONDS"
 fi
