@@ -115,6 +115,24 @@ struct AeroStageOptions {
       return fail("air_data_delays_s: give three delays (airspeed, alpha, beta) or none");
     return true;
   }
+
+  // The problem these fields pose (each stage adds its own fields on top).
+  AeroProblemConfig SharedProblemConfig() const {
+    AeroProblemConfig c;
+    c.outputs = outputs;
+    c.initial_states = initial_states;
+    c.output_biases = output_biases;
+    c.clamped_states = clamped_states;
+    c.instrument_biases = instrument_biases;
+    c.estimate_engine_scale = estimate_engine_scale;
+    c.prediction = prediction;
+    c.input_interpolation = input_interpolation;
+    c.model_sensors = sensor_model == "instruments";
+    c.velocity_tau_s = velocity_tau_s > 0.0 ? velocity_tau_s : INFINITY;
+    if (air_data_delays_s.size() == 3)
+      for (int k = 0; k < 3; ++k) c.air_data_delay_s[k] = air_data_delays_s[k];
+    return c;
+  }
 };
 
 }  // namespace aeroid

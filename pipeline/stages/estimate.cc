@@ -62,22 +62,9 @@ std::vector<std::pair<std::string, double>> CalibrationNoiseLevels(const Calibra
 }  // namespace
 
 AeroProblemConfig EstimateProblemConfig(const EstimateOptions& o) {
-  AeroProblemConfig c;
-  c.outputs = o.outputs;
-  c.initial_states = o.initial_states;
-  c.output_biases = o.output_biases;
-  c.instrument_biases = o.instrument_biases;
+  AeroProblemConfig c = o.SharedProblemConfig();
   c.instrument_delays = o.instrument_delays;
   c.input_noise_draws = o.input_noise_draws;
-  c.clamped_states = o.clamped_states;
-  c.estimate_engine_scale = o.estimate_engine_scale;
-  c.prediction = o.prediction;
-  c.input_interpolation = o.input_interpolation;
-  c.model_sensors = o.sensor_model == "instruments";
-  c.velocity_tau_s =
-      o.velocity_tau_s > 0.0 ? o.velocity_tau_s : std::numeric_limits<double>::infinity();
-  if (o.air_data_delays_s.size() == 3)
-    for (int k = 0; k < 3; ++k) c.air_data_delay_s[k] = o.air_data_delays_s[k];
   for (size_t i = 0; i < o.initial_channels.size() && i < o.initial_values.size(); ++i)
     c.initial_outputs.emplace_back(o.initial_channels[i], o.initial_values[i]);
   return c;

@@ -26,23 +26,7 @@
 namespace aeroid {
 namespace {
 
-AeroProblemConfig ProblemConfig(const StructureOptions& o) {
-  AeroProblemConfig c;
-  c.outputs = o.outputs;
-  c.initial_states = o.initial_states;
-  c.output_biases = o.output_biases;
-  c.clamped_states = o.clamped_states;
-  c.instrument_biases = o.instrument_biases;
-  c.estimate_engine_scale = o.estimate_engine_scale;
-  c.prediction = o.prediction;
-  c.input_interpolation = o.input_interpolation;
-  c.model_sensors = o.sensor_model == "instruments";
-  c.velocity_tau_s =
-      o.velocity_tau_s > 0.0 ? o.velocity_tau_s : std::numeric_limits<double>::infinity();
-  if (o.air_data_delays_s.size() == 3)
-    for (int k = 0; k < 3; ++k) c.air_data_delay_s[k] = o.air_data_delays_s[k];
-  return c;
-}
+AeroProblemConfig ProblemConfig(const StructureOptions& o) { return o.SharedProblemConfig(); }
 
 std::string CoefficientList() {
   std::string s;

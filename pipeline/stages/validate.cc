@@ -40,11 +40,8 @@ EstimationSetup ReadEstimationSetup(const std::string& path) {
     if (in.role == "maneuver") s.maneuver_sha256.insert(in.sha256);
   std::string text;
   for (const OptionField& f : p.options) text += f.name + " = " + f.value + "\n";
-  const toml::table t = ParseTomlString(text, ArtifactWhere(path, "/provenance/options"));
   const std::string where = ArtifactWhere(path, "/provenance/options");
-  auto read = [&](const char* key, auto* value) {
-    if (const toml::node* n = t.get(key)) internal::ReadTomlValue(*n, where + " " + key, value);
-  };
+  const toml::table t = ParseTomlString(text, where);
   // The estimation's own options, read field by field as the estimate stage
   // declares them (a key it no longer has is ignored: older artifacts), and
   // posed by its own function: the same outputs, initial values, clamped
