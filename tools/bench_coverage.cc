@@ -8,6 +8,10 @@
 //   bench_coverage --seeds 20                 # the demo, its light turbulence
 //   bench_coverage --seeds 20 --calm          # the same in calm air
 //   bench_coverage --seeds 5 --set estimate.prediction=\"heun\"
+// In turbulence (the first calibration's air-data delays flagged late) each
+// seed is calibrated twice, as workflows/demo.toml does: kinematic, structure,
+// estimate, kinematic again with the first model's delays held
+// (delays_from_model), estimate again; --single-pass grades the first pass.
 // Work files go to --work (default /tmp/aeroid-coverage); each seed's
 // folder is removed after grading unless --keep.
 #include <CLI/CLI.hpp>
@@ -24,6 +28,7 @@
 #include "core/progress.h"
 #include "io/options_toml.h"
 #include "model/aircraft_config.h"
+#include "estimation/calibration.h"
 #include "stages/estimate.h"
 #include "stages/ingest.h"
 #include "stages/kinematic.h"
@@ -150,7 +155,7 @@ void Print(const char* title, const std::map<std::string, Grade>& grades) {
 
 int main(int argc, char** argv) {
   int seeds = 20, first_seed = 1, threads = 0;
-  bool calm = false, keep = false;
+  bool calm = false, keep = false, single_pass = false;
   std::string work = "/tmp/aeroid-coverage";
   const std::string src = AEROID_SOURCE_DIR;
   std::string simulate_config = src + "/workflows/simulate/f16_demo.toml";
@@ -164,6 +169,8 @@ int main(int argc, char** argv) {
   app.add_flag("--calm", calm, "turbulence off");
   app.add_option("--work", work, "work folder");
   app.add_flag("--keep", keep, "keep each seed's folder");
+  app.add_flag("--single-pass", single_pass,
+               "no second calibration with the first model's air-data delays in turbulence");
   app.add_option("-j,--threads", threads, "worker threads, 0 = all cores");
   app.add_option("--set", sets, "override a config value: section.key=value (TOML value)");
   app.add_option("--simulate", simulate_config, "simulate config");
@@ -225,6 +232,18 @@ int main(int argc, char** argv) {
       ko.output = (dir / "calibration.h5").string();
       ko.num_threads = threads;
       RunKinematic(ko);
+      // A turbulent calibration has its air-data delays late (flagged): the
+      // first pass writes calibration_first.h5 and model_first.h5, and the
+      // kinematic stage runs again with the first model's delays held
+      // (delays_from_model), then the estimate again, as workflows/demo.toml
+      // does (recalibrate).
+      const bool recalibrate =
+          !single_pass && !AirDataDelaysTrusted(ReadCalibrationArtifact(ko.output));
+      std::string calibration_final = ko.output;
+      if (recalibrate) {
+        fs::rename(ko.output, dir / "calibration_first.h5");
+        ko.output = (dir / "calibration_first.h5").string();
+      }
 
       std::string aircraft_path;
       StructureOptions st =
@@ -240,9 +259,18 @@ int main(int argc, char** argv) {
       eo.maneuvers = first15;
       eo.calibration = ko.output;
       eo.structure_selection = st.output;
-      eo.output = (dir / "model.h5").string();
+      eo.output = (dir / (recalibrate ? "model_first.h5" : "model.h5")).string();
       eo.num_threads = threads;
-      const EstimateSummary es = RunEstimate(eo, aircraft);
+      EstimateSummary es = RunEstimate(eo, aircraft);
+      if (recalibrate) {
+        KinematicOptions k2 = ko;
+        k2.output = calibration_final;
+        k2.delays_from_model = eo.output;
+        RunKinematic(k2);
+        eo.calibration = ko.output = calibration_final;
+        eo.output = (dir / "model.h5").string();
+        es = RunEstimate(eo, aircraft);
+      }
 
       // Grade.
       const std::string truth_dir = (dir / "archive" / "truth").string();
@@ -262,7 +290,8 @@ int main(int argc, char** argv) {
       double k_e = NAN;
       for (const GradedEstimate& g : graded)
         if (g.name == "K_e") k_e = g.value;
-      std::printf("seed %d: estimate %s, %d of %d estimates within 3 bounds, K_e %.4f\n", seed,
+      std::printf("seed %d: %sestimate %s, %d of %d estimates within 3 bounds, K_e %.4f\n", seed,
+                  recalibrate ? "recalibrated with the first model's delays, " : "",
                   es.converged ? "converged" : "NOT converged", within3, n_graded, k_e);
       if (!es.converged) std::printf("  (%s)\n", es.schedule_message.c_str());
       std::fflush(stdout);

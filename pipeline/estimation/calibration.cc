@@ -91,6 +91,15 @@ std::array<double, 3> AirDataDelays(const Calibration& cal) {
           std::max(0.0, cal.Value("tau_beta"))};
 }
 
+bool AirDataDelaysTrusted(const Calibration& cal) {
+  if (!CalibrationSawTurbulence(cal)) return true;
+  for (const char* name : {"tau_V", "tau_alpha", "tau_beta"}) {
+    const int g = FindKinematicGlobal(name);
+    if (cal.free[g] && !cal.from_model[g]) return false;
+  }
+  return true;
+}
+
 std::vector<Eigen::VectorXd> CalibrationCovarianceFactors(const Calibration& cal) {
   std::vector<int> idx;
   for (int i = 0; i < kin::kNumGlobal; ++i)

@@ -54,6 +54,13 @@ struct Calibration {
   // 1 = known to be biased beyond its bound on these data (MarkKnownBiases):
   // the bound does not hold, and downstream stages do not use the value.
   std::vector<int> biased = std::vector<int>(kin::kNumGlobal, 0);
+  // 1 = held at an aerodynamic-mode estimate from a model artifact
+  // (KinematicOptions::delays_from_model, the air-data delays a turbulent
+  // calibration cannot get): free = 0, and crlb_* hold that estimate's
+  // bounds (0 where the model held the delay too). delays_model names the
+  // model artifact ("" = none).
+  std::vector<int> from_model = std::vector<int>(kin::kNumGlobal, 0);
+  std::string delays_model;
   Eigen::MatrixXd correlation = Eigen::MatrixXd::Zero(kin::kNumGlobal, kin::kNumGlobal);
   int rank = 0;  // of the reduced information matrix of the free globals
   std::array<double, kKinOutputs> output_noise{};  // measurement noise rms (channel units)
@@ -130,6 +137,11 @@ void MarkKnownBiases(Calibration* calibration);
 // data it lands there half the time, within its bound) means no delay, and
 // is taken as 0.
 std::array<double, 3> AirDataDelays(const Calibration& calibration);
+
+// Whether the calibration's air-data delays can be used as they are: not
+// when it saw turbulence and estimated them itself (MarkKnownBiases), yes
+// when they were held (given, or from_model: an aerodynamic-mode estimate).
+bool AirDataDelaysTrusted(const Calibration& calibration);
 
 void WriteCalibrationArtifact(const std::string& path, const Calibration& calibration,
                               const Provenance& provenance);

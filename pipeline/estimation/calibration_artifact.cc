@@ -54,6 +54,8 @@ void WriteCalibrationArtifact(const std::string& path, const Calibration& cal,
   w.WriteIntVector("/parameters/free", cal.free, "1");
   w.WriteIntVector("/parameters/identifiable", cal.identifiable, "1");
   w.WriteIntVector("/parameters/biased", cal.biased, "1");
+  w.WriteIntVector("/parameters/from_model", cal.from_model, "1");
+  w.SetAttribute("/parameters", "delays_model", cal.delays_model);
   w.WriteMatrix("/parameters/correlation", cal.correlation, "1");
   w.SetAttribute("/parameters", "rank", cal.rank);
   std::vector<std::string> outs(kKinOutputChannels.begin(), kKinOutputChannels.end());
@@ -127,6 +129,13 @@ Calibration ReadCalibrationArtifact(const std::string& path) {
     if (static_cast<int>(cal.biased.size()) != kin::kNumGlobal)
       throw InputError(ArtifactWhere(path, "/parameters/biased"), "has the wrong length",
                        "Rewrite the calibration with this version of aeroid_kinematic");
+  }
+  if (r.Has("/parameters/from_model")) {  // files before 2026-12-17 (session 10) have none
+    cal.from_model = r.ReadIntVector("/parameters/from_model", "1");
+    if (static_cast<int>(cal.from_model.size()) != kin::kNumGlobal)
+      throw InputError(ArtifactWhere(path, "/parameters/from_model"), "has the wrong length",
+                       "Rewrite the calibration with this version of aeroid_kinematic");
+    cal.delays_model = r.ReadStringAttribute("/parameters", "delays_model");
   }
   cal.correlation = r.ReadMatrix("/parameters/correlation", "1");
   cal.rank = r.ReadIntAttribute("/parameters", "rank");

@@ -13,6 +13,7 @@ add_library(aeroid_stages
   ingest.cc
   kinematic.cc
   kinematic_report.cc
+  model_delays.cc
   model_trim.cc
   structure.cc
   structure_linearise.cc

@@ -135,7 +135,7 @@ EstimateSummary RunEstimate(const EstimateOptions& options, const Aircraft& airc
     // tau_V of 0.475 s put CL and CD knots 6-7 bounds off; held at 0, 19 of
     // 19 estimates within 2 bounds; estimated, it came out 0.023 +- 0.004 s
     // for a true 0.04 s, and 6 of 20 seeds within 2 bounds).
-    if (CalibrationSawTurbulence(*in.calibration)) {
+    if (!AirDataDelaysTrusted(*in.calibration)) {
       delays_from_zero = true;
       run.air_data_delays_s.assign(3, 0.0);
     }
@@ -162,6 +162,10 @@ EstimateSummary RunEstimate(const EstimateOptions& options, const Aircraft& airc
     s.delay_start =
         "the calibration's were made in turbulence and are late: not used; those estimated "
         "start from 0, the others are held at 0";
+  else if (in.calibration && !in.calibration->delays_model.empty())
+    s.delay_start = "the calibration's, held there at the aerodynamic mode's of " +
+                    std::filesystem::path(in.calibration->delays_model).filename().string() +
+                    (run.instrument_delays.empty() ? "" : "; those estimated start there");
   else if (!run.instrument_delays.empty())
     s.delay_start = "estimated from the calibration's (or air_data_delays_s)";
   s.outcome.items += read.failures.size();

@@ -21,6 +21,7 @@
 #include "io/maneuver_artifact.h"
 #include "io/output_check.h"
 #include "io/provenance.h"
+#include "stages/model_delays.h"
 
 namespace aeroid {
 namespace {
@@ -148,7 +149,20 @@ KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
     const size_t eq = v.find('=');
     layout.global[FindKinematicGlobal(v.substr(0, eq))] = std::stod(v.substr(eq + 1));
   }
-  layout.free_global = Indices(options.free, FindKinematicGlobal);
+  std::vector<std::string> free_names = options.free;
+  if (!options.delays_from_model.empty()) {
+    // The model's air-data delays, held (they override free and values).
+    const std::array<ModelAirDataDelay, 3> d = ModelAirDataDelays(options.delays_from_model);
+    const char* names[3] = {"tau_V", "tau_alpha", "tau_beta"};
+    s.delays_model = options.delays_from_model;
+    for (int c = 0; c < 3; ++c) {
+      layout.global[FindKinematicGlobal(names[c])] = d[c].value;
+      std::erase(free_names, std::string(names[c]));
+      s.held_delays.push_back({names[c], d[c].value, d[c].estimated, d[c].crlb_white,
+                               d[c].crlb_colored});
+    }
+  }
+  layout.free_global = Indices(free_names, FindKinematicGlobal);
   layout.max_delay_s = options.max_delay;
   layout.free_local = Indices(options.free_local, FindKinematicLocal);
   // Delayed channels: a fixed comparison window (see KinematicData::delayed).
@@ -402,6 +416,13 @@ KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
     cal.gust_rms = problem.noise().gust_rms;
     cal.gust_scale_length = problem.noise().gust_length;
   }
+  cal.delays_model = s.delays_model;
+  for (const KinematicHeldDelay& h : s.held_delays) {
+    const int g = FindKinematicGlobal(h.name);
+    cal.from_model[g] = 1;
+    cal.crlb_white[g] = h.crlb_white;
+    cal.crlb_colored[g] = h.crlb_colored;
+  }
   MarkKnownBiases(&cal);
   for (KinematicEstimateLine& e : s.estimates) e.biased = cal.biased[FindKinematicGlobal(e.name)];
   cal.output_noise = problem.noise().output_rms;
@@ -421,6 +442,9 @@ KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
       }
       prov.inputs.push_back({in, sha, "maneuver"});
     }
+    if (!options.delays_from_model.empty())
+      prov.inputs.push_back(
+          {options.delays_from_model, Sha256OfFile(options.delays_from_model), "model"});
     // A write that fails now (disk full) must not lose the fit: the summary
     // carries the result and says the artifact is missing.
     try {

@@ -34,6 +34,17 @@ struct KinematicOptions {
   std::vector<std::string> free_local = {"u0", "v0", "w0", "phi0", "theta0", "psi0", "h0"};
   // Start (free) or held (fixed) values other than 0: "name=value" in SI, e.g. "tau_alpha=0.05".
   std::vector<std::string> values;
+  // A model artifact of the estimate stage whose air-data delays this
+  // calibration holds (tau_V, tau_alpha, tau_beta; over `free` and
+  // `values`): in turbulence the kinematic mode takes the air data for late
+  // (BENCHMARKS.md "Why the kinematic stage takes the air data for late"),
+  // the aerodynamic mode, which models the aircraft's response to the gust,
+  // does not. The second calibration of a turbulent archive (kinematic,
+  // estimate with instrument_delays, kinematic again with this, estimate
+  // again): on the demo's seed 1 the 13 other instrument parameters then lie
+  // within 2 bounds of the truth (k_alpha 0.7 bounds, was 1.5; b_alpha 0.5).
+  // "" = none (the default).
+  std::string delays_from_model;
   bool use_angular_accelerations = true;  // use pdot qdot rdot when recorded, else differentiate
   // Largest output delay |tau| [s] the fit may need, > 0: channels with a free
   // or non-zero delay are compared on the samples this far from both ends.
@@ -94,6 +105,10 @@ struct KinematicOptions {
     v("free", free, "free instrument parameters by name", "");
     v("free_local", free_local, "free per-maneuver parameters", "");
     v("values", values, "start or held values \"name=value\" (SI)", "");
+    v("delays_from_model", delays_from_model,
+      "model artifact whose air-data delays (estimated in the aerodynamic mode) are held here "
+      "(\"\" = none)",
+      "");
     v("use_angular_accelerations", use_angular_accelerations,
       "use recorded pdot qdot rdot (else differentiate the rates)", "");
     v("max_delay", max_delay,
@@ -126,6 +141,14 @@ struct KinematicOptions {
   bool IsValid(std::string* error) const;
 };
 
+// An air-data delay held at a model artifact's value (delays_from_model).
+struct KinematicHeldDelay {
+  std::string name;  // tau_V, tau_alpha, tau_beta
+  double value = 0.0;
+  bool estimated = false;  // by the model (else the model held it too)
+  double crlb_white = 0.0, crlb_colored = 0.0;
+};
+
 struct KinematicEstimateLine {
   std::string name, unit;
   double value = 0.0;  // SI
@@ -143,6 +166,8 @@ struct KinematicSummary {
   int noise_cycle_maneuvers = 0;
   std::vector<KinematicEstimateLine> estimates;  // the free instrument parameters
   std::vector<std::string> unidentifiable;       // free parameters the data could not tell
+  std::string delays_model;                      // delays_from_model, "" = none
+  std::vector<KinematicHeldDelay> held_delays;   // what it gave
   // Innovation rms per output channel over all maneuvers, before / after.
   std::array<double, kKinOutputs> rms_before{}, rms_after{};
   // Estimated gust rms per body axis u, v, w [m/s]; NaN without gust states.

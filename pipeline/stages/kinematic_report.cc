@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <filesystem>
+
 #include <fmt/format.h>
 
 #include "estimation/calibration.h"
@@ -86,6 +88,14 @@ std::string KinematicSummary::Report(bool console) const {
                      !e.identifiable ? "  NOT IDENTIFIABLE (held at start value)"
                      : biased        ? "  BIASED LATE in turbulence (see below)"
                                      : "");
+  }
+  if (!held_delays.empty()) {
+    s += "air-data delays held at the aerodynamic mode's (" +
+         std::filesystem::path(delays_model).filename().string() + "):";
+    for (const KinematicHeldDelay& h : held_delays)
+      s += h.estimated ? fmt::format(" {} {:.4g} +- {:.2g} s", h.name, h.value, h.crlb_colored)
+                       : fmt::format(" {} {:.4g} s (held there too)", h.name, h.value);
+    s += "\n";
   }
   s += "innovation rms per channel, before -> after:\n";
   for (int j = 0; j < kKinOutputs; ++j) {

@@ -26,6 +26,7 @@
 #include "model/model_structure.h"
 #include "stages/calibrated_maneuvers.h"
 #include "stages/estimate.h"
+#include "stages/model_delays.h"
 #include "stages/validate_internal.h"
 
 namespace aeroid {
@@ -38,17 +39,11 @@ EstimationSetup ReadEstimationSetup(const std::string& path) {
   const Provenance p = ArtifactReader(path, kModelSchema, kModelSchemaVersion).ReadProvenance();
   for (const InputRecord& in : p.inputs)
     if (in.role == "maneuver") s.maneuver_sha256.insert(in.sha256);
-  std::string text;
-  for (const OptionField& f : p.options) text += f.name + " = " + f.value + "\n";
-  const std::string where = ArtifactWhere(path, "/provenance/options");
-  const toml::table t = ParseTomlString(text, where);
   // The estimation's own options, read field by field as the estimate stage
-  // declares them (a key it no longer has is ignored: older artifacts), and
-  // posed by its own function: the same outputs, initial values, clamped
-  // states, prediction, input interpolation, sensor model and delays.
-  EstimateOptions o;
-  internal::TomlFieldReader reader{t, where, {}, RenamedKeysOf<EstimateOptions>(t, where)};
-  o.VisitFields(reader);
+  // declares them, and posed by its own function: the same outputs, initial
+  // values, clamped states, prediction, input interpolation, sensor model
+  // and delays.
+  const EstimateOptions o = EstimateOptionsOfModel(path);
   s.config = EstimateProblemConfig(o);
   s.config.estimate_engine_scale = false;  // K_e is the model's, not estimated here
   return s;

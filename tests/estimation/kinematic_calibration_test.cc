@@ -114,6 +114,23 @@ TEST(Calibration, FlagsTheFreeAirDataDelaysAsBiasedOnlyInTurbulence) {
   EXPECT_EQ(flagged(), (std::vector<std::string>{"tau_V", "tau_alpha"}));
 }
 
+TEST(Calibration, TrustsItsAirDataDelaysUnlessItEstimatedThemItselfInTurbulence) {
+  Calibration cal;
+  for (const char* name : {"tau_V", "tau_alpha", "tau_beta"}) cal.free[FindKinematicGlobal(name)] = 1;
+  EXPECT_TRUE(AirDataDelaysTrusted(cal));  // no gust states
+  cal.gust_rms = {0.05, 0.04, 0.04};       // calm air
+  EXPECT_TRUE(AirDataDelaysTrusted(cal));
+  cal.gust_rms = {0.8, 0.7, 0.7};  // the demo's light turbulence: late
+  EXPECT_FALSE(AirDataDelaysTrusted(cal));
+  for (const char* name : {"tau_V", "tau_alpha", "tau_beta"}) {
+    cal.free[FindKinematicGlobal(name)] = 0;  // held at a model's (delays_from_model)
+    cal.from_model[FindKinematicGlobal(name)] = 1;
+  }
+  EXPECT_TRUE(AirDataDelaysTrusted(cal));
+  cal.from_model.assign(kin::kNumGlobal, 0);  // or given (values)
+  EXPECT_TRUE(AirDataDelaysTrusted(cal));
+}
+
 TEST(Calibration, ArtifactRoundTripsAndConformsToItsSchema) {
   Calibration cal;
   for (int i = 0; i < kin::kNumGlobal; ++i) cal.value[i] = 0.001 * i;
@@ -122,6 +139,8 @@ TEST(Calibration, ArtifactRoundTripsAndConformsToItsSchema) {
   cal.crlb_colored[kin::kBiasIn] = 0.01;
   cal.identifiable[kin::kBiasOut + 5] = 0;
   cal.biased[kin::kDelayOut + 1] = 1;
+  cal.from_model[kin::kDelayOut + 2] = 1;
+  cal.delays_model = "/tmp/model_first.h5";
   cal.correlation.setIdentity();
   cal.rank = 1;
   cal.output_noise = {0.1, 0.001, 0.001, 0.001, 0.001, 0.001, 0.5};
@@ -153,6 +172,8 @@ TEST(Calibration, ArtifactRoundTripsAndConformsToItsSchema) {
   EXPECT_EQ(back.free, cal.free);
   EXPECT_EQ(back.identifiable, cal.identifiable);
   EXPECT_EQ(back.biased, cal.biased);
+  EXPECT_EQ(back.from_model, cal.from_model);
+  EXPECT_EQ(back.delays_model, cal.delays_model);
   EXPECT_EQ(back.correlation, cal.correlation);
   EXPECT_EQ(back.output_noise, cal.output_noise);
   EXPECT_EQ(back.input_noise, cal.input_noise);

@@ -2,7 +2,7 @@ aeroid_add_test(aeroid_ingest_stage_test
   SOURCES ingest_test.cc ingest_real_data_test.cc
   LIBS aeroid_stages)
 aeroid_add_test(aeroid_kinematic_stage_test
-  SOURCES kinematic_test.cc kinematic_real_data_test.cc
+  SOURCES kinematic_test.cc kinematic_real_data_test.cc kinematic_delays_from_model_test.cc
   LIBS aeroid_stages aeroid_test_simulate)
 aeroid_add_test(aeroid_estimate_stage_test
   SOURCES estimate_test.cc textbook_cases_test.cc

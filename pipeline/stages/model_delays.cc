@@ -1,0 +1,51 @@
+// Reads back from a model artifact the estimate options it ran with and the
+// air-data delays it used (see model_delays.h).
+#include "stages/model_delays.h"
+
+#include <cmath>
+
+#include "core/error.h"
+#include "estimation/model_artifact.h"
+#include "io/artifact.h"
+#include "io/options_toml.h"
+
+namespace aeroid {
+
+EstimateOptions EstimateOptionsOfModel(const std::string& path) {
+  const Provenance p = ArtifactReader(path, kModelSchema, kModelSchemaVersion).ReadProvenance();
+  std::string text;
+  for (const OptionField& f : p.options) text += f.name + " = " + f.value + "\n";
+  const std::string where = ArtifactWhere(path, "/provenance/options");
+  const toml::table t = ParseTomlString(text, where);
+  EstimateOptions o;
+  internal::TomlFieldReader reader{t, where, {}, RenamedKeysOf<EstimateOptions>(t, where)};
+  o.VisitFields(reader);
+  return o;
+}
+
+std::array<ModelAirDataDelay, 3> ModelAirDataDelays(const std::string& path) {
+  const EstimateOptions o = EstimateOptionsOfModel(path);
+  const ModelArtifact a = ReadModelArtifact(path);
+  std::array<ModelAirDataDelay, 3> out;
+  const char* channels[3] = {"airspeed", "alpha", "beta"};
+  for (int c = 0; c < 3; ++c) {
+    ModelAirDataDelay& d = out[c];
+    d.channel = channels[c];
+    if (o.air_data_delays_s.size() == 3) d.value = o.air_data_delays_s[c];
+    for (size_t k = 0; k < a.estimate_names.size(); ++k) {
+      if (a.estimate_names[k] != "delay." + d.channel) continue;
+      d.estimated = true;
+      d.value = a.estimate_values[k];
+      d.crlb_white = a.crlb_white.size() > static_cast<int>(k) ? a.crlb_white[k] : 0.0;
+      d.crlb_colored = a.crlb_colored.size() > static_cast<int>(k) ? a.crlb_colored[k] : 0.0;
+    }
+    if (!std::isfinite(d.value) || d.value < 0.0)
+      throw InputError(ArtifactWhere(path, "/estimates"),
+                       "the " + d.channel + " delay the model used is not a delay (" +
+                           std::to_string(d.value) + " s)",
+                       "Run the estimate stage again");
+  }
+  return out;
+}
+
+}  // namespace aeroid
