@@ -487,8 +487,12 @@ RunSummary RunWorkflow(const Workflow& w, const RunOptions& o,
   const bool archive_step = !o.dry_run && o.maneuvers.empty() && w.estimate.enabled &&
                             w.archive.enabled &&
                             (!has_only || only == WorkflowStage::kEstimate ||
+                             only == WorkflowStage::kReestimate ||
                              only == WorkflowStage::kValidate);
-  if (archive_step && ReadCompletionRecord(internal::RecordPath(w, "estimate"))) {
+  // With recalibrate the model is the reestimate's (the first pass's is not registered).
+  const bool final_model = !w.recalibrate || !has_only || only != WorkflowStage::kEstimate;
+  if (archive_step && final_model &&
+      ReadCompletionRecord(internal::RecordPath(w, w.FinalModelUnit()))) {
     try {
       RegistrationOptions r = w.archive;
       r.archive = w.ArchiveFolder();

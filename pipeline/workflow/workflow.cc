@@ -14,8 +14,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* const kStageNames[kNumWorkflowStages] = {"ingest", "kinematic", "structure",
-                                                     "estimate", "validate"};
+const char* const kStageNames[kNumWorkflowStages] = {
+    "ingest", "kinematic", "structure", "estimate", "recalibrate", "reestimate", "validate"};
 
 std::string Resolve(const fs::path& base, const std::string& p) {
   if (p.empty()) return p;
@@ -85,6 +85,8 @@ bool Workflow::Enabled(WorkflowStage stage) const {
     case WorkflowStage::kKinematic: return kinematic.enabled;
     case WorkflowStage::kStructure: return structure.enabled;
     case WorkflowStage::kEstimate: return estimate.enabled;
+    case WorkflowStage::kRecalibrate:
+    case WorkflowStage::kReestimate: return recalibrate;
     case WorkflowStage::kValidate: return validate.enabled;
   }
   return false;
@@ -100,18 +102,26 @@ Workflow ReadWorkflow(const std::string& path) {
   const fs::path base = fs::path(w.path).parent_path();
 
   static const std::set<std::string> kTopLevel = {
-      "output",    "aircraft", "model_structure", "ingest", "kinematic",
-      "structure", "estimate", "validate",        "archive"};
+      "output",    "aircraft", "model_structure", "recalibrate", "ingest",
+      "kinematic", "structure", "estimate",       "validate",    "archive"};
   for (const auto& [key, value] : root) {
     if (!kTopLevel.count(std::string(key.str())))
       throw InputError(TomlWhere(path, value), "unknown key '" + std::string(key.str()) + "'",
-                       "Known keys: output, aircraft, model_structure, the stage tables "
+                       "Known keys: output, aircraft, model_structure, recalibrate, the stage tables "
                        "[ingest] [kinematic] [structure] [estimate] [validate] and [archive]");
   }
   w.output = Resolve(base, ReadString(root, "output", path));
   if (w.output.empty())
     throw InputError(path, "no 'output' folder", "Add output = \"...\" (relative to this file)");
   w.aircraft = Resolve(base, ReadString(root, "aircraft", path));
+  if (const toml::node* n = root.get("recalibrate")) {
+    internal::ReadTomlValue(*n, TomlWhere(path, *n) + " key 'recalibrate'", &w.recalibrate);
+    if (w.recalibrate && !(root.contains("kinematic") && root.contains("estimate")))
+      throw InputError(TomlWhere(path, *n) + " key 'recalibrate'",
+                       "recalibrate needs a [kinematic] and an [estimate] table (it runs the "
+                       "kinematic stage again with the estimate's air-data delays)",
+                       "Add them, or remove recalibrate");
+  }
   w.model_structure = Resolve(base, ReadString(root, "model_structure", path));
   const bool aero = root.contains("structure") || root.contains("estimate");
   if (aero && w.model_structure.empty())
@@ -135,8 +145,10 @@ Workflow ReadWorkflow(const std::string& path) {
                      "Name the raw files or folders in inputs");
 
   const std::string maneuvers = w.ManeuverFolder();
-  ReadStep(root, "kinematic", path, {"maneuvers", "inputs", "output"},
-           why_out + "; the inputs are the ingest's maneuvers (select with maneuver_ids)",
+  ReadStep(root, "kinematic", path, {"maneuvers", "inputs", "output", "delays_from_model"},
+           why_out +
+               "; the inputs are the ingest's maneuvers (select with maneuver_ids), and "
+               "recalibrate = true (top level) takes the air-data delays from the estimate's model",
            [&](KinematicOptions* o) {
              o->inputs = {maneuvers};
              o->output = w.CalibrationPath();

@@ -33,8 +33,20 @@
 namespace aeroid {
 
 // The stages of a workflow, in the order they run; each depends on all before it.
-enum class WorkflowStage { kIngest = 0, kKinematic, kStructure, kEstimate, kValidate };
-inline constexpr int kNumWorkflowStages = 5;
+// kRecalibrate and kReestimate run only with `recalibrate = true`: the
+// kinematic stage again with the first model's air-data delays held
+// (KinematicOptions::delays_from_model), then the estimate again on that
+// calibration; the first pass writes calibration_first.h5 and model_first.h5.
+enum class WorkflowStage {
+  kIngest = 0,
+  kKinematic,
+  kStructure,
+  kEstimate,
+  kRecalibrate,
+  kReestimate,
+  kValidate
+};
+inline constexpr int kNumWorkflowStages = 7;
 const char* WorkflowStageName(WorkflowStage stage);
 // "ingest" -> kIngest, ...; false for an unknown name.
 bool ParseWorkflowStage(const std::string& name, WorkflowStage* stage);
@@ -53,6 +65,8 @@ struct Workflow {
   std::string output;           // output folder, absolute
   std::string aircraft;         // aircraft config, absolute; "" = none (ingest/kinematic only)
   std::string model_structure;  // model structure TOML, absolute; "" = none
+  // Calibrate twice (top-level `recalibrate`): needs [kinematic] and [estimate].
+  bool recalibrate = false;
   WorkflowStep<IngestOptions> ingest;
   WorkflowStep<KinematicOptions> kinematic;
   WorkflowStep<StructureOptions> structure;
@@ -65,9 +79,20 @@ struct Workflow {
   bool Enabled(WorkflowStage stage) const;
   // Where the workflow puts its artifacts, under `output`.
   std::string ManeuverFolder() const { return output + "/maneuvers"; }
+  // The final calibration and model (the recalibration's when recalibrate).
   std::string CalibrationPath() const { return output + "/calibration.h5"; }
   std::string StructurePath() const { return output + "/structure.h5"; }
   std::string ModelPath() const { return output + "/model.h5"; }
+  // The first pass's: the same files without recalibrate.
+  std::string FirstCalibrationPath() const {
+    return recalibrate ? output + "/calibration_first.h5" : CalibrationPath();
+  }
+  std::string FirstModelPath() const {
+    return recalibrate ? output + "/model_first.h5" : ModelPath();
+  }
+  // The units that wrote the final calibration and model.
+  const char* FinalCalibrationUnit() const { return recalibrate ? "recalibrate" : "kinematic"; }
+  const char* FinalModelUnit() const { return recalibrate ? "reestimate" : "estimate"; }
   std::string ValidationPath() const { return output + "/validation.h5"; }
   // The validation's per-maneuver parts, <id>.h5 (schemas/validation.md).
   std::string ValidationPartFolder() const { return output + "/validation-parts"; }

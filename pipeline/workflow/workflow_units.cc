@@ -190,18 +190,25 @@ Unit StageUnit(const Workflow& w, WorkflowStage stage, const std::vector<std::st
   for (int s = 1; s < static_cast<int>(stage); ++s)
     if (w.Enabled(static_cast<WorkflowStage>(s)))
       u.inputs.push_back(RecordPath(w, WorkflowStageName(static_cast<WorkflowStage>(s))));
-  if (stage != WorkflowStage::kKinematic) {
+  if (stage != WorkflowStage::kKinematic && stage != WorkflowStage::kRecalibrate) {
     for (const std::string& f : AircraftFiles(w.aircraft)) u.inputs.push_back(f);
     if (stage != WorkflowStage::kValidate) u.inputs.push_back(w.model_structure);
   }
   u.inputs.push_back(w.path);
-  const std::string calibration = w.kinematic.enabled ? w.CalibrationPath() : "";
+  // The first pass's calibration (structure, estimate); the validation's is the final one.
+  const std::string calibration = w.kinematic.enabled ? w.FirstCalibrationPath() : "";
 
   switch (stage) {
-    case WorkflowStage::kKinematic: {
+    case WorkflowStage::kKinematic:
+    case WorkflowStage::kRecalibrate: {
       KinematicOptions o = w.kinematic.options;
       o.inputs = Select(maneuvers, w.kinematic.maneuver_ids, "kinematic");
       o.num_threads = num_threads;
+      o.output = w.FirstCalibrationPath();
+      if (stage == WorkflowStage::kRecalibrate) {
+        o.output = w.CalibrationPath();
+        o.delays_from_model = w.FirstModelPath();
+      }
       u.options = ResultOptions(OptionFields(o));
       u.stale = ArtifactCheck(o.output, {kCalibrationSchema, kCalibrationSchemaVersion, ""});
       u.run = [o] {
@@ -225,11 +232,13 @@ Unit StageUnit(const Workflow& w, WorkflowStage stage, const std::vector<std::st
       };
       break;
     }
-    case WorkflowStage::kEstimate: {
+    case WorkflowStage::kEstimate:
+    case WorkflowStage::kReestimate: {
       EstimateOptions o = w.estimate.options;
       o.maneuvers = Select(maneuvers, w.estimate.maneuver_ids, "estimate");
-      o.calibration = calibration;
+      o.calibration = stage == WorkflowStage::kReestimate ? w.CalibrationPath() : calibration;
       o.structure_selection = w.structure.enabled ? w.StructurePath() : "";
+      o.output = stage == WorkflowStage::kReestimate ? w.ModelPath() : w.FirstModelPath();
       o.num_threads = num_threads;
       u.options = ResultOptions(OptionFields(o));
       u.stale = ArtifactCheck(o.output, {kModelSchema, kModelSchemaVersion, w.aircraft});
@@ -246,7 +255,7 @@ Unit StageUnit(const Workflow& w, WorkflowStage stage, const std::vector<std::st
     case WorkflowStage::kValidate: {
       ValidateOptions o = w.validate.options;
       o.maneuvers = Select(maneuvers, w.validate.maneuver_ids, "validate");
-      o.calibration = calibration;
+      o.calibration = w.kinematic.enabled ? w.CalibrationPath() : "";
       o.model = w.ModelPath();
       o.structure = w.structure.enabled ? w.StructurePath() : "";
       o.output = w.ValidationPath();
@@ -311,8 +320,8 @@ std::vector<Unit> ValidatePartUnits(const Workflow& w, const std::vector<Unit>& 
     u.name = "validate/" + stem;
     u.record = RecordPath(w, u.name);
     u.inputs = {in.record};
-    if (w.kinematic.enabled) u.inputs.push_back(RecordPath(w, "kinematic"));
-    u.inputs.push_back(RecordPath(w, "estimate"));
+    if (w.kinematic.enabled) u.inputs.push_back(RecordPath(w, w.FinalCalibrationUnit()));
+    u.inputs.push_back(RecordPath(w, w.FinalModelUnit()));
     u.inputs.insert(u.inputs.end(), aircraft_files.begin(), aircraft_files.end());
     u.inputs.push_back(w.path);
     // The maneuvers its ingest unit wrote (none yet, or none selected: a

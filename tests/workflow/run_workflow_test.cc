@@ -11,6 +11,9 @@
 #include <gtest/gtest.h>
 
 #include "archive/model_archive.h"
+#include "estimation/calibration.h"
+#include "estimation/model_artifact.h"
+#include "io/artifact.h"
 #include "core/sha256.h"
 #include "support/test_support.h"
 #include "workflow/workflow_test_support.h"
@@ -281,6 +284,46 @@ TEST_F(AeroidRun, RegistersTheModelInTheWorkflowsArchiveWithItsTagsAndMetrics) {
   RunSmallWorkflow(workflow_, {}, &s);
   EXPECT_FALSE(fs::exists(dir_ + "/models"));
   EXPECT_TRUE(s.archive.empty()) << s.archive;
+}
+
+// recalibrate = true: the kinematic stage again with the first model's
+// air-data delays held, then the estimate again; the first pass's artifacts
+// keep their own names, the final ones the usual, and only the final model
+// is registered.
+TEST_F(AeroidRun, RecalibrateRunsTheKinematicStageAgainWithTheFirstModelsDelaysThenTheEstimate) {
+  const std::string text = testing::ReadFileOrEmpty(workflow_);
+  std::ofstream(workflow_) << "recalibrate = true\n"
+                           << text << "[archive]\nfolder = \"models\"\n";
+  RunSummary s;
+  const auto actions = RunSmallWorkflow(workflow_, {}, &s);
+  ASSERT_EQ(s.termination, RunTermination::kDone) << s.BriefReport();
+  // 3 ingest units, kinematic, structure, estimate, recalibrate, reestimate, 3 parts, validate
+  EXPECT_EQ(actions.size(), 12u);
+  EXPECT_EQ(s.Count(UnitAction::kRan), 12) << s.BriefReport();
+  for (const char* f : {"calibration_first.h5", "model_first.h5", "calibration.h5", "model.h5"})
+    EXPECT_TRUE(fs::exists(dir_ + "/out/" + f)) << f;
+  const Calibration cal = ReadCalibrationArtifact(dir_ + "/out/calibration.h5");
+  EXPECT_EQ(cal.delays_model, dir_ + "/out/model_first.h5");
+  EXPECT_EQ(cal.from_model[FindKinematicGlobal("tau_alpha")], 1);
+  bool on_final = false;  // the final model was fitted on the second calibration
+  for (const InputRecord& in : ArtifactReader(dir_ + "/out/model.h5", kModelSchema,
+                                              kModelSchemaVersion)
+                                   .ReadProvenance()
+                                   .inputs)
+    on_final |= in.path == dir_ + "/out/calibration.h5" &&
+                in.sha256 == Sha256OfFile(dir_ + "/out/calibration.h5");
+  EXPECT_TRUE(on_final);
+  ModelArchive archive = ModelArchive::Open(dir_ + "/models", false);
+  ASSERT_EQ(archive.List().size(), 1u);
+  EXPECT_EQ(archive.List()[0].id, Sha256OfFile(dir_ + "/out/model.h5"));
+
+  RunSmallWorkflow(workflow_, {}, &s);
+  EXPECT_EQ(s.Count(UnitAction::kRan), 0) << s.BriefReport();
+  // --force recalibrate reruns it and everything after it.
+  RunOptions force;
+  force.force = {"recalibrate"};
+  EXPECT_EQ(Ran(RunSmallWorkflow(workflow_, force, &s)),
+            (std::vector<std::string>{"recalibrate", "reestimate", "validate", kV1, kV2, kV3}));
 }
 
 }  // namespace

@@ -134,6 +134,19 @@ TEST(WorkflowFile, RefusesTheOldSpellingOfAKeyTheWorkflowSetsToo) {
   }
 }
 
+TEST(WorkflowFile, RecalibrateNeedsTheKinematicAndEstimateTablesAndIsABool) {
+  const std::string dir = testing::ScratchDir();
+  std::string e = ErrorOf(Write(dir, std::string("output = \"out\"\nrecalibrate = true\n") + kIngest +
+                                         "[kinematic]\n"));
+  EXPECT_NE(e.find("recalibrate needs a [kinematic] and an [estimate] table"), std::string::npos)
+      << e;
+  e = ErrorOf(Write(dir, std::string("output = \"out\"\nrecalibrate = \"yes\"\n") + kIngest));
+  EXPECT_NE(e.find("recalibrate"), std::string::npos) << e;
+  e = ErrorOf(Write(dir, std::string("output = \"out\"\n") + kIngest +
+                             "[kinematic]\ndelays_from_model = \"m.h5\"\n"));
+  EXPECT_NE(e.find("key 'delays_from_model' is set by the workflow"), std::string::npos) << e;
+}
+
 TEST(WorkflowFile, TheDemoWorkflowReads) {
   const Workflow w = ReadWorkflow(testing::SourcePath("workflows/demo.toml"));
   for (int s = 0; s < kNumWorkflowStages; ++s)
