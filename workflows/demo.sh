@@ -11,6 +11,10 @@
 #                 the data identify (best subsets per equation, BIC)
 #      estimate   tau-scheduled filter-error estimation of the selected
 #                 increment parameters, from zero, on the first 15 maneuvers
+#      recalibrate the kinematic stage again with the estimate's air-data
+#                 delays held (the archive is turbulent: the kinematic mode
+#                 takes the air data for late there, the estimate does not)
+#      reestimate the estimate again on that calibration
 #      validate   output-error simulation of all 30 maneuvers (15 held out)
 #                 with the a priori and the identified model: fit statistics
 #                 (validation.h5) and an HTML report
@@ -33,7 +37,7 @@ mkdir -p "$out"
 echo "== 1/2 simulate: the synthetic archive"
 "$bin/aeroid" simulate --config workflows/simulate/f16_demo.toml --output "$out/archive"
 
-echo "== 2/2 aeroid run workflows/demo.toml: ingest, kinematic, structure, estimate, validate"
+echo "== 2/2 aeroid run workflows/demo.toml: ingest, kinematic, structure, estimate, recalibrate, reestimate, validate"
 "$bin/aeroid" run workflows/demo.toml || echo "demo: aeroid run reported problems (see above)"
 validated=0
 [ -f "$out/report/index.html" ] && validated=1
@@ -59,7 +63,7 @@ fi
 
 echo
 echo "demo: done. Archive in $out/archive (truth in $out/archive/truth), maneuver"
-echo "artifacts in $out/maneuvers, calibration in $out/calibration.h5, structure in"
+echo "artifacts in $out/maneuvers, calibration in $out/calibration.h5 (the first pass's in calibration_first.h5), structure in"
 echo "$out/structure.h5, model in $out/model.h5, validation in $out/validation.h5;"
 echo "model versions in $out/aeroid-archive (aeroid models show --archive $out/aeroid-archive ID)."
 if [ "$validated" = 1 ]; then
