@@ -1,6 +1,7 @@
 // End-to-end benchmark (issue 17): simulates an archive of N maneuvers with
 // `aeroid simulate` (workflows/simulate/f16_demo.toml: turbulence and
-// instrument errors as shipped) and runs it through the five stages with the
+// instrument errors as shipped) and runs it through the five stages (and, with
+// the workflow's recalibrate, the second calibration and estimate) with the
 // demo workflow's stage tables (workflows/demo.toml) and the general subsonic
 // model structure (workflows/structures/subsonic_general.toml with the
 // aircraft's own [reference] geometry written in, as the preset asks). The
@@ -199,25 +200,33 @@ int main(int argc, char** argv) {
     const fs::path w = fs::absolute(work);
     const std::string structure_path = (w / "structure.toml").string();
     WriteStructureWithReference(preset, aircraft_config, structure_path);
+    // recalibrate = true (as the demo workflow sets it): the first pass
+    // writes calibration_first.h5 and model_first.h5, then the kinematic
+    // stage runs again with the first model's air-data delays held and the
+    // estimate again (schemas/workflow.md).
+    const bool recalibrate = workflow["recalibrate"].value_or(false);
     const std::string calibration = (w / "calibration.h5").string();
     const std::string structure_artifact = (w / "structure.h5").string();
     const std::string model = (w / "model.h5").string();
+    const std::string first_calibration =
+        recalibrate ? (w / "calibration_first.h5").string() : calibration;
+    const std::string first_model = recalibrate ? (w / "model_first.h5").string() : model;
     // The stage options, checked before any work; the maneuvers are filled in as they exist.
     KinematicOptions kinematic_options;
-    kinematic_options.output = calibration;
+    kinematic_options.output = first_calibration;
     kinematic_options = StageOptions(workflow, workflow_path, "kinematic", kinematic_options);
     kinematic_options.num_threads = threads;
     StructureOptions structure_options;
     structure_options.structure = structure_path;
-    structure_options.calibration = calibration;
+    structure_options.calibration = first_calibration;
     structure_options.output = structure_artifact;
     structure_options = StageOptions(workflow, workflow_path, "structure", structure_options);
     structure_options.num_threads = threads;
     EstimateOptions estimate_options;
     estimate_options.structure = structure_path;
     estimate_options.structure_selection = structure_artifact;
-    estimate_options.calibration = calibration;
-    estimate_options.output = model;
+    estimate_options.calibration = first_calibration;
+    estimate_options.output = first_model;
     estimate_options = StageOptions(workflow, workflow_path, "estimate", estimate_options);
     estimate_options.num_threads = threads;
     ValidateOptions validate_options;
@@ -237,7 +246,7 @@ int main(int argc, char** argv) {
     auto run = [&](const std::string& name, const std::function<std::string()>& body) {
       runs.push_back(RunInChild(name, (w / (name + ".log")).string(), body));
       const StageRun& r = runs.back();
-      std::printf("  %-10s %8.1f s wall %8.1f s CPU %9s peak  %s\n", name.c_str(), r.wall_s,
+      std::printf("  %-11s %8.1f s wall %8.1f s CPU %9s peak  %s\n", name.c_str(), r.wall_s,
                   r.user_s + r.sys_s, Mib(r.max_rss_kib).c_str(), r.note.c_str());
       std::fflush(stdout);
       return r.ok;
@@ -301,6 +310,29 @@ int main(int argc, char** argv) {
       return fmt::format("{} maneuvers, {} parameters, {}", odd.size(), s.parameters.size(),
                          s.converged ? "converged" : "NOT converged");
     });
+    if (recalibrate) {
+      ok = ok && run("recalibrate", [&] {
+        KinematicOptions o = kinematic_options;
+        o.inputs = all;
+        o.output = calibration;
+        o.delays_from_model = first_model;
+        const KinematicSummary s = RunKinematic(o);
+        std::printf("%s\n", s.BriefReport().c_str());
+        return fmt::format("{} maneuvers, {} LM iterations in the last fit, delays of the first "
+                           "model held",
+                           s.maneuvers_used, s.lm.iterations);
+      });
+      ok = ok && run("reestimate", [&] {
+        EstimateOptions o = estimate_options;
+        o.maneuvers = odd;
+        o.calibration = calibration;
+        o.output = model;
+        const EstimateSummary s = RunEstimate(o, LoadAircraftConfig(aircraft_config));
+        std::printf("%s\n", s.BriefReport().c_str());
+        return fmt::format("{} maneuvers, {} parameters, {}", odd.size(), s.parameters.size(),
+                           s.converged ? "converged" : "NOT converged");
+      });
+    }
     ok = ok && run("validate", [&] {
       ValidateOptions o = validate_options;
       o.maneuvers = all;
@@ -313,17 +345,17 @@ int main(int argc, char** argv) {
     // The table.
     double wall = 0.0, cpu = 0.0, analysis_wall = 0.0;
     long peak = 0;
-    std::printf("\n%-10s %10s %10s %10s %12s\n", "stage", "wall s", "CPU s", "CPU/wall",
+    std::printf("\n%-11s %10s %10s %10s %12s\n", "stage", "wall s", "CPU s", "CPU/wall",
                 "peak RSS");
     for (const StageRun& r : runs) {
       const double c = r.user_s + r.sys_s;
-      std::printf("%-10s %10.1f %10.1f %10.2f %12s%s\n", r.name.c_str(), r.wall_s, c,
+      std::printf("%-11s %10.1f %10.1f %10.2f %12s%s\n", r.name.c_str(), r.wall_s, c,
                   r.wall_s > 0 ? c / r.wall_s : 0.0, Mib(r.max_rss_kib).c_str(),
                   r.ok ? "" : "  FAILED");
       wall += r.wall_s, cpu += c, peak = std::max(peak, r.max_rss_kib);
       if (r.name != "simulate") analysis_wall += r.wall_s;
     }
-    std::printf("%-10s %10.1f %10.1f %10.2f %12s\n", "total", wall, cpu, wall > 0 ? cpu / wall : 0.0,
+    std::printf("%-11s %10.1f %10.1f %10.2f %12s\n", "total", wall, cpu, wall > 0 ? cpu / wall : 0.0,
                 Mib(peak).c_str());
     std::printf("%.2f h of flight data; %.1f h of data per hour of compute (wall, all five "
                 "stages and the simulation), %.1f without the simulation\n",
@@ -334,13 +366,14 @@ int main(int argc, char** argv) {
         if (r.name == n && r.ok) return &r;
       return nullptr;
     };
-    if (const StageRun *e = find("estimate"), *v = find("validate"); e && v)
+    if (const StageRun *e = find(recalibrate ? "reestimate" : "estimate"), *v = find("validate");
+        e && v)
       std::printf("validate / estimate: %.3f of the wall time, %.3f of the CPU time (issue 14: "
                   "< 0.1)\n",
                   v->wall_s / e->wall_s, (v->user_s + v->sys_s) / (e->user_s + e->sys_s));
     // The calibration against the archive's truth (the model's terms are not
     // the truth increment's, so only the instrument parameters are graded).
-    if (find("kinematic"))
+    if (find(recalibrate ? "recalibrate" : "kinematic"))
       std::printf("\n%s", GradingReport("calibration",
                                         GradeCalibrationAgainstTruth(calibration,
                                                                      (w / "archive" / "truth").string()))
