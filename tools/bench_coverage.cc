@@ -11,7 +11,8 @@
 // In turbulence (the first calibration's air-data delays flagged late) each
 // seed is calibrated twice, as workflows/demo.toml does: kinematic, structure,
 // estimate, kinematic again with the first model's delays held
-// (delays_from_model), estimate again; --single-pass grades the first pass.
+// (delays_from_model), structure and estimate again; --single-pass grades
+// the first pass.
 // Work files go to --work (default /tmp/aeroid-coverage); each seed's
 // folder is removed after grading unless --keep.
 #include <CLI/CLI.hpp>
@@ -235,8 +236,8 @@ int main(int argc, char** argv) {
       // A turbulent calibration has its air-data delays late (flagged): the
       // first pass writes calibration_first.h5 and model_first.h5, and the
       // kinematic stage runs again with the first model's delays held
-      // (delays_from_model), then the estimate again, as workflows/demo.toml
-      // does (recalibrate).
+      // (delays_from_model), then the structure and the estimate again, as
+      // workflows/demo.toml does (recalibrate).
       const bool recalibrate =
           !single_pass && !AirDataDelaysTrusted(ReadCalibrationArtifact(ko.output));
       std::string calibration_final = ko.output;
@@ -251,7 +252,7 @@ int main(int argc, char** argv) {
       const Aircraft aircraft = LoadAircraftConfig(aircraft_path);
       st.maneuvers = first15;
       st.calibration = ko.output;
-      st.output = (dir / "structure.h5").string();
+      st.output = (dir / (recalibrate ? "structure_first.h5" : "structure.h5")).string();
       st.num_threads = threads;
       RunStructure(st, aircraft);
 
@@ -267,7 +268,11 @@ int main(int argc, char** argv) {
         k2.output = calibration_final;
         k2.delays_from_model = eo.output;
         RunKinematic(k2);
+        st.calibration = calibration_final;
+        st.output = (dir / "structure.h5").string();
+        RunStructure(st, aircraft);
         eo.calibration = ko.output = calibration_final;
+        eo.structure_selection = st.output;
         eo.output = (dir / "model.h5").string();
         es = RunEstimate(eo, aircraft);
       }

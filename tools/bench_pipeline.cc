@@ -1,7 +1,7 @@
 // End-to-end benchmark (issue 17): simulates an archive of N maneuvers with
 // `aeroid simulate` (workflows/simulate/f16_demo.toml: turbulence and
 // instrument errors as shipped) and runs it through the five stages (and, with
-// the workflow's recalibrate, the second calibration and estimate) with the
+// the workflow's recalibrate, the second calibration, structure and estimate) with the
 // demo workflow's stage tables (workflows/demo.toml) and the general subsonic
 // model structure (workflows/structures/subsonic_general.toml with the
 // aircraft's own [reference] geometry written in, as the preset asks). The
@@ -211,6 +211,8 @@ int main(int argc, char** argv) {
     const std::string first_calibration =
         recalibrate ? (w / "calibration_first.h5").string() : calibration;
     const std::string first_model = recalibrate ? (w / "model_first.h5").string() : model;
+    const std::string first_structure =
+        recalibrate ? (w / "structure_first.h5").string() : structure_artifact;
     // The stage options, checked before any work; the maneuvers are filled in as they exist.
     KinematicOptions kinematic_options;
     kinematic_options.output = first_calibration;
@@ -219,12 +221,12 @@ int main(int argc, char** argv) {
     StructureOptions structure_options;
     structure_options.structure = structure_path;
     structure_options.calibration = first_calibration;
-    structure_options.output = structure_artifact;
+    structure_options.output = first_structure;
     structure_options = StageOptions(workflow, workflow_path, "structure", structure_options);
     structure_options.num_threads = threads;
     EstimateOptions estimate_options;
     estimate_options.structure = structure_path;
-    estimate_options.structure_selection = structure_artifact;
+    estimate_options.structure_selection = first_structure;
     estimate_options.calibration = first_calibration;
     estimate_options.output = first_model;
     estimate_options = StageOptions(workflow, workflow_path, "estimate", estimate_options);
@@ -322,10 +324,21 @@ int main(int argc, char** argv) {
                            "model held",
                            s.maneuvers_used, s.lm.iterations);
       });
+      ok = ok && run("restructure", [&] {
+        StructureOptions o = structure_options;
+        o.maneuvers = odd;
+        o.calibration = calibration;
+        o.output = structure_artifact;
+        const StructureSummary s = RunStructure(o, LoadAircraftConfig(aircraft_config));
+        std::printf("%s\n", s.BriefReport().c_str());
+        return fmt::format("{} maneuvers, {} candidates, {} selected", s.maneuvers, s.candidates,
+                           s.selected.size());
+      });
       ok = ok && run("reestimate", [&] {
         EstimateOptions o = estimate_options;
         o.maneuvers = odd;
         o.calibration = calibration;
+        o.structure_selection = structure_artifact;
         o.output = model;
         const EstimateSummary s = RunEstimate(o, LoadAircraftConfig(aircraft_config));
         std::printf("%s\n", s.BriefReport().c_str());

@@ -14,7 +14,7 @@
 #      recalibrate the kinematic stage again with the estimate's air-data
 #                 delays held (the archive is turbulent: the kinematic mode
 #                 takes the air data for late there, the estimate does not)
-#      reestimate the estimate again on that calibration
+#      restructure, reestimate  the structure and the estimate again on it
 #      validate   output-error simulation of all 30 maneuvers (15 held out)
 #                 with the a priori and the identified model: fit statistics
 #                 (validation.h5) and an HTML report
@@ -37,7 +37,7 @@ mkdir -p "$out"
 echo "== 1/2 simulate: the synthetic archive"
 "$bin/aeroid" simulate --config workflows/simulate/f16_demo.toml --output "$out/archive"
 
-echo "== 2/2 aeroid run workflows/demo.toml: ingest, kinematic, structure, estimate, recalibrate, reestimate, validate"
+echo "== 2/2 aeroid run workflows/demo.toml: ingest, kinematic, structure, estimate, recalibrate, restructure, reestimate, validate"
 "$bin/aeroid" run workflows/demo.toml || echo "demo: aeroid run reported problems (see above)"
 validated=0
 [ -f "$out/report/index.html" ] && validated=1

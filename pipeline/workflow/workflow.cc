@@ -15,7 +15,8 @@ namespace {
 namespace fs = std::filesystem;
 
 const char* const kStageNames[kNumWorkflowStages] = {
-    "ingest", "kinematic", "structure", "estimate", "recalibrate", "reestimate", "validate"};
+    "ingest",     "kinematic",   "structure",  "estimate",
+    "recalibrate", "restructure", "reestimate", "validate"};
 
 std::string Resolve(const fs::path& base, const std::string& p) {
   if (p.empty()) return p;
@@ -87,6 +88,7 @@ bool Workflow::Enabled(WorkflowStage stage) const {
     case WorkflowStage::kEstimate: return estimate.enabled;
     case WorkflowStage::kRecalibrate:
     case WorkflowStage::kReestimate: return recalibrate;
+    case WorkflowStage::kRestructure: return recalibrate && structure.enabled;
     case WorkflowStage::kValidate: return validate.enabled;
   }
   return false;

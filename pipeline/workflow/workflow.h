@@ -33,20 +33,22 @@
 namespace aeroid {
 
 // The stages of a workflow, in the order they run; each depends on all before it.
-// kRecalibrate and kReestimate run only with `recalibrate = true`: the
-// kinematic stage again with the first model's air-data delays held
-// (KinematicOptions::delays_from_model), then the estimate again on that
-// calibration; the first pass writes calibration_first.h5 and model_first.h5.
+// kRecalibrate, kRestructure and kReestimate run only with `recalibrate =
+// true`: the kinematic stage again with the first model's air-data delays
+// held (KinematicOptions::delays_from_model), then the structure (with
+// [structure]) and the estimate again on that calibration; the first pass
+// writes calibration_first.h5, structure_first.h5 and model_first.h5.
 enum class WorkflowStage {
   kIngest = 0,
   kKinematic,
   kStructure,
   kEstimate,
   kRecalibrate,
+  kRestructure,
   kReestimate,
   kValidate
 };
-inline constexpr int kNumWorkflowStages = 7;
+inline constexpr int kNumWorkflowStages = 8;
 const char* WorkflowStageName(WorkflowStage stage);
 // "ingest" -> kIngest, ...; false for an unknown name.
 bool ParseWorkflowStage(const std::string& name, WorkflowStage* stage);
@@ -86,6 +88,9 @@ struct Workflow {
   // The first pass's: the same files without recalibrate.
   std::string FirstCalibrationPath() const {
     return recalibrate ? output + "/calibration_first.h5" : CalibrationPath();
+  }
+  std::string FirstStructurePath() const {
+    return recalibrate ? output + "/structure_first.h5" : StructurePath();
   }
   std::string FirstModelPath() const {
     return recalibrate ? output + "/model_first.h5" : ModelPath();

@@ -218,10 +218,12 @@ Unit StageUnit(const Workflow& w, WorkflowStage stage, const std::vector<std::st
       };
       break;
     }
-    case WorkflowStage::kStructure: {
+    case WorkflowStage::kStructure:
+    case WorkflowStage::kRestructure: {
       StructureOptions o = w.structure.options;
       o.maneuvers = Select(maneuvers, w.structure.maneuver_ids, "structure");
-      o.calibration = calibration;
+      o.calibration = stage == WorkflowStage::kRestructure ? w.CalibrationPath() : calibration;
+      o.output = stage == WorkflowStage::kRestructure ? w.StructurePath() : w.FirstStructurePath();
       o.num_threads = num_threads;
       u.options = ResultOptions(OptionFields(o));
       u.stale = ArtifactCheck(o.output, {kStructureSchema, kStructureSchemaVersion, w.aircraft});
@@ -237,7 +239,9 @@ Unit StageUnit(const Workflow& w, WorkflowStage stage, const std::vector<std::st
       EstimateOptions o = w.estimate.options;
       o.maneuvers = Select(maneuvers, w.estimate.maneuver_ids, "estimate");
       o.calibration = stage == WorkflowStage::kReestimate ? w.CalibrationPath() : calibration;
-      o.structure_selection = w.structure.enabled ? w.StructurePath() : "";
+      o.structure_selection = !w.structure.enabled ? ""
+                              : stage == WorkflowStage::kReestimate ? w.StructurePath()
+                                                                    : w.FirstStructurePath();
       o.output = stage == WorkflowStage::kReestimate ? w.ModelPath() : w.FirstModelPath();
       o.num_threads = num_threads;
       u.options = ResultOptions(OptionFields(o));

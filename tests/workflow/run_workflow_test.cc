@@ -287,7 +287,7 @@ TEST_F(AeroidRun, RegistersTheModelInTheWorkflowsArchiveWithItsTagsAndMetrics) {
 }
 
 // recalibrate = true: the kinematic stage again with the first model's
-// air-data delays held, then the estimate again; the first pass's artifacts
+// air-data delays held, then the structure and the estimate again; the first pass's artifacts
 // keep their own names, the final ones the usual, and only the final model
 // is registered.
 TEST_F(AeroidRun, RecalibrateRunsTheKinematicStageAgainWithTheFirstModelsDelaysThenTheEstimate) {
@@ -297,22 +297,26 @@ TEST_F(AeroidRun, RecalibrateRunsTheKinematicStageAgainWithTheFirstModelsDelaysT
   RunSummary s;
   const auto actions = RunSmallWorkflow(workflow_, {}, &s);
   ASSERT_EQ(s.termination, RunTermination::kDone) << s.BriefReport();
-  // 3 ingest units, kinematic, structure, estimate, recalibrate, reestimate, 3 parts, validate
-  EXPECT_EQ(actions.size(), 12u);
-  EXPECT_EQ(s.Count(UnitAction::kRan), 12) << s.BriefReport();
-  for (const char* f : {"calibration_first.h5", "model_first.h5", "calibration.h5", "model.h5"})
+  // 3 ingest units, kinematic, structure, estimate, recalibrate, restructure, reestimate, 3
+  // parts, validate
+  EXPECT_EQ(actions.size(), 13u);
+  EXPECT_EQ(s.Count(UnitAction::kRan), 13) << s.BriefReport();
+  for (const char* f : {"calibration_first.h5", "structure_first.h5", "model_first.h5",
+                        "calibration.h5", "structure.h5", "model.h5"})
     EXPECT_TRUE(fs::exists(dir_ + "/out/" + f)) << f;
   const Calibration cal = ReadCalibrationArtifact(dir_ + "/out/calibration.h5");
   EXPECT_EQ(cal.delays_model, dir_ + "/out/model_first.h5");
   EXPECT_EQ(cal.from_model[FindKinematicGlobal("tau_alpha")], 1);
-  bool on_final = false;  // the final model was fitted on the second calibration
-  for (const InputRecord& in : ArtifactReader(dir_ + "/out/model.h5", kModelSchema,
-                                              kModelSchemaVersion)
-                                   .ReadProvenance()
-                                   .inputs)
-    on_final |= in.path == dir_ + "/out/calibration.h5" &&
-                in.sha256 == Sha256OfFile(dir_ + "/out/calibration.h5");
-  EXPECT_TRUE(on_final);
+  // The final model was fitted on the second calibration and structure.
+  for (const char* f : {"calibration.h5", "structure.h5"}) {
+    bool on_final = false;
+    for (const InputRecord& in : ArtifactReader(dir_ + "/out/model.h5", kModelSchema,
+                                                kModelSchemaVersion)
+                                     .ReadProvenance()
+                                     .inputs)
+      on_final |= in.path == dir_ + "/out/" + f && in.sha256 == Sha256OfFile(dir_ + "/out/" + f);
+    EXPECT_TRUE(on_final) << f;
+  }
   ModelArchive archive = ModelArchive::Open(dir_ + "/models", false);
   ASSERT_EQ(archive.List().size(), 1u);
   EXPECT_EQ(archive.List()[0].id, Sha256OfFile(dir_ + "/out/model.h5"));
@@ -323,7 +327,8 @@ TEST_F(AeroidRun, RecalibrateRunsTheKinematicStageAgainWithTheFirstModelsDelaysT
   RunOptions force;
   force.force = {"recalibrate"};
   EXPECT_EQ(Ran(RunSmallWorkflow(workflow_, force, &s)),
-            (std::vector<std::string>{"recalibrate", "reestimate", "validate", kV1, kV2, kV3}));
+            (std::vector<std::string>{"recalibrate", "reestimate", "restructure", "validate", kV1,
+                                      kV2, kV3}));
 }
 
 }  // namespace
