@@ -25,6 +25,15 @@ EstimateOptions EstimateOptionsOfModel(const std::string& path) {
 
 std::array<ModelAirDataDelay, 3> ModelAirDataDelays(const std::string& path) {
   const EstimateOptions o = EstimateOptionsOfModel(path);
+  // With the sensors at the CG the air data were advanced by the
+  // calibration's delays before the fit, which modelled none.
+  if (o.sensor_model != "instruments")
+    throw InputError(ArtifactWhere(path, "/provenance/options"),
+                     "the model was fitted with sensor_model = \"" + o.sensor_model +
+                         "\": it modelled no air-data delay (the calibration's were applied "
+                         "to the data)",
+                     "Give a model of the estimate stage with sensor_model = \"instruments\" "
+                     "(the default) and instrument_delays");
   const ModelArtifact a = ReadModelArtifact(path);
   std::array<ModelAirDataDelay, 3> out;
   const char* channels[3] = {"airspeed", "alpha", "beta"};

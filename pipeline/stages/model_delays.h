@@ -29,7 +29,8 @@ struct ModelAirDataDelay {
 
 // The airspeed, alpha and beta delays the model was fitted with: each
 // estimated one at its estimate, the others at the options' air_data_delays_s
-// as the estimate ran (0 where none). InputError names the file.
+// as the estimate ran (0 where none). InputError names the file; a model
+// fitted with sensor_model = "cg" (no delay modelled) is refused.
 std::array<ModelAirDataDelay, 3> ModelAirDataDelays(const std::string& model_artifact);
 
 }  // namespace aeroid

@@ -122,6 +122,22 @@ TEST_F(DelaysFromModel, KinematicStageHoldsTheModelsDelaysWithItsBoundsAndNamesI
                                << g.truth;
 }
 
+TEST_F(DelaysFromModel, AModelFittedWithTheSensorsAtTheCgIsRefusedSayingWhy) {
+  ModelArtifact a;
+  a.aircraft_name = "twin-jet";
+  EstimateOptions eo;
+  eo.sensor_model = "cg";
+  const std::string path = *dir_ + "/model_cg.h5";
+  WriteModelArtifact(path, a, Provenance{"estimate", {}, ResultOptions(OptionFields(eo))});
+  try {
+    ModelAirDataDelays(path);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("model_cg.h5"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("sensor_model = \"cg\""), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(DelaysFromModel, KinematicStageRefusesAModelThatIsNotOneBeforeAnyWorkNamingIt) {
   const std::string bad = *dir_ + "/not_a_model.h5";
   { std::ofstream(bad) << "not hdf5"; }
