@@ -232,14 +232,14 @@ int main(int argc, char** argv) {
       ko.inputs = all;
       ko.output = (dir / "calibration.h5").string();
       ko.num_threads = threads;
-      RunKinematic(ko);
+      const KinematicSummary first = RunKinematic(ko);
       // A turbulent calibration has its air-data delays late (flagged): the
       // first pass writes calibration_first.h5 and model_first.h5, and the
       // kinematic stage runs again with the first model's delays held
       // (delays_from_model), then the structure and the estimate again, as
       // workflows/demo.toml does (recalibrate).
       const bool recalibrate =
-          !single_pass && !AirDataDelaysTrusted(ReadCalibrationArtifact(ko.output));
+          !single_pass && !AirDataDelaysTrusted(first.calibration);
       std::string calibration_final = ko.output;
       if (recalibrate) {
         fs::rename(ko.output, dir / "calibration_first.h5");

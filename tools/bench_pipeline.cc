@@ -288,63 +288,53 @@ int main(int argc, char** argv) {
       for (const std::string& m : all)
         if (Number(m) % 2 == 1) odd.push_back(m);
     }
-    ok = ok && run("kinematic", [&] {
-      KinematicOptions o = kinematic_options;
-      o.inputs = all;
-      const KinematicSummary s = RunKinematic(o);
-      std::printf("%s\n", s.BriefReport().c_str());
-      return fmt::format("{} maneuvers, {} LM iterations in the last fit, {} flagged",
-                         s.maneuvers_used, s.lm.iterations, s.flagged.size());
-    });
-    ok = ok && run("structure", [&] {
-      StructureOptions o = structure_options;
-      o.maneuvers = odd;
-      const StructureSummary s = RunStructure(o, LoadAircraftConfig(aircraft_config));
-      std::printf("%s\n", s.BriefReport().c_str());
-      return fmt::format("{} maneuvers, {} candidates, {} selected", s.maneuvers, s.candidates,
-                         s.selected.size());
-    });
-    ok = ok && run("estimate", [&] {
-      EstimateOptions o = estimate_options;
-      o.maneuvers = odd;
-      const EstimateSummary s = RunEstimate(o, LoadAircraftConfig(aircraft_config));
-      std::printf("%s\n", s.BriefReport().c_str());
-      return fmt::format("{} maneuvers, {} parameters, {}", odd.size(), s.parameters.size(),
-                         s.converged ? "converged" : "NOT converged");
-    });
-    if (recalibrate) {
-      ok = ok && run("recalibrate", [&] {
-        KinematicOptions o = kinematic_options;
+    // One stage run each on `o` (the maneuvers filled in here); the second
+    // calibration runs the same three with its own paths.
+    const auto kinematic = [&](KinematicOptions o) {
+      return [&all, o]() mutable {
         o.inputs = all;
-        o.output = calibration;
-        o.delays_from_model = first_model;
         const KinematicSummary s = RunKinematic(o);
         std::printf("%s\n", s.BriefReport().c_str());
-        return fmt::format("{} maneuvers, {} LM iterations in the last fit, delays of the first "
-                           "model held",
-                           s.maneuvers_used, s.lm.iterations);
-      });
-      ok = ok && run("restructure", [&] {
-        StructureOptions o = structure_options;
+        return fmt::format("{} maneuvers, {} LM iterations in the last fit, {} flagged{}",
+                           s.maneuvers_used, s.lm.iterations, s.flagged.size(),
+                           o.delays_from_model.empty() ? "" : ", delays of the first model held");
+      };
+    };
+    const auto structure = [&](StructureOptions o) {
+      return [&odd, &aircraft_config, o]() mutable {
         o.maneuvers = odd;
-        o.calibration = calibration;
-        o.output = structure_artifact;
         const StructureSummary s = RunStructure(o, LoadAircraftConfig(aircraft_config));
         std::printf("%s\n", s.BriefReport().c_str());
         return fmt::format("{} maneuvers, {} candidates, {} selected", s.maneuvers, s.candidates,
                            s.selected.size());
-      });
-      ok = ok && run("reestimate", [&] {
-        EstimateOptions o = estimate_options;
+      };
+    };
+    const auto estimate = [&](EstimateOptions o) {
+      return [&odd, &aircraft_config, o]() mutable {
         o.maneuvers = odd;
-        o.calibration = calibration;
-        o.structure_selection = structure_artifact;
-        o.output = model;
         const EstimateSummary s = RunEstimate(o, LoadAircraftConfig(aircraft_config));
         std::printf("%s\n", s.BriefReport().c_str());
         return fmt::format("{} maneuvers, {} parameters, {}", odd.size(), s.parameters.size(),
                            s.converged ? "converged" : "NOT converged");
-      });
+      };
+    };
+    ok = ok && run("kinematic", kinematic(kinematic_options));
+    ok = ok && run("structure", structure(structure_options));
+    ok = ok && run("estimate", estimate(estimate_options));
+    if (recalibrate) {
+      KinematicOptions k = kinematic_options;
+      k.output = calibration;
+      k.delays_from_model = first_model;
+      StructureOptions st = structure_options;
+      st.calibration = calibration;
+      st.output = structure_artifact;
+      EstimateOptions e = estimate_options;
+      e.calibration = calibration;
+      e.structure_selection = structure_artifact;
+      e.output = model;
+      ok = ok && run("recalibrate", kinematic(k));
+      ok = ok && run("restructure", structure(st));
+      ok = ok && run("reestimate", estimate(e));
     }
     ok = ok && run("validate", [&] {
       ValidateOptions o = validate_options;

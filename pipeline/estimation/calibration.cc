@@ -86,18 +86,19 @@ void MarkKnownBiases(Calibration* cal) {
   }
 }
 
-std::array<double, 3> AirDataDelays(const Calibration& cal) {
-  return {std::max(0.0, cal.Value("tau_V")), std::max(0.0, cal.Value("tau_alpha")),
-          std::max(0.0, cal.Value("tau_beta"))};
-}
-
 bool AirDataDelaysTrusted(const Calibration& cal) {
   if (!CalibrationSawTurbulence(cal)) return true;
   for (const char* name : {"tau_V", "tau_alpha", "tau_beta"}) {
     const int g = FindKinematicGlobal(name);
-    if (cal.free[g] && !cal.from_model[g]) return false;
+    if (cal.free[g]) return false;  // (from_model delays are held: free 0)
   }
   return true;
+}
+
+std::array<double, 3> AirDataDelays(const Calibration& cal) {
+  if (!AirDataDelaysTrusted(cal)) return {0.0, 0.0, 0.0};
+  return {std::max(0.0, cal.Value("tau_V")), std::max(0.0, cal.Value("tau_alpha")),
+          std::max(0.0, cal.Value("tau_beta"))};
 }
 
 std::vector<Eigen::VectorXd> CalibrationCovarianceFactors(const Calibration& cal) {

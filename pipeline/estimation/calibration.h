@@ -132,16 +132,16 @@ bool CalibrationSawTurbulence(const Calibration& calibration);
 // Sets calibration->biased; the others 0.
 void MarkKnownBiases(Calibration* calibration);
 
-// tau_V, tau_alpha, tau_beta, s, as the aerodynamic mode's delay line takes
-// them. A delay cannot be negative: an estimate below zero (on undelayed air
-// data it lands there half the time, within its bound) means no delay, and
-// is taken as 0.
-std::array<double, 3> AirDataDelays(const Calibration& calibration);
-
 // Whether the calibration's air-data delays can be used as they are: not
 // when it saw turbulence and estimated them itself (MarkKnownBiases), yes
 // when they were held (given, or from_model: an aerodynamic-mode estimate).
 bool AirDataDelaysTrusted(const Calibration& calibration);
+
+// tau_V, tau_alpha, tau_beta, s, as the aerodynamic mode's delay line takes
+// them: all 0 when they are not trusted (AirDataDelaysTrusted). A delay
+// cannot be negative: an estimate below zero (on undelayed air data it lands
+// there half the time, within its bound) means no delay, and is taken as 0.
+std::array<double, 3> AirDataDelays(const Calibration& calibration);
 
 void WriteCalibrationArtifact(const std::string& path, const Calibration& calibration,
                               const Provenance& provenance);

@@ -134,11 +134,9 @@ EstimateSummary RunEstimate(const EstimateOptions& options, const Aircraft& airc
     // 0.625 s stayed at 0.52 s), the others are held at 0 (on the demo a
     // tau_V of 0.475 s put CL and CD knots 6-7 bounds off; held at 0, 19 of
     // 19 estimates within 2 bounds; estimated, it came out 0.023 +- 0.004 s
-    // for a true 0.04 s, and 6 of 20 seeds within 2 bounds).
-    if (!AirDataDelaysTrusted(*in.calibration)) {
-      delays_from_zero = true;
-      run.air_data_delays_s.assign(3, 0.0);
-    }
+    // for a true 0.04 s, and 6 of 20 seeds within 2 bounds). AirDataDelays
+    // gives those zeros.
+    delays_from_zero = !AirDataDelaysTrusted(*in.calibration);
   }
   if (run.velocity_tau_s == 0.0)
     run.velocity_tau_s = VelocityTauForManeuvers(in.calibration ? &*in.calibration : nullptr,

@@ -1,7 +1,6 @@
 // Options validation and the brief report of the kinematic stage (see kinematic.h).
 #include <algorithm>
 #include <cmath>
-
 #include <filesystem>
 
 #include <fmt/format.h>

@@ -12,7 +12,11 @@
 namespace aeroid {
 
 EstimateOptions EstimateOptionsOfModel(const std::string& path) {
-  const Provenance p = ArtifactReader(path, kModelSchema, kModelSchemaVersion).ReadProvenance();
+  return EstimateOptionsOfModel(
+      ArtifactReader(path, kModelSchema, kModelSchemaVersion).ReadProvenance(), path);
+}
+
+EstimateOptions EstimateOptionsOfModel(const Provenance& p, const std::string& path) {
   std::string text;
   for (const OptionField& f : p.options) text += f.name + " = " + f.value + "\n";
   const std::string where = ArtifactWhere(path, "/provenance/options");

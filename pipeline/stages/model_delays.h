@@ -11,6 +11,7 @@
 #include <array>
 #include <string>
 
+#include "io/provenance.h"
 #include "stages/estimate.h"
 
 namespace aeroid {
@@ -19,6 +20,9 @@ namespace aeroid {
 // read field by field by EstimateOptions' own visitor (a key it no longer
 // has is ignored: older artifacts). InputError names the file and object.
 EstimateOptions EstimateOptionsOfModel(const std::string& model_artifact);
+// The same from its provenance, already read.
+EstimateOptions EstimateOptionsOfModel(const Provenance& provenance,
+                                       const std::string& model_artifact);
 
 struct ModelAirDataDelay {
   std::string channel;  // "airspeed", "alpha", "beta"

@@ -160,13 +160,9 @@ StructureSummary RunStructure(const StructureOptions& options, const Aircraft& a
                      "See the failures: " + read.Report());
   StructureOptions run = options;
   if (in.calibration && run.sensor_model == "instruments" && run.air_data_delays_s.empty()) {
-    // As the estimate stage: a turbulent calibration's own delays are late
-    // (MarkKnownBiases), and none is used.
+    // (A turbulent calibration's own delays are late, and none is used.)
     const std::array<double, 3> d = AirDataDelays(*in.calibration);
-    if (AirDataDelaysTrusted(*in.calibration))
-      run.air_data_delays_s.assign(d.begin(), d.end());
-    else
-      run.air_data_delays_s.assign(3, 0.0);
+    run.air_data_delays_s.assign(d.begin(), d.end());
   }
   if (run.velocity_tau_s == 0.0)
     run.velocity_tau_s =

@@ -43,7 +43,7 @@ EstimationSetup ReadEstimationSetup(const std::string& path) {
   // declares them, and posed by its own function: the same outputs, initial
   // values, clamped states, prediction, input interpolation, sensor model
   // and delays.
-  const EstimateOptions o = EstimateOptionsOfModel(path);
+  const EstimateOptions o = EstimateOptionsOfModel(p, path);
   s.config = EstimateProblemConfig(o);
   s.config.estimate_engine_scale = false;  // K_e is the model's, not estimated here
   return s;

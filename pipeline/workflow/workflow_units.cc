@@ -204,11 +204,9 @@ Unit StageUnit(const Workflow& w, WorkflowStage stage, const std::vector<std::st
       KinematicOptions o = w.kinematic.options;
       o.inputs = Select(maneuvers, w.kinematic.maneuver_ids, "kinematic");
       o.num_threads = num_threads;
-      o.output = w.FirstCalibrationPath();
-      if (stage == WorkflowStage::kRecalibrate) {
-        o.output = w.CalibrationPath();
-        o.delays_from_model = w.FirstModelPath();
-      }
+      const bool again = stage == WorkflowStage::kRecalibrate;
+      o.output = again ? w.CalibrationPath() : w.FirstCalibrationPath();
+      if (again) o.delays_from_model = w.FirstModelPath();
       u.options = ResultOptions(OptionFields(o));
       u.stale = ArtifactCheck(o.output, {kCalibrationSchema, kCalibrationSchemaVersion, ""});
       u.run = [o] {

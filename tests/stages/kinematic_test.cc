@@ -146,6 +146,18 @@ TEST_F(KinematicStage, RecoversAnAirDataDelayOfLessThanOneSampleWithoutAHalfSamp
   }
 }
 
+// The same fit to the bit: every estimate and bound, the noise levels, the cost.
+void ExpectIdenticalFits(const KinematicSummary& a, const KinematicSummary& b) {
+  ASSERT_EQ(a.estimates.size(), b.estimates.size());
+  for (size_t i = 0; i < a.estimates.size(); ++i) {
+    EXPECT_EQ(a.estimates[i].value, b.estimates[i].value) << a.estimates[i].name;
+    EXPECT_EQ(a.estimates[i].crlb_white, b.estimates[i].crlb_white) << a.estimates[i].name;
+    EXPECT_EQ(a.estimates[i].crlb_colored, b.estimates[i].crlb_colored) << a.estimates[i].name;
+  }
+  EXPECT_EQ(a.calibration.output_noise, b.calibration.output_noise);
+  EXPECT_EQ(a.final_cost, b.final_cost);
+}
+
 TEST_F(KinematicStage, GivesIdenticalNumbersOnOneAndTwoThreads) {
   KinematicOptions o = FastOptions();
   o.noise_cycles = 0;
@@ -154,13 +166,7 @@ TEST_F(KinematicStage, GivesIdenticalNumbersOnOneAndTwoThreads) {
   const KinematicSummary a = RunKinematicOnManeuvers(o, ms);
   o.num_threads = 2;
   const KinematicSummary b = RunKinematicOnManeuvers(o, ms);
-  ASSERT_EQ(a.estimates.size(), b.estimates.size());
-  for (size_t i = 0; i < a.estimates.size(); ++i) {
-    EXPECT_EQ(a.estimates[i].value, b.estimates[i].value);
-    EXPECT_EQ(a.estimates[i].crlb_white, b.estimates[i].crlb_white);
-    EXPECT_EQ(a.estimates[i].crlb_colored, b.estimates[i].crlb_colored);
-  }
-  EXPECT_EQ(a.final_cost, b.final_cost);
+  ExpectIdenticalFits(a, b);
 }
 
 TEST_F(KinematicStage, FitsAnArchiveNoLargerThanTheNoiseCycleSubsetExactlyAsWithoutOne) {
@@ -171,13 +177,7 @@ TEST_F(KinematicStage, FitsAnArchiveNoLargerThanTheNoiseCycleSubsetExactlyAsWith
   o.noise_cycle_maneuvers = 3;
   const KinematicSummary same = RunKinematicOnManeuvers(o, ms);
   EXPECT_EQ(same.noise_cycle_maneuvers, 0);
-  ASSERT_EQ(all.estimates.size(), same.estimates.size());
-  for (size_t i = 0; i < all.estimates.size(); ++i) {
-    EXPECT_EQ(all.estimates[i].value, same.estimates[i].value) << all.estimates[i].name;
-    EXPECT_EQ(all.estimates[i].crlb_colored, same.estimates[i].crlb_colored);
-  }
-  EXPECT_EQ(all.calibration.output_noise, same.calibration.output_noise);
-  EXPECT_EQ(all.final_cost, same.final_cost);
+  ExpectIdenticalFits(all, same);
 }
 
 TEST_F(KinematicStage, GivesIdenticalNumbersOnOneAndTwoThreadsWithANoiseCycleSubset) {
@@ -189,13 +189,7 @@ TEST_F(KinematicStage, GivesIdenticalNumbersOnOneAndTwoThreadsWithANoiseCycleSub
   o.num_threads = 2;
   const KinematicSummary b = RunKinematicOnManeuvers(o, ms);
   ASSERT_EQ(a.noise_cycle_maneuvers, 2);
-  ASSERT_EQ(a.estimates.size(), b.estimates.size());
-  for (size_t i = 0; i < a.estimates.size(); ++i) {
-    EXPECT_EQ(a.estimates[i].value, b.estimates[i].value) << a.estimates[i].name;
-    EXPECT_EQ(a.estimates[i].crlb_colored, b.estimates[i].crlb_colored);
-  }
-  EXPECT_EQ(a.calibration.output_noise, b.calibration.output_noise);
-  EXPECT_EQ(a.final_cost, b.final_cost);
+  ExpectIdenticalFits(a, b);
 }
 
 TEST_F(KinematicStage, RunsTheNoiseCyclesOnASubsetAndTheLastFitOnEveryManeuver) {
