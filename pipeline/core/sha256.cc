@@ -1,4 +1,9 @@
-// SHA-256 over OpenSSL's EVP interface (see sha256.h).
+// SHA-256 over OpenSSL's one-algorithm functions (see sha256.h). They are
+// deprecated in OpenSSL 3 in favour of EVP, but EVP's first digest loads the
+// configuration file and initialises the provider machinery: about 9 M
+// instructions and a file read, a tenth of the HFB-320 estimate's whole
+// process, for the same assembly block function.
+#define OPENSSL_SUPPRESS_DEPRECATED
 #include "core/sha256.h"
 
 #include <cerrno>
@@ -7,15 +12,12 @@
 #include <memory>
 #include <vector>
 
-#include <openssl/evp.h>
+#include <openssl/sha.h>
 
 #include "core/error.h"
 
 namespace aeroid {
 namespace {
-struct MdCtxDeleter {
-  void operator()(EVP_MD_CTX* c) const { EVP_MD_CTX_free(c); }
-};
 std::string Hex(const unsigned char* d, unsigned n) {
   static const char* digits = "0123456789abcdef";
   std::string s(2 * n, '0');
@@ -28,10 +30,12 @@ std::string Hex(const unsigned char* d, unsigned n) {
 }  // namespace
 
 std::string Sha256Hex(std::string_view bytes) {
-  unsigned char digest[EVP_MAX_MD_SIZE];
-  unsigned n = 0;
-  AEROID_CHECK(EVP_Digest(bytes.data(), bytes.size(), digest, &n, EVP_sha256(), nullptr) == 1);
-  return Hex(digest, n);
+  unsigned char digest[SHA256_DIGEST_LENGTH];
+  SHA256_CTX ctx;
+  AEROID_CHECK(SHA256_Init(&ctx) == 1);
+  AEROID_CHECK(SHA256_Update(&ctx, bytes.data(), bytes.size()) == 1);
+  AEROID_CHECK(SHA256_Final(digest, &ctx) == 1);
+  return Hex(digest, SHA256_DIGEST_LENGTH);
 }
 
 std::string Sha256OfFile(const std::string& path) {
@@ -39,17 +43,16 @@ std::string Sha256OfFile(const std::string& path) {
   if (!f)
     throw InputError(path, std::string("cannot open file: ") + std::strerror(errno),
                      "Check the path and its permissions");
-  std::unique_ptr<EVP_MD_CTX, MdCtxDeleter> ctx(EVP_MD_CTX_new());
-  AEROID_CHECK(ctx && EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr) == 1);
+  SHA256_CTX ctx;
+  AEROID_CHECK(SHA256_Init(&ctx) == 1);
   std::vector<char> buf(1 << 16);
   size_t got;
   while ((got = std::fread(buf.data(), 1, buf.size(), f.get())) > 0)
-    AEROID_CHECK(EVP_DigestUpdate(ctx.get(), buf.data(), got) == 1);
+    AEROID_CHECK(SHA256_Update(&ctx, buf.data(), got) == 1);
   if (std::ferror(f.get())) throw InputError(path, "read error while hashing", "Check the disk");
-  unsigned char digest[EVP_MAX_MD_SIZE];
-  unsigned n = 0;
-  AEROID_CHECK(EVP_DigestFinal_ex(ctx.get(), digest, &n) == 1);
-  return Hex(digest, n);
+  unsigned char digest[SHA256_DIGEST_LENGTH];
+  AEROID_CHECK(SHA256_Final(digest, &ctx) == 1);
+  return Hex(digest, SHA256_DIGEST_LENGTH);
 }
 
 }  // namespace aeroid

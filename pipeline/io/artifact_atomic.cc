@@ -5,14 +5,16 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <map>
-#include <regex>
+#include <string_view>
 #include <utility>
 
 #include "core/error.h"
@@ -66,13 +68,35 @@ std::string TemporaryPathFor(const std::string& path) {
   return (p.parent_path() / name).string();
 }
 
+namespace {
+bool AllDigits(std::string_view s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+// The writer's pid when `name` is TemporaryPathFor's ".<name>.tmp.<pid>.<n>"
+// (<name> not empty), else -1. Matched by hand: compiling a std::regex took
+// a tenth of a short stage's start-up.
+long TemporaryWriterPid(std::string_view name) {
+  const size_t last_dot = name.rfind('.');
+  if (name.size() < 2 || name[0] != '.' || last_dot == std::string_view::npos) return -1;
+  if (!AllDigits(name.substr(last_dot + 1))) return -1;
+  const std::string_view head = name.substr(0, last_dot);  // .<name>.tmp.<pid>
+  const size_t pid_dot = head.rfind('.');
+  if (pid_dot == std::string_view::npos || !AllDigits(head.substr(pid_dot + 1))) return -1;
+  const std::string_view stem = head.substr(0, pid_dot);  // .<name>.tmp
+  constexpr std::string_view kTmp = ".tmp";
+  if (stem.size() < kTmp.size() + 2 || stem.substr(stem.size() - kTmp.size()) != kTmp) return -1;
+  const std::string_view pid = head.substr(pid_dot + 1);
+  if (pid.size() > 18) return std::numeric_limits<long>::max();  // digits, but no pid
+  return std::strtol(std::string(pid).c_str(), nullptr, 10);
+}
+}  // namespace
+
 bool IsTemporaryArtifactName(const std::string& file_name) {
-  static const std::regex pattern(R"(\..+\.tmp\.[0-9]+\.[0-9]+)");
-  return std::regex_match(file_name, pattern);
+  return TemporaryWriterPid(file_name) >= 0;
 }
 
 int RemoveStaleTemporaries(const std::string& folder, fs::file_time_type run_start) {
-  static const std::regex pattern(R"(\..+\.tmp\.([0-9]+)\.[0-9]+)");
   std::error_code ec;
   if (!fs::exists("/proc/self", ec)) return 0;  // cannot tell whether a writer runs
   fs::directory_iterator it(folder.empty() ? "." : folder, ec);
@@ -80,9 +104,8 @@ int RemoveStaleTemporaries(const std::string& folder, fs::file_time_type run_sta
   int removed = 0;
   for (const fs::directory_entry& e : it) {
     const std::string name = e.path().filename().string();
-    std::smatch m;
-    if (!std::regex_match(name, m, pattern)) continue;
-    const long pid = std::strtol(m[1].str().c_str(), nullptr, 10);
+    const long pid = TemporaryWriterPid(name);
+    if (pid < 0) continue;
     if (pid == static_cast<long>(::getpid())) continue;
     // The writer is gone when /proc has no such process (a reused pid keeps
     // the file: it is removed by a later run).

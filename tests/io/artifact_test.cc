@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
 
 #include <gtest/gtest.h>
 
@@ -210,6 +211,23 @@ TEST(Artifact, GivesEveryWriterItsOwnTemporaryName) {
   EXPECT_NE(a.temp_path(), b.temp_path());
   EXPECT_FALSE(IsTemporaryArtifactName("same.h5"));
   EXPECT_FALSE(IsTemporaryArtifactName(".same.h5.tmp.12"));
+}
+
+// The hand-written matcher against the pattern it replaced (a std::regex,
+// the independent reference), on names either side of every rule.
+TEST(Artifact, TellsTemporaryNamesApartExactlyAsTheirPatternDoes) {
+  const std::regex pattern(R"(\..+\.tmp\.[0-9]+\.[0-9]+)");
+  const std::vector<std::string> names = {
+      ".a.h5.tmp.12.0", ".model.h5.tmp.999999.17", ".x.tmp.1.2", ".a.b.c.tmp.3.4",
+      ".a.tmp.1.2.tmp.3.4", "..tmp.1.2", ".tmp.1.2", "a.h5.tmp.1.2", ".a.h5.tmp.1.",
+      ".a.h5.tmp..2", ".a.h5.tmp.1x.2", ".a.h5.tmp.1.2x", ".a.h5.tmp.12", ".a.h5.tmpx.1.2",
+      ".a.h5.TMP.1.2", "", ".", "..", ".a", ".a.h5", "same.h5", ".same.h5.tmp.12",
+      ". .tmp.0.0", ".a.h5.tmp.123456789012345678901234.5"};
+  for (const std::string& n : names)
+    EXPECT_EQ(IsTemporaryArtifactName(n), std::regex_match(n, pattern)) << '"' << n << '"';
+  const std::string written = fs::path(TemporaryPathFor("/tmp/out/model.h5")).filename().string();
+  EXPECT_TRUE(IsTemporaryArtifactName(written)) << written;
+  EXPECT_TRUE(std::regex_match(written, pattern)) << written;
 }
 
 TEST(Artifact, RefusesTextWithANulCharacterAndThenRefusesToCommit) {
