@@ -9,6 +9,7 @@ add_library(aeroid_model
   daveml_compiler.cc
   daveml_eval.cc
   daveml_mathml.cc
+  coefficient_model.cc
   daveml_model.cc
   daveml_parser.cc
   daveml_plan_builder.cc

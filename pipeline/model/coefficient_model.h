@@ -31,6 +31,12 @@ class CoefficientModel {
   // Also d outputs / d inputs, row-major num_outputs() x num_inputs().
   virtual void EvaluateWithJacobian(const double* inputs, double* outputs,
                                     double* jacobian_row_major) const = 0;
+  // Also d outputs / d inputs[wanted[q]] only, row-major num_outputs() x
+  // num_wanted: the columns of the full Jacobian a caller reads (inputs
+  // bound to the flight condition, not to control channels). This default
+  // forms the whole Jacobian and picks; a model can do less work.
+  virtual void EvaluateWithJacobianOf(const double* inputs, double* outputs, const int* wanted,
+                                      int num_wanted, double* jacobian_row_major) const;
 };
 
 }  // namespace aeroid

@@ -24,6 +24,10 @@ class DaveMlCoefficientModel final : public CoefficientModel {
   void EvaluateWithJacobian(const double* in, double* out, double* jac) const override {
     model_.EvaluateWithJacobian(in, out, jac);
   }
+  void EvaluateWithJacobianOf(const double* in, double* out, const int* wanted, int num_wanted,
+                              double* jac) const override {
+    model_.EvaluateWithJacobianOf(in, out, wanted, num_wanted, jac);
+  }
   const DaveMlModel& daveml() const { return model_; }
 
  private:

@@ -73,19 +73,26 @@ void DaveMlModel::Evaluate(const double* inputs_si, double* outputs_si, DaveMlWo
 
 namespace {
 
+// Forward mode on n = num_wanted tangent lanes, lane q the derivative with
+// respect to input wanted[q] (every input when wanted is null). Lanes do not
+// mix, so a lane's numbers are the same whichever others run beside it.
 void RunJacobian(const DaveMlPlan& plan, const std::vector<DaveMlSignal>& inputs,
                  const std::vector<DaveMlSignal>& outputs, const double* inputs_si,
-                 double* outputs_si, double* jac, double* regs, SearchResult* searches,
-                 double* tangents) {
-  const int n = static_cast<int>(inputs.size());
+                 const int* wanted, int num_wanted, double* outputs_si, double* jac, double* regs,
+                 SearchResult* searches, double* tangents) {
+  const int ni = static_cast<int>(inputs.size());
+  const int n = wanted ? num_wanted : ni;
   std::copy(plan.register_template.begin(), plan.register_template.end(), regs);
   for (int r : plan.constant_registers) std::fill_n(tangents + static_cast<size_t>(r) * n, n, 0.0);
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < ni; ++i) {
     const int r = plan.input_registers[i];
     regs[r] = inputs[i].to_si.FromSi(inputs_si[i]);
-    double* row = tangents + static_cast<size_t>(r) * n;
-    std::fill_n(row, n, 0.0);
-    row[i] = 1.0 / inputs[i].to_si.scale;  // d native / d SI
+    std::fill_n(tangents + static_cast<size_t>(r) * n, n, 0.0);
+  }
+  for (int q = 0; q < n; ++q) {
+    const int i = wanted ? wanted[q] : q;
+    tangents[static_cast<size_t>(plan.input_registers[i]) * n + q] =
+        1.0 / inputs[i].to_si.scale;  // d native / d SI
   }
   RunPlan(plan, regs, searches, tangents, n);
   for (size_t o = 0; o < outputs.size(); ++o) {
@@ -100,27 +107,56 @@ void RunJacobian(const DaveMlPlan& plan, const std::vector<DaveMlSignal>& inputs
 
 void DaveMlModel::EvaluateWithJacobian(const double* inputs_si, double* outputs_si,
                                        double* jacobian_row_major) const {
+  JacobianOf(inputs_si, outputs_si, nullptr, num_inputs(), jacobian_row_major, nullptr);
+}
+
+void DaveMlModel::EvaluateWithJacobian(const double* inputs_si, double* outputs_si,
+                                       double* jacobian_row_major, DaveMlWorkspace* ws) const {
+  JacobianOf(inputs_si, outputs_si, nullptr, num_inputs(), jacobian_row_major, ws);
+}
+
+void DaveMlModel::EvaluateWithJacobianOf(const double* inputs_si, double* outputs_si,
+                                         const int* wanted, int num_wanted,
+                                         double* jacobian_row_major) const {
+  AEROID_CHECK(num_wanted >= 0 && (wanted || num_wanted == 0));
+  static const int kNone = 0;
+  JacobianOf(inputs_si, outputs_si, wanted ? wanted : &kNone, num_wanted, jacobian_row_major,
+             nullptr);
+}
+
+void DaveMlModel::EvaluateWithJacobianOf(const double* inputs_si, double* outputs_si,
+                                         const int* wanted, int num_wanted,
+                                         double* jacobian_row_major, DaveMlWorkspace* ws) const {
+  AEROID_CHECK(num_wanted >= 0 && (wanted || num_wanted == 0) && ws);
+  static const int kNone = 0;
+  JacobianOf(inputs_si, outputs_si, wanted ? wanted : &kNone, num_wanted, jacobian_row_major, ws);
+}
+
+void DaveMlModel::JacobianOf(const double* inputs_si, double* outputs_si, const int* wanted,
+                             int num_wanted, double* jacobian_row_major,
+                             DaveMlWorkspace* ws) const {
   const size_t regs = plan_.register_template.size();
-  if (regs > kStackRegisters || regs * inputs_.size() > kStackTangents ||
-      plan_.searches.size() > kStackSearches) {
+  const size_t lanes = wanted ? static_cast<size_t>(num_wanted) : inputs_.size();
+  if (!ws && (regs > kStackRegisters || regs * lanes > kStackTangents ||
+              plan_.searches.size() > kStackSearches)) {
     DaveMlWorkspace workspace;
-    EvaluateWithJacobian(inputs_si, outputs_si, jacobian_row_major, &workspace);
+    JacobianOf(inputs_si, outputs_si, wanted, num_wanted, jacobian_row_major, &workspace);
+    return;
+  }
+  if (ws) {
+    ws->registers_.resize(regs);
+    ws->tangents_.resize(regs * lanes);
+    ws->searches_.resize(plan_.searches.size());
+    RunJacobian(plan_, inputs_, outputs_, inputs_si, wanted, num_wanted, outputs_si,
+                jacobian_row_major, ws->registers_.data(), ws->searches_.data(),
+                ws->tangents_.data());
     return;
   }
   std::array<double, kStackRegisters> registers;
   std::array<double, kStackTangents> tangents;
   std::array<SearchResult, kStackSearches> searches;
-  RunJacobian(plan_, inputs_, outputs_, inputs_si, outputs_si, jacobian_row_major, registers.data(),
-              searches.data(), tangents.data());
-}
-
-void DaveMlModel::EvaluateWithJacobian(const double* inputs_si, double* outputs_si,
-                                       double* jacobian_row_major, DaveMlWorkspace* ws) const {
-  ws->registers_.resize(plan_.register_template.size());
-  ws->tangents_.resize(plan_.register_template.size() * inputs_.size());
-  ws->searches_.resize(plan_.searches.size());
-  RunJacobian(plan_, inputs_, outputs_, inputs_si, outputs_si, jacobian_row_major,
-              ws->registers_.data(), ws->searches_.data(), ws->tangents_.data());
+  RunJacobian(plan_, inputs_, outputs_, inputs_si, wanted, num_wanted, outputs_si,
+              jacobian_row_major, registers.data(), searches.data(), tangents.data());
 }
 
 std::vector<double> DaveMlModel::EvaluateVariables(const double* inputs_si) const {

@@ -79,6 +79,14 @@ class DaveMlModel {
                             double* jacobian_row_major) const;
   void EvaluateWithJacobian(const double* inputs_si, double* outputs_si, double* jacobian_row_major,
                             DaveMlWorkspace* workspace) const;
+  // Only the columns of inputs wanted[0..num_wanted) (row-major num_outputs()
+  // x num_wanted): forward mode on those lanes alone, with the same numbers
+  // as the full Jacobian's columns.
+  void EvaluateWithJacobianOf(const double* inputs_si, double* outputs_si, const int* wanted,
+                              int num_wanted, double* jacobian_row_major) const;
+  void EvaluateWithJacobianOf(const double* inputs_si, double* outputs_si, const int* wanted,
+                              int num_wanted, double* jacobian_row_major,
+                              DaveMlWorkspace* workspace) const;
 
   // Every variableDef's value in the file's units (checks and debugging).
   std::vector<double> EvaluateVariables(const double* inputs_si) const;
@@ -93,6 +101,10 @@ class DaveMlModel {
  private:
   friend class DaveMlCompiler;
   void RunWith(const double* inputs_si, double* regs, SearchResult* searches) const;
+  // The Jacobian's columns of wanted[0..num_wanted), or all with a null
+  // `wanted`; in `ws`, or on the stack without one.
+  void JacobianOf(const double* inputs_si, double* outputs_si, const int* wanted, int num_wanted,
+                  double* jacobian_row_major, DaveMlWorkspace* ws) const;
 
   DaveMlPlan plan_;
   std::vector<DaveMlSignal> inputs_, outputs_;

@@ -161,24 +161,30 @@ void EvaluateBoundWithFlightJacobian(const BoundModel& b, const FlightCondition<
   AEROID_CHECK(ni <= kMaxModelInputs && no <= kMaxModelOutputs);
   std::array<double, kMaxModelInputs> in;
   std::array<double, kMaxModelOutputs> all_out;
+  // Only the inputs bound to flight variables move with the state: the
+  // model differentiates with respect to those alone (a DAVE-ML model runs
+  // its forward mode on that many lanes, not on every input's).
+  std::array<int, kMaxModelInputs> wanted;
+  int nw = 0;
   for (int i = 0; i < ni; ++i) {
     const InputSource& s = b.sources[i];
     in[i] = s.offset;
-    if (s.kind == InputSource::Kind::kFlightVariable)
+    if (s.kind == InputSource::Kind::kFlightVariable) {
       in[i] = s.scale * fc.value[s.index] + s.offset;
+      wanted[nw++] = i;
+    }
     if (s.kind == InputSource::Kind::kAircraftInput) in[i] = s.scale * u[s.index] + s.offset;
   }
   thread_local std::vector<double> jac;
-  jac.resize(static_cast<size_t>(ni) * no);
-  b.model->EvaluateWithJacobian(in.data(), all_out.data(), jac.data());
+  jac.resize(static_cast<size_t>(nw) * no);
+  b.model->EvaluateWithJacobianOf(in.data(), all_out.data(), wanted.data(), nw, jac.data());
   d_flight->setZero();
   for (size_t k = 0; k < b.outputs.size(); ++k) {
     const int o = b.outputs[k];
     out[k] = all_out[o];
-    for (int i = 0; i < ni; ++i) {
-      const InputSource& s = b.sources[i];
-      if (s.kind != InputSource::Kind::kFlightVariable) continue;
-      const double g = jac[static_cast<size_t>(o) * ni + i];
+    for (int q = 0; q < nw; ++q) {
+      const InputSource& s = b.sources[wanted[q]];
+      const double g = jac[static_cast<size_t>(o) * nw + q];
       if (g != 0.0) (*d_flight)(static_cast<int>(k), s.index) += g * s.scale;
     }
   }

@@ -4,13 +4,16 @@
 // units, and thread safety.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <thread>
 #include <vector>
 
 #include "core/numeric_diff.h"
 #include "core/units.h"
+#include "model/daveml_coefficient_model.h"
 #include "model/daveml_model.h"
 #include "support/test_support.h"
 
@@ -156,6 +159,56 @@ TEST(DaveMlModel, ConvertsAtTheBoundaryAndBindsByNameOrVarId) {
   EXPECT_DOUBLE_EQ(out[sref], 300.0 * kFtToM * kFtToM);
   // One breakpoint search per (breakpoint set, input): alpha, el, |beta|, beta.
   EXPECT_EQ(aero.plan().searches.size(), 4u);
+}
+
+// The directional Jacobian (forward mode on the wanted inputs' lanes alone)
+// against the full one's columns, bit for bit, and the CoefficientModel
+// default (the full Jacobian, then the columns) the same: on the F-16 aero
+// and engine models and the twin-jet's, with every kind of subset.
+TEST(DaveMlJacobian, OfSomeInputsIsTheFullJacobiansColumnsBitForBit) {
+  AEROID_REQUIRE_SHARED_FILE(aero_path, "data/daveml/F16_aero.dml");
+  AEROID_REQUIRE_SHARED_FILE(prop_path, "data/daveml/F16_prop.dml");
+  const std::string twinjet = testing::SourcePath("workflows/aircraft/twinjet_aero.dml");
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.3, 0.6);
+  int compared = 0;
+  for (const std::string& path : {aero_path, prop_path, twinjet}) {
+    const DaveMlModel m = LoadDaveMl(path);
+    const DaveMlCoefficientModel as_coefficients(m);
+    const int ni = m.num_inputs(), no = m.num_outputs();
+    for (int point = 0; point < 50; ++point) {
+      std::vector<double> in(ni), out(no), full(static_cast<size_t>(no) * ni);
+      for (double& x : in) x = u(rng);
+      for (int i = 0; i < ni; ++i)  // airspeeds and altitudes where the tables are
+        if (m.input_unit_si(i) == "m/s") in[i] = 150.0;
+        else if (m.input_unit_si(i) == "m") in[i] = 3000.0;
+      m.EvaluateWithJacobian(in.data(), out.data(), full.data());
+      // A random subset in ascending order, and one in reverse.
+      std::vector<int> wanted;
+      for (int i = 0; i < ni; ++i)
+        if (rng() % 2) wanted.push_back(i);
+      for (const bool reversed : {false, true}) {
+        if (reversed) std::reverse(wanted.begin(), wanted.end());
+        const int nw = static_cast<int>(wanted.size());
+        std::vector<double> out2(no), part(static_cast<size_t>(no) * nw),
+            part2(static_cast<size_t>(no) * nw), out3(no);
+        m.EvaluateWithJacobianOf(in.data(), out2.data(), wanted.data(), nw, part.data());
+        as_coefficients.CoefficientModel::EvaluateWithJacobianOf(in.data(), out3.data(),
+                                                                 wanted.data(), nw, part2.data());
+        ASSERT_EQ(out2, out) << path;
+        ASSERT_EQ(out3, out) << path;
+        for (int o = 0; o < no; ++o)
+          for (int q = 0; q < nw; ++q) {
+            const double f = full[static_cast<size_t>(o) * ni + wanted[q]];
+            ASSERT_EQ(std::memcmp(&part[static_cast<size_t>(o) * nw + q], &f, sizeof f), 0)
+                << path << " output " << o << " input " << wanted[q];
+            ASSERT_EQ(std::memcmp(&part2[static_cast<size_t>(o) * nw + q], &f, sizeof f), 0);
+            ++compared;
+          }
+      }
+    }
+  }
+  EXPECT_GT(compared, 1000);
 }
 
 TEST(DaveMlModel, GivesTheSameNumbersFromManyThreadsAtOnce) {
