@@ -22,7 +22,6 @@ add_library(aeroid_estimation
   aero_sensors.cc
   increment_binding.cc
   increment_point.cc
-  row_combination.cc
   rk4_transition.cc
   simple_filter.cc
   aero_problem.cc

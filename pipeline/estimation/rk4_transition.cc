@@ -2,13 +2,17 @@
 // then S' = S + X S_L + sum_k P_k E_k.
 #include "estimation/rk4_transition.h"
 
-#include <array>
-
 #include "core/error.h"
-#include "estimation/row_combination.h"
 
-// The products are internal::CombineRows (row_combination.h): the same bits
-// as the plain loops over the terms.
+// The products run on 4 doubles at a time where the processor has AVX2
+// (one clone per instruction set, picked at load time); the arithmetic per
+// element is the same in both clones (no FMA, no reassociation), so the
+// bits are too.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define AEROID_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define AEROID_VECTOR_CLONES
+#endif
 
 namespace aeroid {
 
@@ -33,17 +37,16 @@ void Rk4Transition::Begin(const Sensitivities& s, int num_directions, double dt)
   sum_.resize(kStateSize, width_);
 }
 
-void Rk4Transition::Times(const StateMatrix& a, int width) {
-  std::array<double, kStateSize> x;
-  std::array<const double*, kStateSize> rows;
+AEROID_VECTOR_CLONES void Rk4Transition::Times(const StateMatrix& a, int width) {
   for (int r = 0; r < kStateSize; ++r) {
-    int n = 0;
+    double* __restrict o = k_.row(r).data();
+    for (int c = 0; c < width; ++c) o[c] = 0.0;
     for (int j = 0; j < kStateSize; ++j) {
-      if (a(r, j) == 0.0) continue;
-      x[n] = a(r, j);
-      rows[n++] = z_.row(j).data();
+      const double arj = a(r, j);
+      if (arj == 0.0) continue;
+      const double* __restrict zj = z_.row(j).data();
+      for (int c = 0; c < width; ++c) o[c] += arj * zj[c];
     }
-    internal::CombineRows(nullptr, n, x.data(), rows.data(), width, k_.row(r).data());
   }
 }
 
@@ -92,7 +95,7 @@ std::vector<Rk4Transition::ColumnRun> Rk4Transition::RunsOf(std::span<const int>
   return runs;
 }
 
-void Rk4Transition::Apply(const Sensitivities& s,
+AEROID_VECTOR_CLONES void Rk4Transition::Apply(const Sensitivities& s,
                                                std::span<const ColumnRun> runs,
                                                const std::array<const double*, 4>& g,
                                                Sensitivities* out) const {
@@ -100,18 +103,17 @@ void Rk4Transition::Apply(const Sensitivities& s,
   AEROID_CHECK(out != &s);
   out->resize(kStateSize, nc);
   const double *g0 = g[0], *g1 = g[1], *g2 = g[2], *g3 = g[3];
-  std::array<double, kMaxLive> x;
-  std::array<const double*, kMaxLive> rows;
   for (int r = 0; r < kStateSize; ++r) {
     double* __restrict o = out->row(r).data();
+    const double* __restrict sr = s.row(r).data();
+    for (int c = 0; c < nc; ++c) o[c] = sr[c];
     const double* t = sum_.row(r).data();
-    int n = 0;
     for (int l = 0; l < nl; ++l) {
-      if (t[l] == 0.0) continue;
-      x[n] = t[l];
-      rows[n++] = s.row(live_[l]).data();
+      const double x = t[l];
+      if (x == 0.0) continue;
+      const double* __restrict sl = s.row(live_[l]).data();
+      for (int c = 0; c < nc; ++c) o[c] += x * sl[c];
     }
-    internal::CombineRows(s.row(r).data(), n, x.data(), rows.data(), nc, o);
     for (const ColumnRun& run : runs) {
       AEROID_CHECK(run.slot < nd && run.end <= nc);
       const double p0 = t[nl + run.slot], p1 = t[nl + nd + run.slot],

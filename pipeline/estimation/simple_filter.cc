@@ -10,7 +10,6 @@
 #include "estimation/increment_binding.h"
 #include "estimation/increment_point.h"
 #include "estimation/rk4_transition.h"
-#include "estimation/row_combination.h"
 #include "model/equations_of_motion.h"
 #include "model/frames.h"
 #include "model/increment_forces.h"
@@ -50,23 +49,6 @@ AEROID_VECTOR_CLONES void SparseTimesOf(const M& m, const Sens& s, int nc, Out* 
         live[num_live++] = k;
         break;
       }
-  }
-  if constexpr (kCols == 0) {
-    // Many columns: a row of out at a time, sixteen columns in registers
-    // through all the terms (internal::CombineRows; the same bits).
-    std::array<double, kStateSize> x;
-    std::array<const double*, kStateSize> rows;
-    for (int r = 0; r < m.rows(); ++r) {
-      int terms = 0;
-      for (int t = 0; t < num_live; ++t) {
-        const double a = m(r, live[t]);
-        if (a == 0.0) continue;
-        x[terms] = a;
-        rows[terms++] = s.row(live[t]).data();
-      }
-      internal::CombineRows(nullptr, terms, x.data(), rows.data(), n, out->row(r).data());
-    }
-    return;
   }
   for (int r = 0; r < m.rows(); ++r) {
     double* __restrict o = out->row(r).data();
