@@ -119,6 +119,7 @@ void DaveMlModel::EvaluateWithJacobianOf(const double* inputs_si, double* output
                                          const int* wanted, int num_wanted,
                                          double* jacobian_row_major) const {
   AEROID_CHECK(num_wanted >= 0 && (wanted || num_wanted == 0));
+  for (int q = 0; q < num_wanted; ++q) AEROID_CHECK(wanted[q] >= 0 && wanted[q] < num_inputs());
   static const int kNone = 0;
   JacobianOf(inputs_si, outputs_si, wanted ? wanted : &kNone, num_wanted, jacobian_row_major,
              nullptr);
@@ -128,6 +129,7 @@ void DaveMlModel::EvaluateWithJacobianOf(const double* inputs_si, double* output
                                          const int* wanted, int num_wanted,
                                          double* jacobian_row_major, DaveMlWorkspace* ws) const {
   AEROID_CHECK(num_wanted >= 0 && (wanted || num_wanted == 0) && ws);
+  for (int q = 0; q < num_wanted; ++q) AEROID_CHECK(wanted[q] >= 0 && wanted[q] < num_inputs());
   static const int kNone = 0;
   JacobianOf(inputs_si, outputs_si, wanted ? wanted : &kNone, num_wanted, jacobian_row_major, ws);
 }
