@@ -183,7 +183,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 85));
   app.add_option("--time-budget", budget, "time budget of the search, s (0 = none)");
   app.add_option("--r-timeout", r_timeout, "time limit of the R run, s");
-  app.add_option("--threads", threads, "threads for cross-validation");
+  app.add_option("--threads", threads, "threads of the subset search and of cross-validation");
   app.add_option("--seed", seed, "random seed");
   app.add_option("--leaps-script", script, "path of tools/leaps_compare.R");
   app.add_flag("--skip-r", skip_r, "do not run R's leaps");
@@ -221,11 +221,19 @@ int main(int argc, char** argv) {
   aeroid::SubsetSearchOptions options;
   options.max_size = max_size;
   options.time_budget_s = budget;
+  options.search_threads = threads;
   const auto search = aeroid::FindBestSubsets(total, candidates, {}, options);
   std::cout << fmt::format(
       "F-14 CL: {} maneuvers, N = {} rows, {} of the 85 candidates, truth has {} terms\n",
       maneuvers, rows, candidates.size(), (truth.array() != 0).count());
   std::cout << search.BriefReport() << "\n";
+  if (!search.completed) {  // how far each unproven size is from a proof
+    std::cout << "unproven sizes (best RSS - lower bound on unexplored subsets):";
+    for (const auto& s : search.sizes)
+      if (!s.proven_optimal && !s.best.empty())
+        std::cout << fmt::format(" {}:{:.2e}", s.size, s.best[0].rss - s.rss_lower_bound);
+    std::cout << "\n";
+  }
   if (!search.excluded_dependent.empty()) {
     std::cout << "dependent columns left out (alpha-only functions spanned by both CL(a,M) and "
                  "CL_sweep(a,dSweep); knots the data do not excite):";

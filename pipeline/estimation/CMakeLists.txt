@@ -6,6 +6,8 @@ add_library(aeroid_estimation
   multi_maneuver_lm.cc
   noise_level.cc
   leaps_tree.cc
+  subset_bounds.cc
+  subset_incumbents.cc
   qr_accumulator.cc
   subset_regression.cc
   subset_selection.cc

@@ -2,17 +2,26 @@
 // Each tree level keeps its own row-major R block; a child is made from its
 // parent's block by deleting one column and restoring the triangle with
 // Givens rotations, so every RSS is computed by orthogonal transformations.
+// Every node carries a lower bound per subset size (its RSS, raised by the
+// separable bounds of subset_bounds.h); a size whose bound reaches its
+// threshold is dropped from the node's subtree, and a child is made only if
+// some size in its range is still open.
 #include "estimation/leaps_tree.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <mutex>
+#include <thread>
 
 #include <Eigen/Householder>
 #include <Eigen/QR>
 
 #include "core/error.h"
+#include "estimation/subset_bounds.h"
+#include "estimation/subset_incumbents.h"
 
 namespace aeroid::internal {
 namespace {
@@ -40,42 +49,58 @@ inline void Rotate(double* x, double* y, int n, double c, double s) {
 }
 
 struct Level {
-  std::vector<double> r;     // m x m row-major upper triangle
-  std::vector<double> z;     // m
-  std::vector<int> cand;     // position -> input column index
-  std::vector<double> drop;  // RSS increase of dropping each position
-  std::vector<double> rinv;  // scratch for R^-1
-  int taken = 0;             // index of the child being explored
+  std::vector<double> r;      // m x m row-major upper triangle
+  std::vector<double> z;      // m
+  std::vector<int> cand;      // position -> input column index
+  std::vector<double> drop;   // RSS increase of dropping each position
+  std::vector<double> coef;   // coefficient of each position in the node's full fit
+  std::vector<double> t;      // Schur-test factor of each position (subset_bounds.h)
+  std::vector<double> rinv;   // scratch for R^-1
+  std::vector<double> v;      // scratch for V = R^-1 R^-T
+  std::vector<double> lb;     // per size 0..max_size: lower bound below this node
+  std::vector<double> w[2];   // separable weights of each position (Schur, root)
+  std::vector<int> order[2];  // positions by ascending weight
+  int taken = 0;              // index of the child being explored
 };
 
+// One search tree over sizes win_lo..win_hi (a window): its own levels,
+// best lists and thresholds; sizes outside the window are neither recorded
+// nor used for pruning, so a window's search depends only on the input, the
+// seeds and the window, never on other windows or threads.
 class LeapsTree {
  public:
-  explicit LeapsTree(const LeapsTreeInput& in) : in_(in), m0_(static_cast<int>(in.ids.size())) {
+  LeapsTree(const LeapsTreeInput& in, const Eigen::VectorXd& root_delta,
+            const std::vector<std::vector<RankedSubset>>& seeds,
+            std::chrono::steady_clock::time_point start)
+      : in_(in), m0_(static_cast<int>(in.ids.size())), root_delta_(root_delta), start_(start) {
     out_.best.resize(in.max_size + 1);
     out_.unexplored_lower_bound.assign(in.max_size + 1, kInf);
     out_.evaluated.assign(in.max_size + 1, 0);
     threshold_.assign(in.max_size + 1, kInf);
     levels_.resize(m0_ + 1);
-    start_ = std::chrono::steady_clock::now();
+    for (auto& L : levels_) L.lb.assign(in.max_size + 1, 0.0);
+    for (size_t k = 0; k < seeds.size(); ++k)
+      for (const auto& s : seeds[k]) Insert(static_cast<int>(k), s);
   }
 
-  LeapsTreeOutput Run() {
+  // Searches sizes lo..hi (1 <= lo <= hi < m0, <= max_size); true when the
+  // tree completed, i.e. every size of the window is proven.
+  bool SearchWindow(int lo, int hi) {
+    win_lo_ = lo, win_hi_ = hi;
+    aborted_ = false;
+    fixed_ = 0;
     Level& root = Resize(0, m0_);
     for (int i = 0; i < m0_; ++i) {
       root.cand[i] = i;
       root.z[i] = in_.z[i];
       for (int j = 0; j < m0_; ++j) root.r[i * m0_ + j] = j >= i ? in_.r(i, j) : 0.0;
     }
-    // The empty model (size 0) is unique: settle it here, skip it in the tree.
-    Record(0, in_.base_rss + in_.z.squaredNorm(), 0, 0, -1);
-    empty_recorded_ = true;
-    if (m0_ > 0 && m0_ <= in_.max_size) Record(m0_, in_.base_rss, 0, m0_, -1);
-    Seed();
+    std::fill(root.lb.begin(), root.lb.end(), in_.base_rss);
     Expand(0, m0_, in_.base_rss);
-    out_.unexplored_lower_bound[0] = kInf;
-    out_.completed = !aborted_;
-    return std::move(out_);
+    return !aborted_;
   }
+
+  LeapsTreeOutput& out() { return out_; }
 
  private:
   Level& Resize(int d, int m) {
@@ -86,32 +111,36 @@ class LeapsTree {
       L.z.resize(m);
       L.cand.resize(m);
       L.drop.resize(m);
+      L.coef.resize(m);
+      L.t.resize(m);
+      L.v.resize(static_cast<size_t>(m) * m);
+      for (int h = 0; h < 2; ++h) L.w[h].resize(m), L.order[h].resize(m);
     }
     return L;
   }
 
   bool OutOfTime() {
-    if (in_.time_budget_s <= 0.0 || (out_.nodes_expanded & 63) != 0) return false;
+    if (in_.time_budget_s <= 0.0 || (out_.nodes_expanded & 31) != 0) return false;
     const double s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     return s > in_.time_budget_s;
   }
 
-  void MarkUnexplored(double bound, int lo, int hi) {
-    for (int k = lo; k <= std::min(hi, in_.max_size); ++k)
-      out_.unexplored_lower_bound[k] = std::min(out_.unexplored_lower_bound[k], bound);
+  // lb[k] for sizes lo..hi bounds subsets nobody will look at.
+  void MarkUnexplored(const std::vector<double>& lb, int lo, int hi) {
+    for (int k = std::max(lo, win_lo_); k <= std::min(hi, win_hi_); ++k)
+      out_.unexplored_lower_bound[k] = std::min(out_.unexplored_lower_bound[k], lb[k]);
   }
 
-  bool AnyImprovable(double bound, int lo, int hi) const {
-    for (int k = lo; k <= std::min(hi, in_.max_size); ++k)
-      if (bound < threshold_[k]) return true;
+  bool AnyOpen(const std::vector<double>& lb, int lo, int hi) const {
+    for (int k = std::max(lo, win_lo_); k <= std::min(hi, win_hi_); ++k)
+      if (lb[k] < threshold_[k]) return true;
     return false;
   }
 
   // Records the subset: fixed prefixes along the path to level d, plus the
   // m free columns of level d except position `skip` (-1 = none).
   void Record(int size, double rss, int d, int m, int skip) {
-    if (size == 0 && empty_recorded_) return;
     ++out_.evaluated[size];
     if (!(rss < threshold_[size])) return;
     RankedSubset s;
@@ -140,63 +169,6 @@ class LeapsTree {
     if (static_cast<int>(list.size()) == in_.num_best) threshold_[size] = list.back().rss;
   }
 
-  // Forward selection and backward elimination give every size a good subset
-  // before the tree starts: early thresholds for pruning, and a best-found
-  // answer for every size even if the time budget stops the tree at once.
-  void Seed() {
-    const int m = m0_;
-    Eigen::MatrixXd a = in_.r.triangularView<Eigen::Upper>();
-    Eigen::VectorXd z = in_.z;
-    std::vector<int> chosen;
-    std::vector<bool> used(m, false);
-    Eigen::VectorXd work(m + 1);
-    for (int t = 0; t < m && t < in_.max_size; ++t) {
-      int best = -1;
-      double best_gain = -1.0;
-      for (int j = 0; j < m; ++j) {
-        if (used[j]) continue;
-        const double v2 = a.col(j).tail(m - t).squaredNorm();
-        const double gain = v2 > 0 ? std::pow(a.col(j).tail(m - t).dot(z.tail(m - t)), 2) / v2 : 0;
-        if (gain > best_gain) best_gain = gain, best = j;
-      }
-      used[best] = true;
-      chosen.push_back(in_.ids[best]);
-      Eigen::VectorXd essential;
-      double tau, beta;
-      a.col(best).tail(m - t).makeHouseholder(essential, tau, beta);
-      a.bottomRows(m - t).applyHouseholderOnTheLeft(essential, tau, work.data());
-      z.tail(m - t).applyHouseholderOnTheLeft(essential, tau, work.data());
-      Insert(t + 1, {in_.base_rss + z.tail(m - t - 1).squaredNorm(), chosen});
-    }
-    // Backward: drop the least important column, one at a time.
-    Eigen::MatrixXd r = in_.r.triangularView<Eigen::Upper>();
-    z = in_.z;
-    std::vector<int> ids = in_.ids;
-    double rss = in_.base_rss;
-    for (int k = m; k > 1; --k) {
-      Eigen::MatrixXd rinv =
-          r.triangularView<Eigen::Upper>().solve(Eigen::MatrixXd::Identity(k, k));
-      const Eigen::VectorXd b = rinv * z;
-      int drop = 0;
-      double least = std::numeric_limits<double>::infinity();
-      for (int j = 0; j < k; ++j) {
-        const double inc = b[j] * b[j] / rinv.row(j).squaredNorm();
-        if (inc < least) least = inc, drop = j;
-      }
-      Eigen::MatrixXd h(k, k);  // [R without column drop | z]
-      for (int j = 0, c = 0; j < k; ++j)
-        if (j != drop) h.col(c++) = r.col(j);
-      h.col(k - 1) = z;
-      Eigen::HouseholderQR<Eigen::MatrixXd> qr(h);
-      const Eigen::MatrixXd& q = qr.matrixQR();
-      r = q.topLeftCorner(k - 1, k - 1).triangularView<Eigen::Upper>();
-      z = q.col(k - 1).head(k - 1);
-      rss += q(k - 1, k - 1) * q(k - 1, k - 1);
-      ids.erase(ids.begin() + drop);
-      if (k - 1 <= in_.max_size) Insert(k - 1, {rss, ids});
-    }
-  }
-
   // drop[j] = b_j^2 / ||row j of R^-1||^2 with b = R^-1 z: the RSS increase
   // of deleting column j, from triangular solves on R.
   void ComputeDrops(Level& L, int m) {
@@ -220,6 +192,7 @@ class LeapsTree {
         n2 += xi[j] * xi[j];
       }
       L.drop[i] = b * b / n2;
+      L.coef[i] = b;
     }
   }
 
@@ -237,6 +210,8 @@ class LeapsTree {
     Rotate(&L.z[j], &L.z[j + 1], 1, c, s);
     std::swap(L.cand[j], L.cand[j + 1]);
     std::swap(L.drop[j], L.drop[j + 1]);
+    std::swap(L.coef[j], L.coef[j + 1]);
+    std::swap(L.t[j], L.t[j + 1]);
   }
 
   // Child i of level d: rows/columns i.. of the parent with column i deleted.
@@ -268,31 +243,92 @@ class LeapsTree {
     return ztail * ztail;
   }
 
+  // The node's separable weights (subset_bounds.h) and, per size k below
+  // it, lb[k] = max(lb[k], base + sum of the q smallest weights), q = f+m-k.
+  // Returns how many weight vectors are in use (0..2).
+  int NodeBounds(Level& L, int f, int m, double base, bool schur) {
+    int nw = 0;
+    if (schur) {
+      for (int j = 0; j < m; ++j) L.w[nw][j] = L.t[j] * L.drop[j];
+      ++nw;
+    }
+    if (in_.separable_bounds && root_delta_.size() > 0) {
+      for (int j = 0; j < m; ++j) L.w[nw][j] = root_delta_[L.cand[j]] * L.coef[j] * L.coef[j];
+      ++nw;
+    }
+    const int hi = std::min(f + m - 2, in_.max_size);
+    for (int h = 0; h < nw; ++h) {
+      std::vector<int>& o = L.order[h];
+      const std::vector<double>& w = L.w[h];
+      for (int j = 0; j < m; ++j) o[j] = j;
+      std::sort(o.begin(), o.begin() + m, [&](int a, int b) { return w[a] < w[b]; });
+      double sum = w[o[0]];
+      for (int q = 2; q <= m; ++q) {
+        sum += w[o[q - 1]];
+        const int k = f + m - q;
+        if (k <= hi) L.lb[k] = std::max(L.lb[k], base + sum);
+      }
+    }
+    return nw;
+  }
+
+  // Bounds for the subsets below child i (drops position i, fixes 0..i-1):
+  // the node's, the child's RSS, and base + w_i + the q-1 smallest weights
+  // of the positions after i.
+  void ChildBounds(const Level& L, Level& C, int f, int m, int i, double base, int nw) {
+    const int lo = f + i, hi = std::min(f + m - 2, in_.max_size);
+    const double own = base + L.drop[i];
+    for (int k = lo; k <= hi; ++k) C.lb[k] = std::max(L.lb[k], own);
+    for (int h = 0; h < nw; ++h) {
+      const std::vector<double>& w = L.w[h];
+      double sum = base + w[i];
+      int q = 1;
+      for (int idx = 0; idx < m; ++idx) {
+        const int j = L.order[h][idx];
+        if (j <= i) continue;
+        sum += w[j];
+        ++q;
+        const int k = f + m - q;
+        if (k < lo) break;
+        if (k <= hi) C.lb[k] = std::max(C.lb[k], sum);
+      }
+    }
+  }
+
   void Expand(int d, int m, double base) {
     ++out_.nodes_expanded;
     const int f = fixed_;
+    Level& L = levels_[d];
     if (aborted_ || OutOfTime()) {
       aborted_ = true;
-      MarkUnexplored(base, f, f + m - 1);
+      MarkUnexplored(L.lb, f, f + m - 1);
       return;
     }
     if (m == 0) return;
-    Level& L = levels_[d];
     ComputeDrops(L, m);
-    if (f + m - 1 <= in_.max_size)
+    if (f + m - 1 >= win_lo_ && f + m - 1 <= win_hi_)
       for (int j = 0; j < m; ++j) Record(f + m - 1, base + L.drop[j], d, m, j);
+    if (m < 2 || f + m - 2 < win_lo_ || !AnyOpen(L.lb, f, f + m - 2)) return;
+    const bool schur = in_.separable_bounds && in_.schur_min_free > 0 && m >= in_.schur_min_free;
+    if (schur) SchurTestFactors(L.rinv.data(), m, L.v.data(), L.t.data());
     for (int i = 1; i < m; ++i)  // insertion sort, most important first
       for (int j = i; j > 0 && L.drop[j - 1] < L.drop[j]; --j) SwapAdjacent(L, m, j - 1);
+    const int nw = in_.separable_bounds ? NodeBounds(L, f, m, base, schur) : 0;
     // Children, most promising (smallest bound) first.
     for (int i = m - 2; i >= 0; --i) {
       const int fc = f + i, mc = m - i - 1;
-      if (fc > in_.max_size) continue;
-      const double bound = base + L.drop[i];
-      if (aborted_) {
-        MarkUnexplored(bound, fc, fc + mc - 1);
+      if (fc > win_hi_ || fc > f + m - 2) continue;
+      if (!AnyOpen(L.lb, fc, f + m - 2)) {
+        ++out_.nodes_pruned;
         continue;
       }
-      if (!AnyImprovable(bound, fc, fc + mc - 1)) {
+      Level& C = Resize(d + 1, mc);
+      ChildBounds(L, C, f, m, i, base, nw);
+      if (aborted_) {
+        MarkUnexplored(C.lb, fc, f + m - 2);
+        continue;
+      }
+      if (!AnyOpen(C.lb, fc, f + m - 2)) {
         ++out_.nodes_pruned;
         continue;
       }
@@ -306,13 +342,14 @@ class LeapsTree {
 
   const LeapsTreeInput& in_;
   const int m0_;
+  const Eigen::VectorXd& root_delta_;  // separable weights of the root model (subset_bounds.h)
+  const std::chrono::steady_clock::time_point start_;
   LeapsTreeOutput out_;
   std::vector<double> threshold_;
   std::vector<Level> levels_;
+  int win_lo_ = 0, win_hi_ = -1;
   int fixed_ = 0;
   bool aborted_ = false;
-  bool empty_recorded_ = false;
-  std::chrono::steady_clock::time_point start_;
 };
 
 }  // namespace
@@ -320,7 +357,107 @@ class LeapsTree {
 LeapsTreeOutput RunLeapsTree(const LeapsTreeInput& input) {
   AEROID_CHECK(input.r.rows() == static_cast<Eigen::Index>(input.ids.size()));
   AEROID_CHECK(input.max_size >= 0 && input.max_size <= static_cast<int>(input.ids.size()));
-  return LeapsTree(input).Run();
+  AEROID_CHECK(input.num_threads >= 1);
+  const auto start = std::chrono::steady_clock::now();
+  const int m0 = static_cast<int>(input.ids.size()), kmax = input.max_size;
+  LeapsTreeOutput out;
+  out.best.resize(kmax + 1);
+  out.unexplored_lower_bound.assign(kmax + 1, kInf);
+  out.evaluated.assign(kmax + 1, 0);
+  // The empty model and the full one are unique; the incumbents seed the rest.
+  out.best[0].push_back({input.base_rss + input.z.squaredNorm(), {}});
+  out.evaluated[0] = 1;
+  if (m0 > 0 && m0 <= kmax) {
+    out.best[m0].push_back({input.base_rss, input.ids});
+    out.evaluated[m0] = 1;
+  }
+  if (m0 < 2 || kmax == 0) return out;
+  std::vector<std::vector<RankedSubset>> seeds(kmax + 1);
+  const auto found = FindIncumbents(input.r, input.z, input.base_rss, std::min(kmax, m0 - 1));
+  for (size_t k = 1; k < found.size(); ++k)
+    for (const auto& f : found[k]) {
+      RankedSubset s{f.rss, {}};
+      for (int p : f.positions) s.columns.push_back(input.ids[p]);
+      seeds[k].push_back(std::move(s));
+    }
+  const Eigen::VectorXd delta =
+      input.separable_bounds ? RefinedDropWeights(input.r) : Eigen::VectorXd();
+
+  // Sizes 1..top are searched one window each, claimed from both ends: small
+  // sizes from below, large ones from above (thread 0 prefers the low end,
+  // thread 1 the high end; one thread alternates). A window that completes
+  // proves its size whatever else runs; the first window stopped by the
+  // budget ends its thread.
+  const int top = std::min(kmax, m0 - 1);
+  std::mutex mu;
+  int next_lo = 1, next_hi = top, turns = 0;
+  std::vector<int> owner(kmax + 1, -1);
+  std::vector<char> proven(kmax + 1, 0);
+  const int nt = std::min(input.num_threads, 2);
+  std::vector<std::unique_ptr<LeapsTree>> trees;
+  for (int t = 0; t < nt; ++t)
+    trees.push_back(std::make_unique<LeapsTree>(input, delta, seeds, start));
+  auto work = [&](int t) {
+    for (;;) {
+      int k;
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        if (next_lo > next_hi) return;
+        const bool low = nt == 2 ? t == 0 : (turns++ % 2 == 0);
+        k = low ? next_lo++ : next_hi--;
+        owner[k] = t;
+      }
+      const bool done = trees[t]->SearchWindow(k, k);
+      std::lock_guard<std::mutex> lock(mu);
+      proven[k] = done;
+      if (!done) return;
+    }
+  };
+  if (nt == 1) {
+    work(0);
+  } else {
+    std::thread helper(work, 1);
+    work(0);
+    helper.join();
+  }
+
+  // Root bounds for sizes no window reached: RSS(full) plus the separable
+  // bound of the root model.
+  std::vector<double> root_lb(kmax + 1, input.base_rss);
+  if (delta.size() > 0) {
+    const Eigen::VectorXd b = input.r.triangularView<Eigen::Upper>().solve(input.z);
+    std::vector<double> w(m0);
+    for (int j = 0; j < m0; ++j) w[j] = delta[j] * b[j] * b[j];
+    std::sort(w.begin(), w.end());
+    double sum = 0.0;
+    for (int q = 1; q <= m0; ++q) {
+      sum += w[q - 1];
+      if (m0 - q <= kmax) root_lb[m0 - q] = input.base_rss + sum;
+    }
+  }
+  for (int k = 1; k <= top; ++k) {
+    const int t = owner[k];
+    if (t < 0) {
+      out.best[k] = seeds[k];
+      std::sort(out.best[k].begin(), out.best[k].end(),
+                [](const RankedSubset& a, const RankedSubset& b) { return a.rss < b.rss; });
+      if (static_cast<int>(out.best[k].size()) > input.num_best) out.best[k].resize(input.num_best);
+      out.unexplored_lower_bound[k] = root_lb[k];
+      continue;
+    }
+    LeapsTreeOutput& o = trees[t]->out();
+    out.best[k] = o.best[k];
+    out.unexplored_lower_bound[k] = proven[k] ? kInf : o.unexplored_lower_bound[k];
+  }
+  for (const auto& tree : trees) {
+    const LeapsTreeOutput& o = tree->out();
+    out.nodes_expanded += o.nodes_expanded;
+    out.nodes_pruned += o.nodes_pruned;
+    for (int k = 0; k <= kmax; ++k) out.evaluated[k] += o.evaluated[k];
+  }
+  out.completed = true;
+  for (int k = 1; k <= top; ++k) out.completed = out.completed && proven[k];
+  return out;
 }
 
 }  // namespace aeroid::internal

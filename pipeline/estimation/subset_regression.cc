@@ -45,6 +45,7 @@ bool SubsetSearchOptions::IsValid(std::string* error) const {
   if (!(time_budget_s >= 0.0)) return fail("time_budget_s must be >= 0");
   if (!(dependence_tolerance > 0.0 && dependence_tolerance <= 1e-2))
     return fail("dependence_tolerance must be in (0, 1e-2]");
+  if (search_threads < 1 || search_threads > 64) return fail("search_threads must be in 1..64");
   return true;
 }
 
@@ -104,6 +105,7 @@ SubsetSearchResult FindBestSubsets(const QrAccumulator& problem, const std::vect
   in.max_size = options.max_size < 0 ? m : std::min(options.max_size, m);
   in.num_best = options.num_best;
   in.time_budget_s = options.time_budget_s;
+  in.num_threads = options.search_threads;
   result.rss_full = red.residual_sum_of_squares();
   result.rss_forced_only = result.rss_full + in.z.squaredNorm();
 

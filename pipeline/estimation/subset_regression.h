@@ -41,6 +41,10 @@ struct SubsetSearchOptions {
   // A column whose R-factor pivot is below this fraction of its norm is
   // linearly dependent on the columns before it and is left out. (0, 1e-2]
   double dependence_tolerance = 1e-9;
+  // Threads searching disjoint subset sizes (one tree per size: the result
+  // of a completed search does not depend on it). [1, 64]; more than 2 are
+  // not used.
+  int search_threads = 1;
 
   template <typename V>
   void VisitFields(V& v) {
@@ -49,6 +53,7 @@ struct SubsetSearchOptions {
     v("time_budget_s", time_budget_s, "wall-clock limit of the search, 0 = none", "s");
     v("dependence_tolerance", dependence_tolerance,
       "relative R-factor pivot below which a column counts as dependent, (0, 1e-2]", "");
+    v("search_threads", search_threads, "threads of the subset search, 1..64 (2 used at most)", "");
   }
   bool IsValid(std::string* error) const;
 };
