@@ -7,7 +7,8 @@ aeroid_add_test(aeroid_residual_mask_test
   SOURCES residual_mask_test.cc
   LIBS aeroid_estimation aeroid_test_simulate)
 aeroid_add_test(aeroid_subset_test
-  SOURCES qr_accumulator_test.cc subset_regression_test.cc subset_selection_test.cc subset_excitation_test.cc
+  SOURCES qr_accumulator_test.cc subset_regression_test.cc subset_bounds_test.cc subset_selection_test.cc
+          subset_excitation_test.cc
           subset_colored_t_test.cc
           subset_test_problems.cc
   LIBS aeroid_estimation)

@@ -22,29 +22,67 @@ std::vector<int> Range(int a, int b) {
 }
 
 // Same RSS at every rank; same subset unless the reference has a near tie there.
-void ExpectSameAsExhaustive(const DenseProblem& problem, const std::vector<int>& candidates,
-                            const std::vector<int>& forced, int num_best) {
+SubsetSearchResult ExpectSameAsExhaustive(const DenseProblem& problem,
+                                          const std::vector<int>& candidates,
+                                          const std::vector<int>& forced, int num_best,
+                                          int threads = 1) {
   const QrAccumulator acc = testing::AccumulateInBlocks(problem, 37);
   SubsetSearchOptions options;
   options.num_best = num_best;
+  options.search_threads = threads;
   const SubsetSearchResult got = FindBestSubsets(acc, candidates, forced, options);
   const auto want = testing::ExhaustiveBestSubsets(problem, candidates, forced, num_best);
-  ASSERT_TRUE(got.completed);
-  ASSERT_TRUE(got.excluded_dependent.empty());
-  ASSERT_EQ(got.sizes.size(), want.size());
+  EXPECT_TRUE(got.completed);
+  EXPECT_TRUE(got.excluded_dependent.empty());
+  EXPECT_EQ(got.sizes.size(), want.size());
+  if (got.sizes.size() != want.size()) return got;
   for (size_t k = 0; k < want.size(); ++k) {
     const auto& g = got.sizes[k];
     EXPECT_TRUE(g.proven_optimal);
-    ASSERT_EQ(g.best.size(), want[k].size()) << "size " << k;
+    EXPECT_EQ(g.best.size(), want[k].size()) << "size " << k;
+    if (g.best.size() != want[k].size()) continue;
     for (size_t r = 0; r < want[k].size(); ++r) {
       const double tol = 1e-9 * want[0][0].rss;
       EXPECT_NEAR(g.best[r].rss, want[k][r].rss, tol) << "size " << k << " rank " << r;
       const bool tie_before = r > 0 && want[k][r].rss - want[k][r - 1].rss < tol;
       const bool tie_after = r + 1 < want[k].size() && want[k][r + 1].rss - want[k][r].rss < tol;
-      if (!tie_before && !tie_after)
+      if (!tie_before && !tie_after) {
         EXPECT_EQ(g.best[r].columns, want[k][r].columns) << "size " << k << " rank " << r;
+      }
     }
   }
+  return got;
+}
+
+void ExpectIdentical(const SubsetSearchResult& a, const SubsetSearchResult& b) {
+  ASSERT_EQ(a.sizes.size(), b.sizes.size());
+  for (size_t k = 0; k < a.sizes.size(); ++k) {
+    ASSERT_EQ(a.sizes[k].best.size(), b.sizes[k].best.size()) << "size " << k;
+    for (size_t r = 0; r < a.sizes[k].best.size(); ++r) {
+      EXPECT_EQ(a.sizes[k].best[r].columns, b.sizes[k].best[r].columns) << "size " << k;
+      EXPECT_EQ(a.sizes[k].best[r].rss, b.sizes[k].best[r].rss) << "size " << k;  // bitwise
+    }
+    EXPECT_EQ(a.sizes[k].subsets_evaluated, b.sizes[k].subsets_evaluated) << "size " << k;
+  }
+  EXPECT_EQ(a.nodes_expanded, b.nodes_expanded);
+}
+
+TEST(FindBestSubsets, MatchesExhaustiveSearchAtEverySizeOnCorrelatedProblems) {
+  // Spline-like correlated columns, a sparse truth: most sizes are in the
+  // flat part of the RSS curve, where the per-size bounds do the pruning.
+  for (uint32_t seed : {11u, 12u, 13u}) {
+    SCOPED_TRACE(seed);
+    const DenseProblem problem = testing::CorrelatedProblem(400, 16, 0.9, seed);
+    ExpectSameAsExhaustive(problem, Range(0, 16), {}, seed == 12u ? 3 : 1);
+  }
+  ExpectSameAsExhaustive(testing::CorrelatedProblem(500, 18, 0.95, 14), Range(0, 18), {}, 2);
+}
+
+TEST(FindBestSubsets, GivesIdenticalResultsOnOneAndTwoThreads) {
+  const DenseProblem problem = testing::CorrelatedProblem(400, 17, 0.9, 15);
+  const SubsetSearchResult one = ExpectSameAsExhaustive(problem, Range(0, 17), {}, 2, 1);
+  const SubsetSearchResult two = ExpectSameAsExhaustive(problem, Range(0, 17), {}, 2, 2);
+  ExpectIdentical(one, two);
 }
 
 TEST(FindBestSubsets, MatchesExhaustiveSearchOnRandomProblemsOfUpTo20Candidates) {

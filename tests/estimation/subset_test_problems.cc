@@ -49,6 +49,23 @@ DenseProblem IllConditionedProblem(int n, int p, double condition, uint32_t seed
   return out;
 }
 
+DenseProblem CorrelatedProblem(int n, int p, double rho, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  DenseProblem out;
+  out.x.resize(n, p);
+  const double s = std::sqrt(1.0 - rho * rho);
+  for (int i = 0; i < n; ++i) {
+    out.x(i, 0) = g(rng);
+    for (int j = 1; j < p; ++j) out.x(i, j) = rho * out.x(i, j - 1) + s * g(rng);
+  }
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(p);
+  for (int j = 1; j < p; j += 4) b[j] = (j % 3 ? 0.5 : -0.4);
+  out.y = out.x * b;
+  for (int i = 0; i < n; ++i) out.y[i] += 0.3 * g(rng);
+  return out;
+}
+
 QrAccumulator AccumulateInBlocks(const DenseProblem& problem, int block_rows) {
   QrAccumulator acc(static_cast<int>(problem.x.cols()));
   for (Eigen::Index i = 0; i < problem.x.rows(); i += block_rows) {

@@ -24,6 +24,12 @@ DenseProblem RandomProblem(int n, int p, uint32_t seed);
 // plus pairs of nearly collinear columns.
 DenseProblem IllConditionedProblem(int n, int p, double condition, uint32_t seed);
 
+// n x p design whose neighbouring columns correlate like neighbouring
+// spline knots (corr(x_i, x_j) = rho^|i-j|), a sparse truth on a few
+// columns and noise, so that most sizes sit in the flat part of the RSS
+// curve where many subsets come close (the hard case for the bounds).
+DenseProblem CorrelatedProblem(int n, int p, double rho, uint32_t seed);
+
 QrAccumulator AccumulateInBlocks(const DenseProblem& problem, int block_rows);
 
 // For every size k, the num_best smallest RSS with their subsets (candidate
