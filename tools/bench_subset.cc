@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -222,11 +223,20 @@ int main(int argc, char** argv) {
   options.max_size = max_size;
   options.time_budget_s = budget;
   options.search_threads = threads;
+  const std::clock_t cpu0 = std::clock();
   const auto search = aeroid::FindBestSubsets(total, candidates, {}, options);
+  const double search_cpu_s = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
   std::cout << fmt::format(
       "F-14 CL: {} maneuvers, N = {} rows, {} of the 85 candidates, truth has {} terms\n",
       maneuvers, rows, candidates.size(), (truth.array() != 0).count());
   std::cout << search.BriefReport() << "\n";
+  std::cout << fmt::format("search: {:.3f} s wall, {:.3f} s CPU on {} thread(s)\n", search.seconds,
+                           search_cpu_s, threads);
+  std::cout << "windows (sizes: thread, nodes, wall s, done/stopped):";
+  for (const auto& w : search.windows)
+    std::cout << fmt::format(" [{}-{}: t{} {} {:.2f} {}]", w.min_size, w.max_size, w.thread,
+                             w.nodes_expanded, w.seconds, w.completed ? "done" : "stopped");
+  std::cout << "\n";
   if (!search.completed) {  // how far each unproven size is from a proof
     std::cout << "unproven sizes (best RSS - lower bound on unexplored subsets):";
     for (const auto& s : search.sizes)

@@ -49,18 +49,16 @@ inline void Rotate(double* x, double* y, int n, double c, double s) {
 }
 
 struct Level {
-  std::vector<double> r;      // m x m row-major upper triangle
-  std::vector<double> z;      // m
-  std::vector<int> cand;      // position -> input column index
-  std::vector<double> drop;   // RSS increase of dropping each position
-  std::vector<double> coef;   // coefficient of each position in the node's full fit
-  std::vector<double> t;      // Schur-test factor of each position (subset_bounds.h)
-  std::vector<double> rinv;   // scratch for R^-1
-  std::vector<double> v;      // scratch for V = R^-1 R^-T
-  std::vector<double> lb;     // per size 0..max_size: lower bound below this node
-  std::vector<double> w[2];   // separable weights of each position (Schur, root)
-  std::vector<int> order[2];  // positions by ascending weight
-  int taken = 0;              // index of the child being explored
+  std::vector<double> r;     // m x m row-major upper triangle
+  std::vector<double> z;     // m
+  std::vector<int> cand;     // position -> input column index
+  std::vector<double> drop;  // RSS increase of dropping each position
+  std::vector<double> coef;  // coefficient of each position in the node's full fit
+  std::vector<double> rinv;  // scratch for R^-1
+  std::vector<double> lb;    // per size 0..max_size: lower bound below this node
+  std::vector<double> w;     // separable weight of each position (subset_bounds.h)
+  std::vector<int> order;    // positions by ascending weight
+  int taken = 0;             // index of the child being explored
 };
 
 // One search tree over sizes win_lo..win_hi (a window): its own levels,
@@ -112,9 +110,8 @@ class LeapsTree {
       L.cand.resize(m);
       L.drop.resize(m);
       L.coef.resize(m);
-      L.t.resize(m);
-      L.v.resize(static_cast<size_t>(m) * m);
-      for (int h = 0; h < 2; ++h) L.w[h].resize(m), L.order[h].resize(m);
+      L.w.resize(m);
+      L.order.resize(m);
     }
     return L;
   }
@@ -211,7 +208,6 @@ class LeapsTree {
     std::swap(L.cand[j], L.cand[j + 1]);
     std::swap(L.drop[j], L.drop[j + 1]);
     std::swap(L.coef[j], L.coef[j + 1]);
-    std::swap(L.t[j], L.t[j + 1]);
   }
 
   // Child i of level d: rows/columns i.. of the parent with column i deleted.
@@ -243,55 +239,42 @@ class LeapsTree {
     return ztail * ztail;
   }
 
-  // The node's separable weights (subset_bounds.h) and, per size k below
+  // The node's separable weights w_j = delta_j b_j^2 (delta of the root
+  // model, valid for every sub-model: subset_bounds.h) and, per size k below
   // it, lb[k] = max(lb[k], base + sum of the q smallest weights), q = f+m-k.
-  // Returns how many weight vectors are in use (0..2).
-  int NodeBounds(Level& L, int f, int m, double base, bool schur) {
-    int nw = 0;
-    if (schur) {
-      for (int j = 0; j < m; ++j) L.w[nw][j] = L.t[j] * L.drop[j];
-      ++nw;
+  void NodeBounds(Level& L, int f, int m, double base) {
+    for (int j = 0; j < m; ++j) L.w[j] = root_delta_[L.cand[j]] * L.coef[j] * L.coef[j];
+    std::vector<int>& o = L.order;
+    for (int j = 0; j < m; ++j) o[j] = j;
+    std::sort(o.begin(), o.begin() + m, [&](int a, int b) { return L.w[a] < L.w[b]; });
+    const int hi = std::min(f + m - 2, win_hi_);
+    double sum = L.w[o[0]];
+    for (int q = 2; q <= m; ++q) {
+      sum += L.w[o[q - 1]];
+      const int k = f + m - q;
+      if (k < win_lo_) break;
+      if (k <= hi) L.lb[k] = std::max(L.lb[k], base + sum);
     }
-    if (in_.separable_bounds && root_delta_.size() > 0) {
-      for (int j = 0; j < m; ++j) L.w[nw][j] = root_delta_[L.cand[j]] * L.coef[j] * L.coef[j];
-      ++nw;
-    }
-    const int hi = std::min(f + m - 2, in_.max_size);
-    for (int h = 0; h < nw; ++h) {
-      std::vector<int>& o = L.order[h];
-      const std::vector<double>& w = L.w[h];
-      for (int j = 0; j < m; ++j) o[j] = j;
-      std::sort(o.begin(), o.begin() + m, [&](int a, int b) { return w[a] < w[b]; });
-      double sum = w[o[0]];
-      for (int q = 2; q <= m; ++q) {
-        sum += w[o[q - 1]];
-        const int k = f + m - q;
-        if (k <= hi) L.lb[k] = std::max(L.lb[k], base + sum);
-      }
-    }
-    return nw;
   }
 
   // Bounds for the subsets below child i (drops position i, fixes 0..i-1):
   // the node's, the child's RSS, and base + w_i + the q-1 smallest weights
-  // of the positions after i.
-  void ChildBounds(const Level& L, Level& C, int f, int m, int i, double base, int nw) {
-    const int lo = f + i, hi = std::min(f + m - 2, in_.max_size);
+  // of the positions after i (every such subset drops i and q-1 of those).
+  void ChildBounds(const Level& L, Level& C, int f, int m, int i, double base, bool weights) {
+    const int lo = std::max(f + i, win_lo_), hi = std::min(f + m - 2, win_hi_);
     const double own = base + L.drop[i];
     for (int k = lo; k <= hi; ++k) C.lb[k] = std::max(L.lb[k], own);
-    for (int h = 0; h < nw; ++h) {
-      const std::vector<double>& w = L.w[h];
-      double sum = base + w[i];
-      int q = 1;
-      for (int idx = 0; idx < m; ++idx) {
-        const int j = L.order[h][idx];
-        if (j <= i) continue;
-        sum += w[j];
-        ++q;
-        const int k = f + m - q;
-        if (k < lo) break;
-        if (k <= hi) C.lb[k] = std::max(C.lb[k], sum);
-      }
+    if (!weights) return;
+    double sum = base + L.w[i];
+    int q = 1;
+    for (int idx = 0; idx < m; ++idx) {
+      const int j = L.order[idx];
+      if (j <= i) continue;
+      sum += L.w[j];
+      ++q;
+      const int k = f + m - q;
+      if (k < lo) break;
+      if (k <= hi) C.lb[k] = std::max(C.lb[k], sum);
     }
   }
 
@@ -309,11 +292,10 @@ class LeapsTree {
     if (f + m - 1 >= win_lo_ && f + m - 1 <= win_hi_)
       for (int j = 0; j < m; ++j) Record(f + m - 1, base + L.drop[j], d, m, j);
     if (m < 2 || f + m - 2 < win_lo_ || !AnyOpen(L.lb, f, f + m - 2)) return;
-    const bool schur = in_.separable_bounds && in_.schur_min_free > 0 && m >= in_.schur_min_free;
-    if (schur) SchurTestFactors(L.rinv.data(), m, L.v.data(), L.t.data());
     for (int i = 1; i < m; ++i)  // insertion sort, most important first
       for (int j = i; j > 0 && L.drop[j - 1] < L.drop[j]; --j) SwapAdjacent(L, m, j - 1);
-    const int nw = in_.separable_bounds ? NodeBounds(L, f, m, base, schur) : 0;
+    const bool weights = root_delta_.size() > 0;
+    if (weights) NodeBounds(L, f, m, base);
     // Children, most promising (smallest bound) first.
     for (int i = m - 2; i >= 0; --i) {
       const int fc = f + i, mc = m - i - 1;
@@ -323,7 +305,7 @@ class LeapsTree {
         continue;
       }
       Level& C = Resize(d + 1, mc);
-      ChildBounds(L, C, f, m, i, base, nw);
+      ChildBounds(L, C, f, m, i, base, weights);
       if (aborted_) {
         MarkUnexplored(C.lb, fc, f + m - 2);
         continue;
@@ -383,14 +365,26 @@ LeapsTreeOutput RunLeapsTree(const LeapsTreeInput& input) {
   const Eigen::VectorXd delta =
       input.separable_bounds ? RefinedDropWeights(input.r) : Eigen::VectorXd();
 
-  // Sizes 1..top are searched one window each, claimed from both ends: small
-  // sizes from below, large ones from above (thread 0 prefers the low end,
-  // thread 1 the high end; one thread alternates). A window that completes
-  // proves its size whatever else runs; the first window stopped by the
-  // budget ends its thread.
-  const int top = std::min(kmax, m0 - 1);
+  // Sizes 1..top are searched in windows of sizes, a fixed partition so that
+  // each window's tree, and so every result, is the same whatever the
+  // thread count: from below, widths 8, 4, 2, then single sizes up to the
+  // middle (small subsets share the long descent from the full model, so
+  // one tree for several is cheaper than one each); from above, single
+  // sizes. Thread 0 takes the low windows in ascending order, thread 1 the
+  // high ones in descending order, each going on with the other list when
+  // its own is done; one thread alternates. A window that completes proves
+  // its sizes; the first window stopped by the budget ends its thread.
+  const int top = std::min(kmax, m0 - 1), mid = (top + 1) / 2;
+  std::vector<std::pair<int, int>> low, high;
+  for (int lo = 1, width = 8; lo <= mid; width = std::max(1, width / 2)) {
+    const int hi = std::min(mid, lo + width - 1);
+    low.emplace_back(lo, hi);
+    lo = hi + 1;
+  }
+  for (int k = top; k > mid; --k) high.emplace_back(k, k);
   std::mutex mu;
-  int next_lo = 1, next_hi = top, turns = 0;
+  size_t next_low = 0, next_high = 0;
+  int turns = 0;
   std::vector<int> owner(kmax + 1, -1);
   std::vector<char> proven(kmax + 1, 0);
   const int nt = std::min(input.num_threads, 2);
@@ -399,17 +393,28 @@ LeapsTreeOutput RunLeapsTree(const LeapsTreeInput& input) {
     trees.push_back(std::make_unique<LeapsTree>(input, delta, seeds, start));
   auto work = [&](int t) {
     for (;;) {
-      int k;
+      std::pair<int, int> w;
       {
         std::lock_guard<std::mutex> lock(mu);
-        if (next_lo > next_hi) return;
-        const bool low = nt == 2 ? t == 0 : (turns++ % 2 == 0);
-        k = low ? next_lo++ : next_hi--;
-        owner[k] = t;
+        const bool low_left = next_low < low.size(), high_left = next_high < high.size();
+        if (!low_left && !high_left) return;
+        bool take_low = nt == 2 ? t == 0 : (turns++ % 2 == 0);
+        if (!low_left) take_low = false;
+        if (!high_left) take_low = true;
+        w = take_low ? low[next_low++] : high[next_high++];
+        for (int k = w.first; k <= w.second; ++k) owner[k] = t;
       }
-      const bool done = trees[t]->SearchWindow(k, k);
+      const auto t0 = std::chrono::steady_clock::now();
+      const int64_t n0 = trees[t]->out().nodes_expanded;
+      const bool done = trees[t]->SearchWindow(w.first, w.second);
+      SubsetSearchWindow report;
+      report.min_size = w.first, report.max_size = w.second, report.thread = t;
+      report.nodes_expanded = trees[t]->out().nodes_expanded - n0;
+      report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      report.completed = done;
       std::lock_guard<std::mutex> lock(mu);
-      proven[k] = done;
+      out.windows.push_back(report);
+      for (int k = w.first; k <= w.second; ++k) proven[k] = done;
       if (!done) return;
     }
   };
@@ -457,6 +462,10 @@ LeapsTreeOutput RunLeapsTree(const LeapsTreeInput& input) {
   }
   out.completed = true;
   for (int k = 1; k <= top; ++k) out.completed = out.completed && proven[k];
+  std::sort(out.windows.begin(), out.windows.end(),
+            [](const SubsetSearchWindow& a, const SubsetSearchWindow& b) {
+              return a.min_size < b.min_size;
+            });
   return out;
 }
 

@@ -20,11 +20,9 @@ struct LeapsTreeInput {
   int max_size = 0;       // largest subset size of interest, <= m
   int num_best = 1;
   double time_budget_s = 0.0;  // 0 = none
-  // Per-size separable bounds (subset_bounds.h): the refined weights of the
-  // root model, and Schur-test weights at nodes with at least this many free
-  // columns (0 = never). Off: every size below a node is bounded by its RSS.
+  // Per-size separable bounds (subset_bounds.h, the refined weights of the
+  // root model); off: every size below a node is bounded by its RSS alone.
   bool separable_bounds = true;
-  int schur_min_free = 12;
   int num_threads = 1;  // 1 or 2 (more are not used)
 };
 
@@ -35,6 +33,7 @@ struct LeapsTreeOutput {
   int64_t nodes_expanded = 0;
   int64_t nodes_pruned = 0;
   bool completed = true;
+  std::vector<SubsetSearchWindow> windows;  // ascending sizes
 };
 
 LeapsTreeOutput RunLeapsTree(const LeapsTreeInput& input);

@@ -113,6 +113,7 @@ SubsetSearchResult FindBestSubsets(const QrAccumulator& problem, const std::vect
   result.completed = tree.completed;
   result.nodes_expanded = tree.nodes_expanded;
   result.nodes_pruned = tree.nodes_pruned;
+  result.windows = tree.windows;
   result.sizes.resize(in.max_size + 1);
   for (int k = 0; k <= in.max_size; ++k) {
     SubsetSizeResult& s = result.sizes[k];

@@ -73,6 +73,17 @@ struct SubsetSizeResult {
   int64_t subsets_evaluated = 0;   // subsets of this size whose RSS was computed
 };
 
+// One tree of the search: the sizes it searched (sizes are searched in
+// windows, a fixed partition of 1..max size, so results do not depend on the
+// thread count), its work, and whether it completed (proving those sizes).
+struct SubsetSearchWindow {
+  int min_size = 0, max_size = 0;
+  int thread = 0;
+  int64_t nodes_expanded = 0;
+  double seconds = 0.0;  // wall clock
+  bool completed = false;
+};
+
 struct SubsetSearchResult {
   std::vector<int> candidates;  // searched (after dropping dependent ones)
   std::vector<int> forced;      // always in the model
@@ -86,7 +97,8 @@ struct SubsetSearchResult {
   int64_t nodes_expanded = 0;
   int64_t nodes_pruned = 0;
   double seconds = 0.0;
-  bool completed = false;  // false: stopped by the time budget
+  bool completed = false;                   // false: stopped by the time budget
+  std::vector<SubsetSearchWindow> windows;  // ascending sizes; not stored in artifacts
 
   int num_proven() const;
   std::string BriefReport() const;
