@@ -35,7 +35,10 @@ inline void MakeGivens(double a, double b, double* c, double* s) {
     *s = 0.0;
     return;
   }
-  const double r = std::hypot(a, b);
+  // sqrt(a^2 + b^2) without std::hypot's care for overflow (a fifth of the
+  // search's time) where the squares cannot overflow or underflow.
+  const double big = std::max(std::abs(a), std::abs(b));
+  const double r = big > 1e-150 && big < 1e150 ? std::sqrt(a * a + b * b) : std::hypot(a, b);
   *c = a / r;
   *s = b / r;
 }
