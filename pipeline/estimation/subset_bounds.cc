@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -74,8 +75,11 @@ Eigen::VectorXd RefinedDropWeights(const Eigen::MatrixXd& r) {
   const Eigen::MatrixXd c = sd.cwiseInverse().asDiagonal() * v * sd.cwiseInverse().asDiagonal();
 
   // Start: the Schur-test factors, pulled inside the feasible set.
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rinv_rows = rinv;
+  std::vector<double> v_scratch(static_cast<size_t>(m) * m), schur(m);
+  SchurTestFactors(rinv_rows.data(), m, v_scratch.data(), schur.data());
   Eigen::VectorXd x(m);
-  for (int j = 0; j < m; ++j) x[j] = std::log(0.5 / c.row(j).cwiseAbs().sum());
+  for (int j = 0; j < m; ++j) x[j] = std::log(0.5 * schur[j]);
   // Barrier ascent of sum_j x_j + mu log det(I - Q), x = log t, Q = T^1/2 C T^1/2.
   // With M = (I - Q)^-1: gradient 1 - mu (M_jj - 1), Hessian -mu M o (M - I)
   // (Hadamard product of positive definite matrices: concave), damped Newton.

@@ -25,11 +25,13 @@
 // cost(D) >= sum t_j drop_j, drop_j = b_j^2 / V_jj the exact cost of dropping
 // j alone, and Delta <= L is equivalent to lambda_max(T^1/2 C T^1/2) <= 1 with
 // C the correlation matrix of V. Two choices of t:
-//  - Schur test (no eigenvalues, cheap at every node): t_j = 1 / sum_k |C_jk|.
+//  - Schur test (no eigenvalues): t_j = 1 / sum_k |C_jk|.
 //    For a symmetric A and any x > 0, lambda_max(A) <= max_j (1/x_j) sum_k
 //    |A_jk| x_k; with A = T^1/2 C T^1/2 and x_k = t_k^-1/2 every row gives
 //    t_j sum_k |C_jk| = 1.
-//  - Refined (once, at the root): start from the Schur t, raise it by a
+//  - Refined (once, for the full model; what the search uses, as Schur
+//    factors at every node cost more than they pruned on the F-14 CL
+//    case): start from the Schur t, raise it by a
 //    barrier ascent of sum_j log t_j, then divide by the computed
 //    lambda_max(T^1/2 C T^1/2) times a safety factor, so the final t
 //    satisfies the condition whatever the ascent did.

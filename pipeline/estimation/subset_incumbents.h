@@ -3,8 +3,9 @@
 // and a replacement (exchange) search from each, which swaps one column in
 // for one column out while the RSS falls. They give every size a tight
 // threshold from the first node on, and a best-found answer if the time
-// budget stops the tree at once. Heuristics only: nothing here is claimed
-// optimal; the tree proves or improves them.
+// budget stops the tree at once. A third start for size k is the best
+// subset found for k-1 plus forward selection's next column. Heuristics
+// only: nothing here is claimed optimal; the tree proves or improves them.
 #pragma once
 
 #include <vector>

@@ -12,15 +12,26 @@
 // The search tree: a node holds the model M = F + C (F fixed in, C free) and
 // its R factor with F projected out. Its children drop one free variable each:
 // child i drops c_i and fixes c_1..c_{i-1}, which partitions the proper
-// subsets of M. RSS(M) bounds every subset below it, so a child whose bound is
-// no better than the num_best-th best RSS of every size it holds is pruned. At
-// every node the free variables are sorted by the RSS increase of dropping
-// them (most important first; drops are read from R^-1 by triangular solves,
-// the reordering is done by adjacent Givens swaps) and children are visited
-// most promising first, so good subsets are found early and bounds bite.
+// subsets of M. Every node carries a lower bound per subset size below it:
+// RSS(M), raised by a separable bound (subset_bounds.h: a proven lower bound
+// on the cost of dropping any q columns, from a diagonal below X'X computed
+// once for the full model); a size whose bound reaches its num_best-th best
+// RSS is dropped from the node's subtree, and a child is made only if some
+// size in its range is still open. At every node the free variables are
+// sorted by the RSS increase of dropping them (most important first; drops
+// are read from R^-1 by triangular solves, the reordering is done by
+// adjacent Givens swaps) and children are visited most promising first.
+// Before any tree, every size gets good subsets from forward selection,
+// backward elimination and a replacement search from each
+// (subset_incumbents.h), so thresholds are tight from the first node on.
+// Sizes are searched in windows, one tree each, a fixed partition of
+// 1..max size (from below widths 8, 4, 2, then single sizes; from above
+// single sizes), claimed from both ends by up to two threads: a window's
+// tree depends only on the problem and the window, so a completed search
+// gives the same subsets, RSS and node counts on one thread or two.
 // Under a time budget the search stops and every size says whether its result
-// is proven optimal (no unexplored node could beat it) or the best found, with
-// a lower bound on the RSS of any unexplored subset of that size.
+// is proven optimal (its window completed) or the best found, with a lower
+// bound on the RSS of any unexplored subset of that size.
 #pragma once
 
 #include <cstdint>

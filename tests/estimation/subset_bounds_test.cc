@@ -68,7 +68,7 @@ void ExpectBoundHoldsForEveryDropSet(const testing::DenseProblem& p, const Eigen
   EXPECT_GT(tight, 0);
 }
 
-TEST(SeparableDropBound, SchurTestFactorsBoundTheCostOfDroppingEverySet) {
+TEST(SubsetSeparableDropBound, SchurTestFactorsBoundTheCostOfDroppingEverySet) {
   for (uint32_t seed : {1u, 2u, 3u}) {
     SCOPED_TRACE(seed);
     const auto p = testing::CorrelatedProblem(300, 10, 0.85, seed);
@@ -89,7 +89,7 @@ TEST(SeparableDropBound, SchurTestFactorsBoundTheCostOfDroppingEverySet) {
   }
 }
 
-TEST(SeparableDropBound, RefinedWeightsAreBelowTheGramMatrixAndBoundEveryDropSet) {
+TEST(SubsetSeparableDropBound, RefinedWeightsAreBelowTheGramMatrixAndBoundEveryDropSet) {
   for (uint32_t seed : {4u, 5u, 6u}) {
     SCOPED_TRACE(seed);
     const auto p = testing::CorrelatedProblem(300, 11, 0.9, seed);
@@ -118,7 +118,7 @@ TEST(SeparableDropBound, RefinedWeightsAreBelowTheGramMatrixAndBoundEveryDropSet
   }
 }
 
-TEST(ExchangeSearch, ReportsTheTrueRssAndEndsWhereNoSingleSwapImproves) {
+TEST(SubsetExchangeSearch, ReportsTheTrueRssAndEndsWhereNoSingleSwapImproves) {
   const auto p = testing::CorrelatedProblem(250, 12, 0.8, 7);
   const Reduced red = Reduce(p);
   for (int k : {1, 3, 6, 11}) {
