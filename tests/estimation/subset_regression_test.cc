@@ -146,6 +146,9 @@ TEST(FindBestSubsets, RejectsBadColumnListsWithAnInputError) {
   SubsetSearchOptions bad;
   bad.num_best = 0;
   EXPECT_THROW(FindBestSubsets(acc, {0, 1}, {}, bad), InputError);
+  SubsetSearchOptions no_threads;
+  no_threads.search_threads = 0;
+  EXPECT_THROW(FindBestSubsets(acc, {0, 1}, {}, no_threads), InputError);
 }
 
 }  // namespace
