@@ -20,6 +20,10 @@ struct LeapsTreeInput {
   int max_size = 0;       // largest subset size of interest, <= m
   int num_best = 1;
   double time_budget_s = 0.0;  // 0 = none
+  // Per-size separable bounds (subset_bounds.h, the refined weights of the
+  // root model); off: every size below a node is bounded by its RSS alone.
+  bool separable_bounds = true;
+  int num_threads = 1;  // 1 or 2 (more are not used)
 };
 
 struct LeapsTreeOutput {
@@ -29,6 +33,7 @@ struct LeapsTreeOutput {
   int64_t nodes_expanded = 0;
   int64_t nodes_pruned = 0;
   bool completed = true;
+  std::vector<SubsetSearchWindow> windows;  // ascending sizes
 };
 
 LeapsTreeOutput RunLeapsTree(const LeapsTreeInput& input);
