@@ -29,8 +29,8 @@ case "${AEROID_SANITIZE:-0}" in
     build=${AEROID_BUILD_DIR:-build-tsan}
     targets=(--target aeroid_core_test aeroid_artifact_test aeroid_ingest_stage_test
              aeroid_kinematic_stage_test aeroid_estimate_stage_test aeroid_simulate_test
-             aeroid_reproducible_test)
-    tests=(-R '^(Parallel|Artifact|PublishBatch|IngestStage|KinematicStage|Estimate|SimulateTest|Reproducible)\.')
+             aeroid_reproducible_test aeroid_subset_test)
+    tests=(-R '^(Parallel|Artifact|PublishBatch|IngestStage|KinematicStage|Estimate|SimulateTest|Reproducible|FindBestSubsets|Subset[A-Za-z]*)\.')
     # Under TSan the turbulent kinematic fit and the every-stage byte test
     # take over 10 min each on 2 shared cores (no race reported in that time).
     timeout=3600
