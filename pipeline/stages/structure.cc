@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/parallel.h"
 #include "core/sha256.h"
 #include "estimation/calibration.h"
 #include "estimation/increment_binding.h"
@@ -133,6 +134,9 @@ SubsetSelectionOptions StructureOptions::Selection() const {
   s.search.num_best = num_best;
   s.search.time_budget_s = time_budget_s;
   s.search.dependence_tolerance = dependence_tolerance;
+  // The search's size windows run on up to two threads (a completed search
+  // gives the same subsets on any number).
+  s.search.search_threads = std::clamp(ResolveThreadCount(num_threads), 1, 64);
   s.size.recommend = recommend;
   s.size.colored_t_min = colored_t_min;
   s.size.cv_one_standard_error = cv_one_standard_error;
