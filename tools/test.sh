@@ -30,7 +30,8 @@ case "${AEROID_SANITIZE:-0}" in
     targets=(--target aeroid_core_test aeroid_artifact_test aeroid_ingest_stage_test
              aeroid_kinematic_stage_test aeroid_estimate_stage_test aeroid_simulate_test
              aeroid_reproducible_test aeroid_subset_test)
-    tests=(-R '^(Parallel|Artifact|PublishBatch|IngestStage|KinematicStage|Estimate|SimulateTest|Reproducible|FindBestSubsets|Subset[A-Za-z]*)\.')
+    tests=(-R '^(Parallel|Artifact|PublishBatch|IngestStage|KinematicStage|Estimate|SimulateTest|Reproducible|FindBestSubsets|Subset[A-Za-z]*)\.'
+           -E '^FindBestSubsets\.UnderATimeBudget')  # a wall-clock bound TSan's slowdown breaks
     # Under TSan the turbulent kinematic fit and the every-stage byte test
     # take over 10 min each on 2 shared cores (no race reported in that time).
     timeout=3600
