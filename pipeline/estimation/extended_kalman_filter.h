@@ -44,6 +44,7 @@
 #include <ceres/jet.h>
 #include <Eigen/Core>
 
+#include "estimation/jet_kernels.h"
 #include "estimation/kinematic_force_model.h"
 #include "estimation/kinematic_model.h"
 
@@ -163,8 +164,11 @@ int NonZeroIndices(const Eigen::Matrix<T, 7, N>& c, int j, int ns,
 // Sequential scalar update (exact for a diagonal measurement noise) with a
 // measurement row whose non-zero entries are row(a) at states nz[a], a <
 // nnz, on the first ns states: pc = P c', s = c P c' + r2, x += pc e / s,
-// P -= pc pc' / s (lower half, mirrored). Returns s. Used by the outputs and
-// the force pseudo-measurements alike.
+// P -= pc pc' / s. Returns s. Used by the outputs and the force
+// pseudo-measurements alike. Reads and writes only the lower half of P (the
+// upper half is stale afterwards: MirrorLower before anything reads it), so
+// a sample's updates mirror P once instead of once each; the lower half holds
+// the very numbers the mirrored update gave.
 template <typename T, int N, typename Row>
 T ScalarUpdate(const std::array<int, kKinAllStates>& nz, int nnz, const Row& row, const T& e,
                const T& r2, int ns, Eigen::Matrix<T, N, 1>* x_inout,
@@ -174,20 +178,26 @@ T ScalarUpdate(const std::array<int, kKinAllStates>& nz, int nnz, const Row& row
   Eigen::Matrix<T, N, 1> pc = Eigen::Matrix<T, N, 1>::Zero();
   for (int a = 0; a < nnz; ++a) {
     const T& ca = row(a);
-    for (int r = 0; r < ns; ++r) pc[r] += p(r, nz[a]) * ca;
+    const int q = nz[a];
+    for (int r = 0; r < ns; ++r) AddProduct(&pc[r], r >= q ? p(r, q) : p(q, r), ca);
   }
   T s = r2;
-  for (int a = 0; a < nnz; ++a) s += row(a) * pc[nz[a]];
+  for (int a = 0; a < nnz; ++a) AddProduct(&s, row(a), pc[nz[a]]);
   const T s_inv = T(1.0) / s;
   for (int r = 0; r < ns; ++r) {
     const T k = pc[r] * s_inv;
-    x[r] += k * e;
-    for (int q = 0; q <= r; ++q) {
-      p(r, q) -= k * pc[q];
-      p(q, r) = p(r, q);
-    }
+    AddProduct(&x[r], k, e);
+    for (int q = 0; q <= r; ++q) SubProduct(&p(r, q), k, pc[q]);
   }
   return s;
+}
+
+// Copies the lower half of P's first ns rows and columns to the upper.
+template <typename T, int N>
+void MirrorLower(int ns, Eigen::Matrix<T, N, N>* p_inout) {
+  Eigen::Matrix<T, N, N>& p = *p_inout;
+  for (int q = 1; q < ns; ++q)
+    for (int r = 0; r < q; ++r) p(r, q) = p(q, r);
 }
 
 // Kinematic block: P <- Phi P Phi' + dt^2 G diag(sigma^2) G' with Phi = I + B,
@@ -197,16 +207,26 @@ T ScalarUpdate(const std::array<int, kKinAllStates>& nz, int nnz, const Row& row
 // formula otherwise. With N > 7 (gust states 7..ns-1, which the kinematics do
 // not depend on) the cross block becomes Phi P_kg; the gust block is left to
 // the caller.
+//
+// Every sum skips the terms with a constant-zero factor (the zeros of Ad, B
+// and G: B has 26 non-zero entries of 35 in the active columns, G 17 of 42):
+// such a term is an exact zero in the value and every derivative, and a sum
+// that starts at +0 or at a non-zero value does not change by adding one, so
+// the result is bitwise that of the dense sums, at a third fewer products.
 template <typename T, int N>
 void PropagateCovariance(const Eigen::Matrix<T, 7, 7>& ad, const Eigen::Matrix<T, 7, 6>& gm,
                          const std::array<double, kKinInputs>& sigma, const T& dt,
                          Eigen::Matrix<T, N, N>* p_inout, int ns = N) {
   using Mat7 = Eigen::Matrix<T, 7, 7>;
+  std::array<std::array<bool, 7>, 7> ad_nz;  // ad_nz[r][q]: ad(r, q) not constant zero
   std::array<int, 7> act;
   int na = 0;
   for (int q = 0; q < 7; ++q) {
     bool zero = true;
-    for (int r = 0; r < 7 && zero; ++r) zero = IsConstantZero(ad(r, q));
+    for (int r = 0; r < 7; ++r) {
+      ad_nz[r][q] = !IsConstantZero(ad(r, q));
+      zero &= !ad_nz[r][q];
+    }
     if (!zero) act[na++] = q;
   }
   Mat7 b = ad;  // columns outside `act` are zero
@@ -214,31 +234,49 @@ void PropagateCovariance(const Eigen::Matrix<T, 7, 7>& ad, const Eigen::Matrix<T
     const int j = act[jj];
     for (int r = 0; r < 7; ++r) {
       T sum(0.0);
-      for (int kk = 0; kk < na; ++kk) sum += ad(r, act[kk]) * ad(act[kk], j);
+      for (int kk = 0; kk < na; ++kk)
+        if (ad_nz[r][act[kk]] && ad_nz[act[kk]][j]) AddProduct(&sum, ad(r, act[kk]), ad(act[kk], j));
       b(r, j) += T(0.5) * sum;
     }
   }
+  // Per row of B, its non-zero entries among the active columns.
+  std::array<std::array<int, 7>, 7> b_nz;
+  std::array<int, 7> b_nnz{};
+  for (int r = 0; r < 7; ++r)
+    for (int kk = 0; kk < na; ++kk)
+      if (!IsConstantZero(b(r, act[kk]))) b_nz[r][b_nnz[r]++] = act[kk];
   Eigen::Matrix<T, N, N>& p = *p_inout;
   Eigen::Matrix<T, 7, N> bp;  // B P, on the first ns columns
   for (int r = 0; r < 7; ++r)
     for (int q = 0; q < ns; ++q) {
       T sum(0.0);
-      for (int kk = 0; kk < na; ++kk) sum += b(r, act[kk]) * p(act[kk], q);
+      for (int kk = 0; kk < b_nnz[r]; ++kk) AddProduct(&sum, b(r, b_nz[r][kk]), p(b_nz[r][kk], q));
       bp(r, q) = sum;
     }
-  std::array<int, kKinInputs> in;
-  int ni = 0;
-  for (int a = 0; a < kKinInputs; ++a)
-    if (sigma[a] > 0.0) in[ni++] = a;
+  // Per row of G, its non-zero entries among the inputs with noise.
+  std::array<std::array<int, kKinInputs>, 7> g_nz;
+  std::array<int, 7> g_nnz{};
+  for (int r = 0; r < 7; ++r)
+    for (int a = 0; a < kKinInputs; ++a)
+      if (sigma[a] > 0.0 && !IsConstantZero(gm(r, a))) g_nz[r][g_nnz[r]++] = a;
   Mat7 out;
   for (int r = 0; r < 7; ++r)
     for (int q = 0; q <= r; ++q) {
       T sum = p(r, q) + bp(r, q) + bp(q, r);
-      for (int kk = 0; kk < na; ++kk) sum += bp(r, act[kk]) * b(q, act[kk]);
+      for (int kk = 0; kk < b_nnz[q]; ++kk) AddProduct(&sum, bp(r, b_nz[q][kk]), b(q, b_nz[q][kk]));
       T noise(0.0);
-      for (int aa = 0; aa < ni; ++aa) {
-        const double s2 = sigma[in[aa]] * sigma[in[aa]];
-        noise += gm(r, in[aa]) * gm(q, in[aa]) * s2;
+      // The inputs both rows depend on (ascending in each list, as the dense sum).
+      for (int ar = 0, aq = 0; ar < g_nnz[r] && aq < g_nnz[q];) {
+        const int a = g_nz[r][ar];
+        if (a < g_nz[q][aq]) {
+          ++ar;
+        } else if (a > g_nz[q][aq]) {
+          ++aq;
+        } else {
+          const double s2 = sigma[a] * sigma[a];
+          AddScaledProduct(&noise, gm(r, a), gm(q, a), s2);
+          ++ar, ++aq;
+        }
       }
       out(r, q) = sum + dt * dt * noise;
     }
@@ -255,16 +293,17 @@ void PropagateCovariance(const Eigen::Matrix<T, 7, 7>& ad, const Eigen::Matrix<T
 
 // Gust block of the propagation: rows and columns 7.. of P scaled by each
 // gust's transition phi_a (P <- Phi P Phi' with Phi diagonal there), then the
-// gust noise q_a added on the diagonal.
+// gust noise q_a added on the diagonal. Rows and columns from ns on (states
+// not in use) stay zero.
 template <typename T, int N>
 void PropagateGustCovariance(const std::array<double, kKinGusts>& phi,
                              const std::array<double, kKinGusts>& q,
-                             Eigen::Matrix<T, N, N>* p_inout) {
+                             Eigen::Matrix<T, N, N>* p_inout, int ns = N) {
   Eigen::Matrix<T, N, N>& p = *p_inout;
   for (int a = 0; a < kKinGusts; ++a) {
     const int r = kKinStates + a;
-    for (int c = 0; c < N; ++c) p(r, c) *= phi[a];
-    for (int c = 0; c < N; ++c) p(c, r) *= phi[a];
+    for (int c = 0; c < ns; ++c) p(r, c) *= phi[a];
+    for (int c = 0; c < ns; ++c) p(c, r) *= phi[a];
     p(r, r) += T(q[a]);
   }
 }
@@ -381,7 +420,7 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
       internal::PropagateCovariance<T, N>((a * dt).eval(), gm, input_sigma, dt, &p, ns);
       if (gusts) {
         for (int ga = 0; ga < kKinGusts; ++ga) x[kKinStates + ga] *= decay[ga];
-        internal::PropagateGustCovariance(decay, gust_q, &p);
+        internal::PropagateGustCovariance(decay, gust_q, &p, ns);
       }
       if (forces) {
         // The constant term walks (force_walk, m/s^2 per sqrt(s)).
@@ -454,8 +493,8 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
     std::optional<VecN> x_base;
     if (forces) x_base = x;
     Eigen::Matrix<double, N, N> p_prior;  // values only: S_jj for the weights
-    for (int r = 0; r < ns; ++r)
-      for (int q = 0; q < ns; ++q) p_prior(r, q) = ValueOf(p(r, q));
+    for (int r = 0; r < ns; ++r)  // the lower half is current (ScalarUpdate)
+      for (int q = 0; q < ns; ++q) p_prior(r, q) = ValueOf(r >= q ? p(r, q) : p(q, r));
     for (int j = 0; j < kKinOutputs; ++j) {
       if (!d.has_output[j]) continue;
       if (d.delayed[j] && (i < d.delay_margin || i >= n - d.delay_margin)) continue;
@@ -506,6 +545,7 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
       out->neg_log_likelihood +=
           0.5 * (ValueOf(e) * ValueOf(e) / ValueOf(s) + std::log(ValueOf(s)));
     }
+    internal::MirrorLower(ns, &p);
     if (any_delay) {
       const Vec3<T> gust_upd = x.template segment<kKinGusts>(kKinStates);
       yhat_after_prev =

@@ -187,16 +187,23 @@ KinState<T> KinematicDerivative(const KinState<T>& x, const KinInputs<T>& u,
 }
 
 namespace internal {
-// Airspeed, alpha, beta of an air-relative sensor velocity and their gradients.
+// Gradient of the airspeed (j = 0), alpha (1) or beta (2) of an air-relative
+// sensor velocity w.r.t. that velocity (only the row the output needs).
 template <typename T>
-void AirDataGradients(const Vec3<T>& va, Eigen::Matrix<T, 3, 3>* d) {
+Eigen::Matrix<T, 1, 3> AirDataGradient(const Vec3<T>& va, int j) {
   using std::sqrt;
-  const T v2 = va.squaredNorm(), v = sqrt(v2), uw2 = va[0] * va[0] + va[2] * va[2];
-  d->row(0) = va.transpose() / v;
-  d->row(1) << -va[2] / uw2, T(0.0), va[0] / uw2;
-  // beta = asin(v_y / V): d beta = (e_y V^2 - v_y va) / (V^2 sqrt(u^2 + w^2)).
-  const T den = v2 * sqrt(uw2);
-  d->row(2) << -va[1] * va[0] / den, (v2 - va[1] * va[1]) / den, -va[1] * va[2] / den;
+  const T v2 = va.squaredNorm(), uw2 = va[0] * va[0] + va[2] * va[2];
+  Eigen::Matrix<T, 1, 3> d;
+  if (j == 0) {
+    d = va.transpose() / sqrt(v2);
+  } else if (j == 1) {
+    d << -va[2] / uw2, T(0.0), va[0] / uw2;
+  } else {
+    // beta = asin(v_y / V): d beta = (e_y V^2 - v_y va) / (V^2 sqrt(u^2 + w^2)).
+    const T den = v2 * sqrt(uw2);
+    d << -va[1] * va[0] / den, (v2 - va[1] * va[1]) / den, -va[1] * va[2] / den;
+  }
+  return d;
 }
 }  // namespace internal
 
@@ -229,6 +236,8 @@ KinOutputVec<T> KinematicOutputs(const KinematicData& d, const KinState<T>& x, c
     dva_dangles.col(1) = a2.cross(wind_body);
     dva_dangles.col(2) = a3.cross(wind_body);
     c_out->setZero();
+  } else {
+    dva_dangles.setZero();  // unused; set so that no path reads it uninitialised
   }
   if (c_gust) c_gust->setZero();
   if (c_omega) c_omega->setZero();
@@ -239,19 +248,18 @@ KinOutputVec<T> KinematicOutputs(const KinematicData& d, const KinState<T>& x, c
     y[j] = scale * truth + g[kBiasOut + j];
     if (c_out || c_gust || c_omega) {
       const Vec3<T> va = va_cg + omega.cross(pos[j]->cast<T>());
-      Eigen::Matrix<T, 3, 3> grad;
-      internal::AirDataGradients(va, &grad);
+      const Eigen::Matrix<T, 1, 3> grad = internal::AirDataGradient(va, j);
       if (c_out) {
-        c_out->template block<1, 3>(j, 0) = scale * grad.row(j);
-        c_out->template block<1, 3>(j, 3) = scale * grad.row(j) * dva_dangles;
+        c_out->template block<1, 3>(j, 0) = scale * grad;
+        c_out->template block<1, 3>(j, 3) = scale * grad * dva_dangles;
       }
-      if (c_gust) c_gust->row(j) = -scale * grad.row(j);
+      if (c_gust) c_gust->row(j) = -scale * grad;
       if (c_omega) {
         // d(omega x r)/d omega = -[r x], r = sensor position + air-data offset.
         const Vec3<T> rr = pos[j]->cast<T>() + delta;
         Eigen::Matrix<T, 3, 3> skew;
         skew << T(0.0), -rr[2], rr[1], rr[2], T(0.0), -rr[0], -rr[1], rr[0], T(0.0);
-        c_omega->row(j) = -scale * grad.row(j) * skew;
+        c_omega->row(j) = -scale * grad * skew;
       }
     }
   }
