@@ -259,6 +259,7 @@ void PropagateCovariance(const Eigen::Matrix<T, 7, 7>& ad, const Eigen::Matrix<T
   for (int r = 0; r < 7; ++r)
     for (int a = 0; a < kKinInputs; ++a)
       if (sigma[a] > 0.0 && !IsConstantZero(gm(r, a))) g_nz[r][g_nnz[r]++] = a;
+  const T dt2 = dt * dt;
   Mat7 out;
   for (int r = 0; r < 7; ++r)
     for (int q = 0; q <= r; ++q) {
@@ -278,7 +279,7 @@ void PropagateCovariance(const Eigen::Matrix<T, 7, 7>& ad, const Eigen::Matrix<T
           ++ar, ++aq;
         }
       }
-      out(r, q) = sum + dt * dt * noise;
+      out(r, q) = sum + dt2 * noise;
     }
   for (int r = 0; r < 7; ++r)
     for (int q = 0; q <= r; ++q) p(r, q) = p(q, r) = out(r, q);

@@ -18,12 +18,12 @@
 
 namespace aeroid::internal {
 
-inline void AddProduct(double* s, double f, double g) { *s = *s + f * g; }
-inline void SubProduct(double* s, double f, double g) { *s = *s - f * g; }
-inline void AddScaledProduct(double* s, double f, double g, double c) { *s = *s + f * g * c; }
+[[gnu::always_inline]] inline void AddProduct(double* s, double f, double g) { *s = *s + f * g; }
+[[gnu::always_inline]] inline void SubProduct(double* s, double f, double g) { *s = *s - f * g; }
+[[gnu::always_inline]] inline void AddScaledProduct(double* s, double f, double g, double c) { *s = *s + f * g * c; }
 
 template <int N>
-inline void AddProduct(ceres::Jet<double, N>* s, const ceres::Jet<double, N>& f,
+[[gnu::always_inline]] inline void AddProduct(ceres::Jet<double, N>* s, const ceres::Jet<double, N>& f,
                        const ceres::Jet<double, N>& g) {
   s->a = s->a + f.a * g.a;
   double* __restrict sv = s->v.data();
@@ -33,7 +33,7 @@ inline void AddProduct(ceres::Jet<double, N>* s, const ceres::Jet<double, N>& f,
 }
 
 template <int N>
-inline void SubProduct(ceres::Jet<double, N>* s, const ceres::Jet<double, N>& f,
+[[gnu::always_inline]] inline void SubProduct(ceres::Jet<double, N>* s, const ceres::Jet<double, N>& f,
                        const ceres::Jet<double, N>& g) {
   s->a = s->a - f.a * g.a;
   double* __restrict sv = s->v.data();
@@ -43,7 +43,7 @@ inline void SubProduct(ceres::Jet<double, N>* s, const ceres::Jet<double, N>& f,
 }
 
 template <int N>
-inline void AddScaledProduct(ceres::Jet<double, N>* s, const ceres::Jet<double, N>& f,
+[[gnu::always_inline]] inline void AddScaledProduct(ceres::Jet<double, N>* s, const ceres::Jet<double, N>& f,
                              const ceres::Jet<double, N>& g, double c) {
   s->a = s->a + f.a * g.a * c;
   double* __restrict sv = s->v.data();

@@ -14,6 +14,7 @@ aeroid_add_test(aeroid_subset_test
 aeroid_add_test(aeroid_kinematic_test
   SOURCES kinematic_model_test.cc kinematic_problem_test.cc kinematic_calibration_test.cc
           kinematic_force_model_test.cc kinematic_jet_kernels_test.cc
+          kinematic_filter_kernels_test.cc
   LIBS aeroid_estimation aeroid_test_simulate)
 aeroid_add_test(aeroid_aero_test
   SOURCES simple_filter_test.cc tau_schedule_test.cc aero_sensors_test.cc textbook_outputs_test.cc

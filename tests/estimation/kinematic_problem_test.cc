@@ -110,6 +110,55 @@ TEST(KinematicProblem, JetJacobiansMatchCentralDifferencesWithForceStates) {
   ExpectJetJacobiansMatchCentralDifferences(noise);
 }
 
+TEST(KinematicProblem, JacobiansDoNotDependOnHowTheColumnsArePassed) {
+  // 13 free globals + 9 locals go through three Jet passes, 5 + 3 of them
+  // through one, with other columns beside them: the columns they share must
+  // come out equal, as every derivative lane is computed alone (the filter
+  // skips terms that are constant zero in a whole pass, which must not matter).
+  toml::table c = testing_kin::Config(1);
+  testing::SetConfig(&c, "sensors", "air_data_delay", toml::value<double>(0.05));
+  std::vector<KinematicData> data = {
+      KinematicDataFromManeuver(testing_kin::Maneuvers(c, 4.0)[0], kAllOutputs, false)};
+  Eigen::VectorXd l(kin::kNumLocal);
+  l << KinematicStateFromMeasurements(data[0], 0), 3.0, -2.0, 0.0;
+  const std::vector<std::string> all = {"b_ax",    "b_az",    "k_az",   "b_q",       "k_p",
+                                        "b_V",     "k_alpha", "b_alpha", "b_beta",   "b_theta",
+                                        "tau_alpha", "dx_air", "dz_acc"};
+  const std::vector<std::string> few = {"b_az", "b_q", "k_alpha", "tau_alpha", "dz_acc"};
+  auto jacobian = [&](const std::vector<std::string>& names, std::vector<int> locals,
+                      ManeuverResiduals* r) {
+    KinematicLayout layout;
+    layout.global = Eigen::VectorXd::Zero(kin::kNumGlobal);
+    for (int i = 0; i < kin::kNumGlobal; ++i) layout.global[i] = 0.002 * (i % 5 + 1);
+    layout.global[FindKinematicGlobal("tau_alpha")] = 0.061;
+    for (const std::string& n : names) layout.free_global.push_back(FindKinematicGlobal(n));
+    std::sort(layout.free_global.begin(), layout.free_global.end());
+    layout.free_local = locals;
+    layout.local = {l};
+    KinematicProblem problem(&data, layout, TestNoise(), {0.1, 0.001, 0.001, 0.001, 0.001, 0.001, 0.5});
+    const MultiManeuverEstimate est = problem.InitialEstimate();
+    ASSERT_TRUE(problem.Evaluate(0, est.global, est.local[0], true, r));
+  };
+  ManeuverResiduals wide, narrow;
+  jacobian(all, {0, 1, 2, 3, 4, 5, 6, 7, 8}, &wide);
+  jacobian(few, {1, 4, 7}, &narrow);
+  EXPECT_EQ(wide.residuals, narrow.residuals);
+  // Column positions: both free lists are sorted by parameter index.
+  std::vector<int> all_idx, few_idx;
+  for (const auto& n : all) all_idx.push_back(FindKinematicGlobal(n));
+  for (const auto& n : few) few_idx.push_back(FindKinematicGlobal(n));
+  std::sort(all_idx.begin(), all_idx.end());
+  std::sort(few_idx.begin(), few_idx.end());
+  for (size_t m = 0; m < few_idx.size(); ++m) {
+    const int cw = static_cast<int>(std::find(all_idx.begin(), all_idx.end(), few_idx[m]) -
+                                    all_idx.begin());
+    EXPECT_EQ(wide.jac_global.col(cw), narrow.jac_global.col(m)) << KinematicGlobalNames()[few_idx[m]];
+  }
+  const std::vector<int> locals = {1, 4, 7};
+  for (size_t m = 0; m < locals.size(); ++m)
+    EXPECT_EQ(wide.jac_local.col(locals[m]), narrow.jac_local.col(m)) << locals[m];
+}
+
 TEST(KinematicProblem, ReportsDivergenceInsteadOfReturningGarbage) {
   std::vector<KinematicData> data = {KinematicDataFromManeuver(
       testing_kin::Maneuvers(testing_kin::Config(1), 4.0)[0], kAllOutputs, false)};
