@@ -32,7 +32,7 @@ bool BitwiseEqual(const Jet& x, const Jet& y) {
   return true;
 }
 
-TEST(JetKernels, GiveBitwiseTheJetOperatorsResults) {
+TEST(KinematicJetKernels, GiveBitwiseTheJetOperatorsResults) {
   std::mt19937_64 rng(17);
   for (int trial = 0; trial < 2000; ++trial) {
     const Jet s0 = RandomJet(&rng), f = RandomJet(&rng), g = RandomJet(&rng);
@@ -52,7 +52,7 @@ TEST(JetKernels, GiveBitwiseTheJetOperatorsResults) {
   }
 }
 
-TEST(JetKernels, AgreeWithPlainArithmeticOnDoubles) {
+TEST(KinematicJetKernels, AgreeWithPlainArithmeticOnDoubles) {
   double s = 1.5;
   internal::AddProduct(&s, 2.0, -0.25);
   EXPECT_EQ(s, 1.0);
