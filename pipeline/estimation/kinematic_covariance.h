@@ -1,0 +1,199 @@
+// The kinematic filter's covariance kernels (extended_kalman_filter.h), on
+// double and ceres::Jet<double, N> alike: the sparse propagation of the
+// kinematic and gust blocks and the sequential scalar update, with the
+// helpers that tell a constant-zero Jet. Split from the filter to keep each
+// file short; the filter is their only user besides the tests.
+#pragma once
+
+#include <array>
+
+#include <ceres/jet.h>
+#include <Eigen/Core>
+
+#include "estimation/jet_kernels.h"
+#include "estimation/kinematic_force_model.h"
+#include "estimation/kinematic_model.h"
+
+namespace aeroid {
+
+inline double ValueOf(double x) { return x; }
+template <int N>
+double ValueOf(const ceres::Jet<double, N>& x) {
+  return x.a;
+}
+inline bool IsConstantZero(double x) { return x == 0.0; }
+template <int N>
+bool IsConstantZero(const ceres::Jet<double, N>& x) {
+  return x.a == 0.0 && x.v.isZero();
+}
+
+// Kinematic states plus the three gust states, then the force model's
+// coefficients (kinematic_force_model.h).
+inline constexpr int kKinGusts = 3;
+inline constexpr int kKinFilterStates = kKinStates + kKinGusts;
+inline constexpr int kKinAllStates = kKinFilterStates + kKinForceStates;
+
+namespace internal {
+
+// Indices (below ns) of the entries of row j of c that are not constant zero;
+// returns their number.
+template <typename T, int N>
+int NonZeroIndices(const Eigen::Matrix<T, 7, N>& c, int j, int ns,
+                   std::array<int, kKinAllStates>* nz) {
+  int n = 0;
+  for (int q = 0; q < ns; ++q)
+    if (!IsConstantZero(c(j, q))) (*nz)[n++] = q;
+  return n;
+}
+
+// Sequential scalar update (exact for a diagonal measurement noise) with a
+// measurement row whose non-zero entries are row(a) at states nz[a], a <
+// nnz, on the first ns states: pc = P c', s = c P c' + r2, x += pc e / s,
+// P -= pc pc' / s. Returns s. Used by the outputs and the force
+// pseudo-measurements alike. Reads and writes only the lower half of P (the
+// upper half is stale afterwards: MirrorLower before anything reads it), so
+// a sample's updates mirror P once instead of once each; the lower half holds
+// the very numbers the mirrored update gave.
+template <typename T, int N, typename Row>
+T ScalarUpdate(const std::array<int, kKinAllStates>& nz, int nnz, const Row& row, const T& e,
+               const T& r2, int ns, Eigen::Matrix<T, N, 1>* x_inout,
+               Eigen::Matrix<T, N, N>* p_inout) {
+  Eigen::Matrix<T, N, 1>& x = *x_inout;
+  Eigen::Matrix<T, N, N>& p = *p_inout;
+  Eigen::Matrix<T, N, 1> pc = Eigen::Matrix<T, N, 1>::Zero();
+  for (int a = 0; a < nnz; ++a) {
+    const T& ca = row(a);
+    const int q = nz[a];
+    for (int r = 0; r < ns; ++r) AddProduct(&pc[r], r >= q ? p(r, q) : p(q, r), ca);
+  }
+  T s = r2;
+  for (int a = 0; a < nnz; ++a) AddProduct(&s, row(a), pc[nz[a]]);
+  const T s_inv = T(1.0) / s;
+  for (int r = 0; r < ns; ++r) {
+    const T k = pc[r] * s_inv;
+    AddProduct(&x[r], k, e);
+    for (int q = 0; q <= r; ++q) SubProduct(&p(r, q), k, pc[q]);
+  }
+  return s;
+}
+
+// Copies the lower half of P's first ns rows and columns to the upper.
+template <typename T, int N>
+void MirrorLower(int ns, Eigen::Matrix<T, N, N>* p_inout) {
+  Eigen::Matrix<T, N, N>& p = *p_inout;
+  for (int q = 1; q < ns; ++q)
+    for (int r = 0; r < q; ++r) p(r, q) = p(q, r);
+}
+
+// Kinematic block: P <- Phi P Phi' + dt^2 G diag(sigma^2) G' with Phi = I + B,
+// B = Ad + Ad^2/2, on the columns of Ad that are not constant zero (the
+// kinematics do not depend on heading or altitude, so two of seven are), and
+// on the lower half of the symmetric result, mirrored. Exactly the dense
+// formula otherwise. With N > 7 (gust states 7..ns-1, which the kinematics do
+// not depend on) the cross block becomes Phi P_kg; the gust block is left to
+// the caller.
+//
+// Every sum skips the terms with a constant-zero factor (the zeros of Ad, B
+// and G: B has 26 non-zero entries of 35 in the active columns, G 16 of 42):
+// such a term is an exact zero in the value and every derivative, and a sum
+// that starts at +0 or at a non-zero value does not change by adding one, so
+// the result is bitwise that of the dense sums, with about half the products.
+template <typename T, int N>
+void PropagateCovariance(const Eigen::Matrix<T, 7, 7>& ad, const Eigen::Matrix<T, 7, 6>& gm,
+                         const std::array<double, kKinInputs>& sigma, const T& dt,
+                         Eigen::Matrix<T, N, N>* p_inout, int ns = N) {
+  using Mat7 = Eigen::Matrix<T, 7, 7>;
+  std::array<std::array<bool, 7>, 7> ad_nz;  // ad_nz[r][q]: ad(r, q) not constant zero
+  std::array<int, 7> act;
+  int na = 0;
+  for (int q = 0; q < 7; ++q) {
+    bool zero = true;
+    for (int r = 0; r < 7; ++r) {
+      ad_nz[r][q] = !IsConstantZero(ad(r, q));
+      zero &= !ad_nz[r][q];
+    }
+    if (!zero) act[na++] = q;
+  }
+  Mat7 b = ad;  // columns outside `act` are zero
+  for (int jj = 0; jj < na; ++jj) {
+    const int j = act[jj];
+    for (int r = 0; r < 7; ++r) {
+      T sum(0.0);
+      for (int kk = 0; kk < na; ++kk)
+        if (ad_nz[r][act[kk]] && ad_nz[act[kk]][j]) AddProduct(&sum, ad(r, act[kk]), ad(act[kk], j));
+      b(r, j) += T(0.5) * sum;
+    }
+  }
+  // Per row of B, its non-zero entries among the active columns.
+  std::array<std::array<int, 7>, 7> b_nz;
+  std::array<int, 7> b_nnz{};
+  for (int r = 0; r < 7; ++r)
+    for (int kk = 0; kk < na; ++kk)
+      if (!IsConstantZero(b(r, act[kk]))) b_nz[r][b_nnz[r]++] = act[kk];
+  Eigen::Matrix<T, N, N>& p = *p_inout;
+  Eigen::Matrix<T, 7, N> bp;  // B P, on the first ns columns
+  for (int r = 0; r < 7; ++r)
+    for (int q = 0; q < ns; ++q) {
+      T sum(0.0);
+      for (int kk = 0; kk < b_nnz[r]; ++kk) AddProduct(&sum, b(r, b_nz[r][kk]), p(b_nz[r][kk], q));
+      bp(r, q) = sum;
+    }
+  // Per row of G, its non-zero entries among the inputs with noise.
+  std::array<std::array<int, kKinInputs>, 7> g_nz;
+  std::array<int, 7> g_nnz{};
+  for (int r = 0; r < 7; ++r)
+    for (int a = 0; a < kKinInputs; ++a)
+      if (sigma[a] > 0.0 && !IsConstantZero(gm(r, a))) g_nz[r][g_nnz[r]++] = a;
+  const T dt2 = dt * dt;
+  Mat7 out;
+  for (int r = 0; r < 7; ++r)
+    for (int q = 0; q <= r; ++q) {
+      T sum = p(r, q) + bp(r, q) + bp(q, r);
+      for (int kk = 0; kk < b_nnz[q]; ++kk) AddProduct(&sum, bp(r, b_nz[q][kk]), b(q, b_nz[q][kk]));
+      T noise(0.0);
+      // The inputs both rows depend on (ascending in each list, as the dense sum).
+      for (int ar = 0, aq = 0; ar < g_nnz[r] && aq < g_nnz[q];) {
+        const int a = g_nz[r][ar];
+        if (a < g_nz[q][aq]) {
+          ++ar;
+        } else if (a > g_nz[q][aq]) {
+          ++aq;
+        } else {
+          const double s2 = sigma[a] * sigma[a];
+          AddScaledProduct(&noise, gm(r, a), gm(q, a), s2);
+          ++ar, ++aq;
+        }
+      }
+      out(r, q) = sum + dt2 * noise;
+    }
+  for (int r = 0; r < 7; ++r)
+    for (int q = 0; q <= r; ++q) p(r, q) = p(q, r) = out(r, q);
+  if constexpr (N > 7) {
+    for (int r = 0; r < 7; ++r)
+      for (int q = 7; q < ns; ++q) {
+        p(r, q) += bp(r, q);
+        p(q, r) = p(r, q);
+      }
+  }
+}
+
+// Gust block of the propagation: rows and columns 7.. of P scaled by each
+// gust's transition phi_a (P <- Phi P Phi' with Phi diagonal there), then the
+// gust noise q_a added on the diagonal. Rows and columns from ns on (states
+// not in use) stay zero.
+template <typename T, int N>
+void PropagateGustCovariance(const std::array<double, kKinGusts>& phi,
+                             const std::array<double, kKinGusts>& q,
+                             Eigen::Matrix<T, N, N>* p_inout, int ns = N) {
+  Eigen::Matrix<T, N, N>& p = *p_inout;
+  for (int a = 0; a < kKinGusts; ++a) {
+    const int r = kKinStates + a;
+    for (int c = 0; c < ns; ++c) p(r, c) *= phi[a];
+    for (int c = 0; c < ns; ++c) p(c, r) *= phi[a];
+    p(r, r) += T(q[a]);
+  }
+}
+
+}  // namespace internal
+
+}  // namespace aeroid
