@@ -44,27 +44,11 @@
 #include <ceres/jet.h>
 #include <Eigen/Core>
 
+#include "estimation/kinematic_covariance.h"
 #include "estimation/kinematic_force_model.h"
 #include "estimation/kinematic_model.h"
 
 namespace aeroid {
-
-inline double ValueOf(double x) { return x; }
-template <int N>
-double ValueOf(const ceres::Jet<double, N>& x) {
-  return x.a;
-}
-inline bool IsConstantZero(double x) { return x == 0.0; }
-template <int N>
-bool IsConstantZero(const ceres::Jet<double, N>& x) {
-  return x.a == 0.0 && x.v.isZero();
-}
-
-// Kinematic states plus the three gust states, then the force model's
-// coefficients (kinematic_force_model.h).
-inline constexpr int kKinGusts = 3;
-inline constexpr int kKinFilterStates = kKinStates + kKinGusts;
-inline constexpr int kKinAllStates = kKinFilterStates + kKinForceStates;
 
 // Noise levels of the filter (units of the channels).
 struct KinematicNoise {
@@ -147,129 +131,6 @@ inline void GustTransition(const KinematicData& d, const KinematicNoise& noise,
   }
 }
 
-namespace internal {
-
-// Indices (below ns) of the entries of row j of c that are not constant zero;
-// returns their number.
-template <typename T, int N>
-int NonZeroIndices(const Eigen::Matrix<T, 7, N>& c, int j, int ns,
-                   std::array<int, kKinAllStates>* nz) {
-  int n = 0;
-  for (int q = 0; q < ns; ++q)
-    if (!IsConstantZero(c(j, q))) (*nz)[n++] = q;
-  return n;
-}
-
-// Sequential scalar update (exact for a diagonal measurement noise) with a
-// measurement row whose non-zero entries are row(a) at states nz[a], a <
-// nnz, on the first ns states: pc = P c', s = c P c' + r2, x += pc e / s,
-// P -= pc pc' / s (lower half, mirrored). Returns s. Used by the outputs and
-// the force pseudo-measurements alike.
-template <typename T, int N, typename Row>
-T ScalarUpdate(const std::array<int, kKinAllStates>& nz, int nnz, const Row& row, const T& e,
-               const T& r2, int ns, Eigen::Matrix<T, N, 1>* x_inout,
-               Eigen::Matrix<T, N, N>* p_inout) {
-  Eigen::Matrix<T, N, 1>& x = *x_inout;
-  Eigen::Matrix<T, N, N>& p = *p_inout;
-  Eigen::Matrix<T, N, 1> pc = Eigen::Matrix<T, N, 1>::Zero();
-  for (int a = 0; a < nnz; ++a) {
-    const T& ca = row(a);
-    for (int r = 0; r < ns; ++r) pc[r] += p(r, nz[a]) * ca;
-  }
-  T s = r2;
-  for (int a = 0; a < nnz; ++a) s += row(a) * pc[nz[a]];
-  const T s_inv = T(1.0) / s;
-  for (int r = 0; r < ns; ++r) {
-    const T k = pc[r] * s_inv;
-    x[r] += k * e;
-    for (int q = 0; q <= r; ++q) {
-      p(r, q) -= k * pc[q];
-      p(q, r) = p(r, q);
-    }
-  }
-  return s;
-}
-
-// Kinematic block: P <- Phi P Phi' + dt^2 G diag(sigma^2) G' with Phi = I + B,
-// B = Ad + Ad^2/2, on the columns of Ad that are not constant zero (the
-// kinematics do not depend on heading or altitude, so two of seven are), and
-// on the lower half of the symmetric result, mirrored. Exactly the dense
-// formula otherwise. With N > 7 (gust states 7..ns-1, which the kinematics do
-// not depend on) the cross block becomes Phi P_kg; the gust block is left to
-// the caller.
-template <typename T, int N>
-void PropagateCovariance(const Eigen::Matrix<T, 7, 7>& ad, const Eigen::Matrix<T, 7, 6>& gm,
-                         const std::array<double, kKinInputs>& sigma, const T& dt,
-                         Eigen::Matrix<T, N, N>* p_inout, int ns = N) {
-  using Mat7 = Eigen::Matrix<T, 7, 7>;
-  std::array<int, 7> act;
-  int na = 0;
-  for (int q = 0; q < 7; ++q) {
-    bool zero = true;
-    for (int r = 0; r < 7 && zero; ++r) zero = IsConstantZero(ad(r, q));
-    if (!zero) act[na++] = q;
-  }
-  Mat7 b = ad;  // columns outside `act` are zero
-  for (int jj = 0; jj < na; ++jj) {
-    const int j = act[jj];
-    for (int r = 0; r < 7; ++r) {
-      T sum(0.0);
-      for (int kk = 0; kk < na; ++kk) sum += ad(r, act[kk]) * ad(act[kk], j);
-      b(r, j) += T(0.5) * sum;
-    }
-  }
-  Eigen::Matrix<T, N, N>& p = *p_inout;
-  Eigen::Matrix<T, 7, N> bp;  // B P, on the first ns columns
-  for (int r = 0; r < 7; ++r)
-    for (int q = 0; q < ns; ++q) {
-      T sum(0.0);
-      for (int kk = 0; kk < na; ++kk) sum += b(r, act[kk]) * p(act[kk], q);
-      bp(r, q) = sum;
-    }
-  std::array<int, kKinInputs> in;
-  int ni = 0;
-  for (int a = 0; a < kKinInputs; ++a)
-    if (sigma[a] > 0.0) in[ni++] = a;
-  Mat7 out;
-  for (int r = 0; r < 7; ++r)
-    for (int q = 0; q <= r; ++q) {
-      T sum = p(r, q) + bp(r, q) + bp(q, r);
-      for (int kk = 0; kk < na; ++kk) sum += bp(r, act[kk]) * b(q, act[kk]);
-      T noise(0.0);
-      for (int aa = 0; aa < ni; ++aa) {
-        const double s2 = sigma[in[aa]] * sigma[in[aa]];
-        noise += gm(r, in[aa]) * gm(q, in[aa]) * s2;
-      }
-      out(r, q) = sum + dt * dt * noise;
-    }
-  for (int r = 0; r < 7; ++r)
-    for (int q = 0; q <= r; ++q) p(r, q) = p(q, r) = out(r, q);
-  if constexpr (N > 7) {
-    for (int r = 0; r < 7; ++r)
-      for (int q = 7; q < ns; ++q) {
-        p(r, q) += bp(r, q);
-        p(q, r) = p(r, q);
-      }
-  }
-}
-
-// Gust block of the propagation: rows and columns 7.. of P scaled by each
-// gust's transition phi_a (P <- Phi P Phi' with Phi diagonal there), then the
-// gust noise q_a added on the diagonal.
-template <typename T, int N>
-void PropagateGustCovariance(const std::array<double, kKinGusts>& phi,
-                             const std::array<double, kKinGusts>& q,
-                             Eigen::Matrix<T, N, N>* p_inout) {
-  Eigen::Matrix<T, N, N>& p = *p_inout;
-  for (int a = 0; a < kKinGusts; ++a) {
-    const int r = kKinStates + a;
-    for (int c = 0; c < N; ++c) p(r, c) *= phi[a];
-    for (int c = 0; c < N; ++c) p(c, r) *= phi[a];
-    p(r, r) += T(q[a]);
-  }
-}
-
-}  // namespace internal
 
 // g: kin::kNumGlobal values, l: kin::kNumLocal values. Returns false (and sets
 // diverged_at) if the states leave the physical range (non-finite, airspeed
@@ -381,7 +242,7 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
       internal::PropagateCovariance<T, N>((a * dt).eval(), gm, input_sigma, dt, &p, ns);
       if (gusts) {
         for (int ga = 0; ga < kKinGusts; ++ga) x[kKinStates + ga] *= decay[ga];
-        internal::PropagateGustCovariance(decay, gust_q, &p);
+        internal::PropagateGustCovariance(decay, gust_q, &p, ns);
       }
       if (forces) {
         // The constant term walks (force_walk, m/s^2 per sqrt(s)).
@@ -454,8 +315,8 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
     std::optional<VecN> x_base;
     if (forces) x_base = x;
     Eigen::Matrix<double, N, N> p_prior;  // values only: S_jj for the weights
-    for (int r = 0; r < ns; ++r)
-      for (int q = 0; q < ns; ++q) p_prior(r, q) = ValueOf(p(r, q));
+    for (int r = 0; r < ns; ++r)  // the lower half is current (ScalarUpdate)
+      for (int q = 0; q < ns; ++q) p_prior(r, q) = ValueOf(r >= q ? p(r, q) : p(q, r));
     for (int j = 0; j < kKinOutputs; ++j) {
       if (!d.has_output[j]) continue;
       if (d.delayed[j] && (i < d.delay_margin || i >= n - d.delay_margin)) continue;
@@ -506,6 +367,7 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
       out->neg_log_likelihood +=
           0.5 * (ValueOf(e) * ValueOf(e) / ValueOf(s) + std::log(ValueOf(s)));
     }
+    internal::MirrorLower(ns, &p);
     if (any_delay) {
       const Vec3<T> gust_upd = x.template segment<kKinGusts>(kKinStates);
       yhat_after_prev =
