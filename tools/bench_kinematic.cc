@@ -40,7 +40,7 @@ double Seconds(std::chrono::steady_clock::time_point t0) {
 }
 }  // namespace
 
-int main(int argc, char** argv) {
+static int Run(int argc, char** argv) {
   using namespace aeroid;
   namespace fs = std::filesystem;
   int count = 1000, iterations = 3, noise_cycles = 0;
@@ -186,4 +186,15 @@ int main(int argc, char** argv) {
   std::printf("(b) identical estimates and bounds on 1 and 2 threads: %s\n", same ? "yes" : "NO");
   std::printf("%s", runs[1].BriefReport().c_str());
   return same && checksum[1] == checksum[2] ? 0 : 1;
+}
+
+// A bad config or maneuver path is an InputError naming the file: printed,
+// exit 1 (it was uncaught and aborted).
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_kinematic: %s\n", e.what());
+    return 1;
+  }
 }
