@@ -152,12 +152,10 @@ KinState<T> KinematicDerivative(const KinState<T>& x, const KinInputs<T>& u,
   const T sf = sin(phi), cf = cos(phi), st = sin(theta), ct = cos(theta), tt = tan(theta);
   const T p = u.omega[0], q = u.omega[1], r = u.omega[2];
   KinState<T> xdot;
-  // GravityInBody and EulerRates (model/frames.h), their expressions
-  // verbatim on the sines and cosines above instead of their own.
-  const Vec3<T> gravity(-kKinGravity * st, kKinGravity * sf * ct, kKinGravity * cf * ct);
-  xdot.template head<3>() = u.force_cg + gravity - u.omega.cross(vel);
-  xdot.template segment<3>(3) = Vec3<T>(p + (q * sf + r * cf) * tt, q * cf - r * sf,
-                                        (q * sf + r * cf) / ct);
+  // Gravity and Euler rates (model/frames.h) on the sines and cosines above.
+  xdot.template head<3>() =
+      u.force_cg + GravityInBodyFromTrig(sf, cf, st, ct, kKinGravity) - u.omega.cross(vel);
+  xdot.template segment<3>(3) = EulerRatesFromTrig(sf, cf, tt, ct, u.omega);
   xdot[6] = st * vel[0] - sf * ct * vel[1] - cf * ct * vel[2];
   if (a_out) {
     Eigen::Matrix<T, 7, 7>& a = *a_out;

@@ -14,12 +14,12 @@
 #include <limits>
 #include <memory>
 #include <mutex>
-#include <thread>
 
 #include <Eigen/Householder>
 #include <Eigen/QR>
 
 #include "core/error.h"
+#include "core/parallel.h"
 #include "estimation/subset_bounds.h"
 #include "estimation/subset_incumbents.h"
 
@@ -421,13 +421,7 @@ LeapsTreeOutput RunLeapsTree(const LeapsTreeInput& input) {
       if (!done) return;
     }
   };
-  if (nt == 1) {
-    work(0);
-  } else {
-    std::thread helper(work, 1);
-    work(0);
-    helper.join();
-  }
+  ParallelFor(nt, nt, work);  // a body per thread, claiming windows above
 
   // Root bounds for sizes no window reached: RSS(full) plus the separable
   // bound of the root model.

@@ -175,7 +175,7 @@ std::vector<std::vector<IncumbentSubset>> FindIncumbents(const Eigen::MatrixXd& 
     // next is a third start: best subsets of neighbouring sizes often nest.
     if (k > 1 && !out[k - 1].empty()) {
       std::vector<int> grown = out[k - 1][0].positions;
-      for (int j : forward[std::min(k, max_size) - 1])
+      for (int j : forward[k - 1])
         if (std::find(grown.begin(), grown.end(), j) == grown.end()) {
           grown.push_back(j);
           break;

@@ -350,14 +350,13 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
   const Eigen::Vector3d v = x.segment<3>(kStateU), w = x.segment<3>(kStateP);
   const Eigen::Vector3d specific_force = force / mp.mass_kg;
   const double gr = ac.gravity_mps2, cf = trig.cf, sf = trig.sf, ct = trig.ct, st = trig.st;
-  // GravityInBody and EulerRates (model/frames.h) from the same sines.
-  const Eigen::Vector3d gravity(-gr * st, gr * sf * ct, gr * cf * ct);
-  const Eigen::Vector3d vdot = specific_force + gravity - w.cross(v);
+  const Eigen::Vector3d vdot =
+      specific_force + GravityInBodyFromTrig(sf, cf, st, ct, gr) - w.cross(v);
   const Eigen::Vector3d iw = mp.inertia_body * w;
   const Eigen::Vector3d omega_dot = mp.inverse_inertia_body * (moment - w.cross(iw));
   const double q = w.y(), r = w.z(), aa = q * sf + r * cf, bb = q * cf - r * sf;
   const double tt = std::tan(theta), sec = 1.0 / ct;
-  const Eigen::Vector3d euler_dot(w.x() + aa * tt, bb, aa / ct);
+  const Eigen::Vector3d euler_dot = EulerRatesFromTrig(sf, cf, tt, ct, w);
   const Eigen::Vector3d pos_dot = body_from_ned.transpose() * v;
 
   // A measured thrust (or none) does not move with the state.

@@ -28,26 +28,36 @@ Eigen::Matrix<T, 3, 3> BodyFromNed(const T& phi, const T& theta, const T& psi) {
   return r;
 }
 
-// Gravity (NED (0,0,g)) expressed in body axes.
+// Gravity (NED (0,0,g)) expressed in body axes, from the sines and cosines
+// of phi and theta (for callers that have them at hand), and from the angles.
+template <typename T>
+Eigen::Matrix<T, 3, 1> GravityInBodyFromTrig(const T& sf, const T& cf, const T& st, const T& ct,
+                                             double g) {
+  return Eigen::Matrix<T, 3, 1>(-g * st, g * sf * ct, g * cf * ct);
+}
 template <typename T>
 Eigen::Matrix<T, 3, 1> GravityInBody(const T& phi, const T& theta, double g) {
   using std::cos;
   using std::sin;
-  return Eigen::Matrix<T, 3, 1>(-g * sin(theta), g * sin(phi) * cos(theta),
-                                g * cos(phi) * cos(theta));
+  return GravityInBodyFromTrig<T>(sin(phi), cos(phi), sin(theta), cos(theta), g);
 }
 
-// Euler angle rates (phidot, thetadot, psidot) from body rates.
+// Euler angle rates (phidot, thetadot, psidot) from body rates, from sin and
+// cos of phi and tan and cos of theta, and from the angles.
+template <typename T>
+Eigen::Matrix<T, 3, 1> EulerRatesFromTrig(const T& sf, const T& cf, const T& tt, const T& ct,
+                                          const Eigen::Matrix<T, 3, 1>& omega_body) {
+  const T p = omega_body[0], q = omega_body[1], r = omega_body[2];
+  return Eigen::Matrix<T, 3, 1>(p + (q * sf + r * cf) * tt, q * cf - r * sf,
+                                (q * sf + r * cf) / ct);
+}
 template <typename T>
 Eigen::Matrix<T, 3, 1> EulerRates(const T& phi, const T& theta,
                                   const Eigen::Matrix<T, 3, 1>& omega_body) {
   using std::cos;
   using std::sin;
   using std::tan;
-  const T p = omega_body[0], q = omega_body[1], r = omega_body[2];
-  const T sf = sin(phi), cf = cos(phi);
-  return Eigen::Matrix<T, 3, 1>(p + (q * sf + r * cf) * tan(theta), q * cf - r * sf,
-                                (q * sf + r * cf) / cos(theta));
+  return EulerRatesFromTrig<T>(sin(phi), cos(phi), tan(theta), cos(theta), omega_body);
 }
 
 // Airspeed, angle of attack and sideslip of an air-relative velocity in body axes.
