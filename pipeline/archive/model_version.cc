@@ -11,9 +11,12 @@
 #include <iomanip>
 #include <limits>
 #include <map>
+#include <optional>
+#include <utility>
 #include <sstream>
 
 #include "archive/increment_program.h"
+#include "core/channels.h"
 #include "core/error.h"
 #include "core/sha256.h"
 #include "estimation/model_artifact.h"
@@ -33,30 +36,51 @@ std::string NowUtc() {
   return o.str();
 }
 
+// The recorded range of each of `names` over the maneuver artifacts among
+// `inputs` (+inf, -inf where no maneuver records it). Only those channels are
+// read: a maneuver moved, deleted or damaged since the run is skipped, and
+// the envelope uses the others.
+std::vector<std::pair<double, double>> RecordedRanges(const std::vector<std::string>& names,
+                                                      const std::vector<VersionInput>& inputs) {
+  std::vector<std::pair<double, double>> range(
+      names.size(), {std::numeric_limits<double>::infinity(),
+                     -std::numeric_limits<double>::infinity()});
+  for (const VersionInput& in : inputs) {
+    if (in.role != "maneuver") continue;
+    std::vector<std::pair<double, double>> here = range;
+    try {
+      const ArtifactReader r(in.path, kManeuverSchema, kManeuverSchemaVersion);
+      for (size_t k = 0; k < names.size(); ++k) {
+        const std::string object = "/channels/" + names[k];
+        if (!r.Has(object)) continue;
+        const std::optional<ChannelInfo> channel = FindChannel(names[k]);
+        if (!channel) continue;
+        for (double x : r.ReadVector(object, std::string(channel->unit)))
+          if (std::isfinite(x)) {
+            here[k].first = std::min(here[k].first, x);
+            here[k].second = std::max(here[k].second, x);
+          }
+      }
+    } catch (const InputError&) {
+      continue;
+    }
+    range = here;
+  }
+  return range;
+}
+
 std::vector<EnvelopeRange> Envelope(const IncrementModel& model,
                                     const std::vector<VersionInput>& inputs) {
   std::vector<EnvelopeRange> out;
-  std::vector<Maneuver> maneuvers;
-  for (const VersionInput& in : inputs) {
-    if (in.role != "maneuver") continue;
-    try {
-      maneuvers.push_back(ReadManeuverArtifact(in.path));
-    } catch (const InputError&) {
-      // Moved or deleted since the run: the envelope uses the others.
-    }
-  }
+  std::vector<std::string> names;
+  for (IncrementVariable v : IncrementInputVariables(model))
+    names.emplace_back(VariableInfo(v).name);
+  const std::vector<std::pair<double, double>> recorded = RecordedRanges(names, inputs);
+  size_t index = 0;
   for (IncrementVariable v : IncrementInputVariables(model)) {
-    const std::string name(VariableInfo(v).name);
-    EnvelopeRange r{name, std::numeric_limits<double>::infinity(),
-                    -std::numeric_limits<double>::infinity(), "maneuvers"};
-    for (const Maneuver& m : maneuvers) {
-      if (!m.has(name)) continue;
-      for (double x : m.at(name))
-        if (std::isfinite(x)) {
-          r.min = std::min(r.min, x);
-          r.max = std::max(r.max, x);
-        }
-    }
+    const std::string& name = names[index];
+    EnvelopeRange r{name, recorded[index].first, recorded[index].second, "maneuvers"};
+    ++index;
     if (!(r.min <= r.max)) {
       r.source = "knots";
       for (int t = 0; t < model.term_count(); ++t)
@@ -96,22 +120,17 @@ std::vector<EnvelopeRange> Envelope(const IncrementModel& model,
   return out;
 }
 
-std::string StructureName(const std::string& toml, const std::string& where) {
-  try {
-    return LoadModelStructureString(toml, where).spec().name;
-  } catch (const InputError&) {
-    return "";
-  }
-}
-
 }  // namespace
 
-std::string OptionsSha256(const std::string& artifact_path) {
-  const Provenance p =
-      ArtifactReader(artifact_path, kModelSchema, kModelSchemaVersion, 1).ReadProvenance();
+std::string OptionsSha256(const Provenance& provenance) {
   std::string text;
-  for (const OptionField& f : p.options) text += f.name + "=" + f.value + "\n";
+  for (const OptionField& f : provenance.options) text += f.name + "=" + f.value + "\n";
   return Sha256Hex(text);
+}
+
+std::string OptionsSha256(const std::string& artifact_path) {
+  return OptionsSha256(
+      ArtifactReader(artifact_path, kModelSchema, kModelSchemaVersion, 1).ReadProvenance());
 }
 
 std::string FindParent(const ModelVersion& version, const ModelArchive& archive) {
@@ -122,25 +141,26 @@ std::string FindParent(const ModelVersion& version, const ModelArchive& archive)
 }
 
 ModelVersion MakeModelVersion(const std::string& artifact_path, const ModelArchive* archive) {
-  const ModelArtifact a = ReadModelArtifact(artifact_path);
-  ArtifactReader reader(artifact_path, kModelSchema, kModelSchemaVersion, 1);
+  // One open of the artifact for the model and its provenance.
+  const ArtifactReader reader(artifact_path, kModelSchema, kModelSchemaVersion, 1);
+  const ModelArtifact a = ReadModelArtifact(reader);
   const Provenance p = reader.ReadProvenance();
+  const IncrementModel model = LoadModelStructureString(a.structure_toml, artifact_path);
   ModelVersion v;
   v.id = Sha256OfFile(artifact_path);
   v.aircraft = a.aircraft_name;
-  v.structure_name = StructureName(a.structure_toml, artifact_path + ":/structure");
+  v.structure_name = model.spec().name;
   v.created_utc = NowUtc();
   v.source_path = artifact_path;
   v.tool_version = reader.aeroid_version();
   v.stage = p.stage;
-  v.options_sha256 = OptionsSha256(artifact_path);
+  v.options_sha256 = OptionsSha256(p);
   v.structure_sha256 = Sha256Hex(a.structure_toml);
   v.parameters = static_cast<int>(a.parameter_names.size());
   v.estimates = static_cast<int>(a.estimate_names.size());
   v.summary = a.summary;
   for (const InputRecord& in : p.inputs) v.inputs.push_back({in.role, in.path, in.sha256});
   if (archive) v.parent = FindParent(v, *archive);
-  const IncrementModel model = LoadModelStructureString(a.structure_toml, artifact_path);
   v.envelope = Envelope(model, v.inputs);
   return v;
 }

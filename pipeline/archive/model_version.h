@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "archive/model_archive.h"
+#include "io/provenance.h"
 
 namespace aeroid {
 
@@ -26,6 +27,7 @@ std::string FindParent(const ModelVersion& version, const ModelArchive& archive)
 
 // SHA-256 of the options as "name=value" lines, in provenance order.
 std::string OptionsSha256(const std::string& artifact_path);
+std::string OptionsSha256(const Provenance& provenance);
 
 struct ParameterChange {
   std::string name;

@@ -67,9 +67,12 @@ void WriteModelArtifact(const std::string& path, const ModelArtifact& a,
 }
 
 ModelArtifact ReadModelArtifact(const std::string& path) {
-  ArtifactReader r(path, kModelSchema, kModelSchemaVersion, 1);
+  return ReadModelArtifact(ArtifactReader(path, kModelSchema, kModelSchemaVersion, 1));
+}
+
+ModelArtifact ReadModelArtifact(const ArtifactReader& r) {
   ModelArtifact a;
-  a.path = path;
+  a.path = r.path();
   a.aircraft_name = r.ReadStringAttribute("/aircraft", "name");
   a.aircraft_source = r.ReadStringAttribute("/aircraft", "source");
   a.structure_toml = r.ReadString("/structure");
@@ -119,7 +122,7 @@ ModelArtifact ReadModelArtifact(const std::string& path) {
     const Eigen::VectorXd rms = r.ReadVector(g + "/fit_rms", "1");
     c.rms.assign(rms.data(), rms.data() + rms.size());
     if (c.rms.size() != c.channels.size())
-      throw InputError(ArtifactWhere(path, g), "fit_rms and fit_channels differ in length",
+      throw InputError(ArtifactWhere(r.path(), g), "fit_rms and fit_channels differ in length",
                        "The file is damaged; run the estimate stage again");
     a.schedule.push_back(std::move(c));
   }
@@ -132,7 +135,7 @@ ModelArtifact ReadModelArtifact(const std::string& path) {
       static_cast<size_t>(a.estimate_values.size()) != a.estimate_names.size() ||
       a.crlb_white.size() != a.estimate_values.size() ||
       a.crlb_colored.size() != a.estimate_values.size()) {
-    throw InputError(ArtifactWhere(path, "/parameters"), "sizes of names and values differ",
+    throw InputError(ArtifactWhere(r.path(), "/parameters"), "sizes of names and values differ",
                      "The file is damaged; run the estimate stage again");
   }
   return a;

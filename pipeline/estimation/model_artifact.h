@@ -22,6 +22,8 @@
 
 namespace aeroid {
 
+class ArtifactReader;  // io/artifact.h
+
 inline constexpr const char* kModelSchema = "aeroid.model";
 inline constexpr int kModelSchemaVersion = 2;
 
@@ -72,5 +74,8 @@ void WriteModelArtifact(const std::string& path, const ModelArtifact& artifact,
                         const Provenance& provenance);
 // Checks schema and version; InputError names the file and object.
 ModelArtifact ReadModelArtifact(const std::string& path);
+// The same from a reader already open on a model artifact (one open for a
+// caller that also reads the provenance).
+ModelArtifact ReadModelArtifact(const ArtifactReader& reader);
 
 }  // namespace aeroid

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <thread>
 
@@ -23,6 +24,7 @@
 #include "core/error.h"
 #include "core/sha256.h"
 #include "io/artifact.h"
+#include "io/maneuver_artifact.h"
 #include "support/test_support.h"
 
 namespace aeroid {
@@ -178,6 +180,43 @@ TEST(Registration, KeepsAnImmutableCopyAndFindsTheParentByItsStructure) {
   RegistrationOptions off;
   off.enabled = false;
   EXPECT_EQ(RegisterModel(out, off).termination, "disabled");
+}
+
+TEST(Registration, TakesTheEnvelopeFromTheManeuversChannelsAndSkipsAMissingOne) {
+  const std::string dir = testing::ScratchDir();
+  const IncrementModel model = testing::RichModel(1);
+  std::vector<InputRecord> inputs;
+  // Two maneuvers with alpha over [-0.05, 0.2] and [0.1, 0.3] (and a NaN,
+  // which the envelope ignores), then one that is gone.
+  const double lo[2] = {-0.05, 0.1}, hi[2] = {0.2, 0.3};
+  for (int k = 0; k < 2; ++k) {
+    Maneuver m;
+    m.info.id = "m" + std::to_string(k);
+    m.info.sample_rate = 10.0;
+    m.time = Eigen::VectorXd::LinSpaced(11, 0.0, 1.0);
+    m.channels["alpha"] = Eigen::VectorXd::LinSpaced(11, lo[k], hi[k]);
+    m.channels["alpha"][3] = std::numeric_limits<double>::quiet_NaN();
+    m.channels["airspeed"] = Eigen::VectorXd::Constant(11, 100.0 + k);
+    const std::string path = dir + "/" + m.info.id + ".h5";
+    WriteManeuverArtifact(path, m, Provenance{"test", {}, {}});
+    inputs.push_back({path, Sha256OfFile(path), "maneuver"});
+  }
+  inputs.push_back({dir + "/gone.h5", Sha256Hex("gone"), "maneuver"});
+  const std::string out = dir + "/model.h5";
+  testing::WriteTestArtifact(out, model, inputs);
+  const ModelVersion v = MakeModelVersion(out, nullptr);
+  bool saw_alpha = false;
+  for (const EnvelopeRange& r : v.envelope) {
+    if (r.variable != "alpha") continue;
+    saw_alpha = true;
+    EXPECT_EQ(r.source, "maneuvers");
+    EXPECT_EQ(r.min, -0.05);
+    EXPECT_EQ(r.max, 0.3);
+  }
+  EXPECT_TRUE(saw_alpha) << "RichModel has alpha terms";
+  // A channel no maneuver records comes from the knots or the defaults.
+  for (const EnvelopeRange& r : v.envelope)
+    if (r.variable != "alpha" && r.variable != "airspeed") EXPECT_NE(r.source, "maneuvers");
 }
 
 TEST(Registration, GivesTheOptionsTagsOnceAndRefusesATagThatReadsAsAnId) {
