@@ -282,6 +282,7 @@ std::span<const double> AeroProblem::GlobalBiases(const Eigen::VectorXd& global)
 bool AeroProblem::RunFilter(const FilterData& d_in, const Eigen::VectorXd& global,
                             const Eigen::VectorXd& local, bool want_jacobians,
                             ManeuverResiduals* out, FilterTrace* trace) const {
+  filter_runs_.fetch_add(1, std::memory_order_relaxed);
   const std::vector<double> theta = IncrementValues(global);
   FilterValues values{theta, EngineScale(global), local, GlobalBiases(global)};
   const FilterData* d = &d_in;
@@ -326,6 +327,17 @@ bool AeroProblem::Evaluate(int k, const Eigen::VectorXd& global, const Eigen::Ve
                            bool want_jacobians, ManeuverResiduals* out) const {
   EvaluationMemo& memo = *memo_[k];
   std::lock_guard<std::mutex> lock(memo.mutex);
+  if (!want_jacobians && !memo.Matches(global, local, settings_, false) &&
+      memo.StartMatches(global, local, settings_)) {
+    if (!memo.start.ok) return false;
+    out->residuals = memo.start.result.residuals;
+    out->channels_per_sample = memo.start.result.channels_per_sample;
+    out->measured = memo.start.result.measured;
+    out->jac_global.resize(0, 0);
+    out->jac_local.resize(0, 0);
+    ApplyChannelWeights(data_[k], out);
+    return true;
+  }
   if (!memo.Matches(global, local, settings_, want_jacobians)) {
     memo.valid = false;
     // Jacobians the memo may not keep are simulated straight into `out`; the
@@ -345,6 +357,17 @@ bool AeroProblem::Evaluate(int k, const Eigen::VectorXd& global, const Eigen::Ve
     memo.local = local;
     memo.settings = settings_;
     memo.valid = true;
+    if (!memo.start.valid) {
+      EvaluationMemo::Start& st = memo.start;
+      st.ok = memo.ok;
+      st.global = global;
+      st.local = local;
+      st.settings = settings_;
+      st.result.residuals = memo.result.residuals;
+      st.result.channels_per_sample = memo.result.channels_per_sample;
+      st.result.measured = memo.result.measured;
+      st.valid = true;
+    }
     if (!keep) {
       if (memo.ok) ApplyChannelWeights(data_[k], out);
       return memo.ok;

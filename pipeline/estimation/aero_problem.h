@@ -13,6 +13,8 @@
 #pragma once
 
 #include <array>
+#include <atomic>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <memory>
@@ -171,6 +173,9 @@ class AeroProblem final : public MultiManeuverProblem {
   // Whether the memo keeps the maneuvers' Jacobians (see Evaluate).
   static constexpr double kMemoJacobianBytes = 128.0 * 1024 * 1024;
   bool KeepsJacobians() const { return keeps_jacobians_; }
+  // Filter runs so far (with or without Jacobians; every thread's), for the
+  // tests and benchmarks that count what the memo saved.
+  int64_t num_filter_runs() const { return filter_runs_.load(std::memory_order_relaxed); }
 
   // Start: the model's values, K_e of the aircraft, zero instrument biases
   // and locals, K_e bounded to [1e-3, 1].
@@ -210,6 +215,7 @@ class AeroProblem final : public MultiManeuverProblem {
   std::vector<DataPerturbation> calibration_perturbations_;
   bool keeps_jacobians_ = false;
   std::vector<std::unique_ptr<EvaluationMemo>> memo_;  // per maneuver
+  mutable std::atomic<int64_t> filter_runs_{0};
 };
 
 // Fit per channel over all maneuvers at an estimate: rms of yhat - y (SI) and

@@ -37,15 +37,27 @@ void ApplyChannelWeights(const FilterData& d, ManeuverResiduals* r) {
   }
 }
 
+namespace {
+
+bool SameSettings(const FilterSettings& a, const FilterSettings& b) {
+  return a.prediction == b.prediction && a.cubic_inputs == b.cubic_inputs && a.tau == b.tau &&
+         a.clamped == b.clamped && a.unit_weights == b.unit_weights;
+}
+
+}  // namespace
+
 bool EvaluationMemo::Matches(const Eigen::VectorXd& global_values,
                              const Eigen::VectorXd& local_values,
                              const FilterSettings& filter_settings, bool want_jacobians) const {
-  return valid && (jacobians || !want_jacobians) &&
-         settings.prediction == filter_settings.prediction &&
-         settings.cubic_inputs == filter_settings.cubic_inputs &&
-         settings.tau == filter_settings.tau && settings.clamped == filter_settings.clamped &&
-         settings.unit_weights == filter_settings.unit_weights &&
+  return valid && (jacobians || !want_jacobians) && SameSettings(settings, filter_settings) &&
          SameBits(global, global_values) && SameBits(local, local_values);
+}
+
+bool EvaluationMemo::StartMatches(const Eigen::VectorXd& global_values,
+                                  const Eigen::VectorXd& local_values,
+                                  const FilterSettings& filter_settings) const {
+  return start.valid && SameSettings(start.settings, filter_settings) &&
+         SameBits(start.global, global_values) && SameBits(start.local, local_values);
 }
 
 }  // namespace aeroid

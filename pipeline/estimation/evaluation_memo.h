@@ -40,9 +40,24 @@ struct EvaluationMemo {
   FilterSettings settings;
   ManeuverResiduals result;  // unweighted
 
+  // The maneuver's first evaluation, residuals only (unweighted), kept for
+  // the problem's life: the stage's a priori fit asks for the start again
+  // after the whole fit (an output-error case starts there, at the same tau),
+  // and it is answered without a simulation. N x channels doubles per
+  // maneuver.
+  struct Start {
+    bool valid = false, ok = false;
+    Eigen::VectorXd global, local;
+    FilterSettings settings;
+    ManeuverResiduals result;  // residuals, channels_per_sample, measured
+  } start;
+
   // Holds the evaluation at (global, local, settings), with Jacobians if asked.
   bool Matches(const Eigen::VectorXd& global_values, const Eigen::VectorXd& local_values,
                const FilterSettings& filter_settings, bool want_jacobians) const;
+  // The start slot holds the residuals at (global, local, settings).
+  bool StartMatches(const Eigen::VectorXd& global_values, const Eigen::VectorXd& local_values,
+                    const FilterSettings& filter_settings) const;
 };
 
 }  // namespace aeroid

@@ -2,7 +2,8 @@
 // (estimation/evaluation_memo.h) and answers a second request at the same
 // point from it: the answer must be the bits a fresh simulation gives under
 // the weights of the time of asking, and any change of the values or of tau
-// must simulate again.
+// must simulate again. The first evaluation's residuals are kept too, for
+// the stage's a priori fit at the start after the whole fit.
 #include <cmath>
 #include <limits>
 #include <map>
@@ -113,6 +114,42 @@ TEST(AeroProblemMemo, SimulatesAgainWhenAValueOrTheTauChanges) {
   EXPECT_FALSE(SameBits(at_start.residuals, moved.residuals));
   EXPECT_FALSE(SameBits(moved.residuals.head(moved_local.residuals.size()), moved_local.residuals));
   EXPECT_FALSE(SameBits(fresh_local.residuals, other_tau.residuals));
+}
+
+TEST(AeroProblemMemo, AnswersTheStartAfterOtherPointsFromItsFirstEvaluation) {
+  const Case c;
+  const auto w = c.Weights(1.0), later = c.Weights(0.5);
+  auto kept = c.Problem(w);
+  MultiManeuverEstimate e = kept->InitialEstimate();
+  ManeuverResiduals start, moved, start_again, start_with_jacobians, start_other_tau;
+  ASSERT_TRUE(kept->Evaluate(0, e.global, e.local[0], true, &start));
+  Eigen::VectorXd g = e.global;
+  g[3] += 1e-3;  // CD0
+  ASSERT_TRUE(kept->Evaluate(0, g, e.local[0], true, &moved));
+  kept->SetWeights(later);
+  // The start's residuals, under the weights of the time of asking: the
+  // first evaluation's bits, with no filter run.
+  const int64_t runs = kept->num_filter_runs();
+  EXPECT_EQ(runs, 2);
+  ASSERT_TRUE(kept->Evaluate(0, e.global, e.local[0], false, &start_again));
+  EXPECT_EQ(kept->num_filter_runs(), runs);
+  ManeuverResiduals fresh;
+  ASSERT_TRUE(c.Problem(later)->Evaluate(0, e.global, e.local[0], true, &fresh));
+  EXPECT_TRUE(SameBits(start_again.residuals, fresh.residuals));
+  EXPECT_EQ(start_again.jac_global.size(), 0);
+  EXPECT_EQ(start_again.measured, fresh.measured);
+  // Jacobians at the start, or the start at another tau, are simulated.
+  ASSERT_TRUE(kept->Evaluate(0, e.global, e.local[0], true, &start_with_jacobians));
+  ExpectSameBits(start_with_jacobians, fresh);
+  EXPECT_EQ(kept->num_filter_runs(), runs + 1);
+  kept->SetTau(0.5);
+  ASSERT_TRUE(kept->Evaluate(0, e.global, e.local[0], false, &start_other_tau));
+  auto at_tau = c.Problem(later);
+  at_tau->SetTau(0.5);
+  ManeuverResiduals fresh_tau;
+  ASSERT_TRUE(at_tau->Evaluate(0, e.global, e.local[0], false, &fresh_tau));
+  EXPECT_TRUE(SameBits(start_other_tau.residuals, fresh_tau.residuals));
+  EXPECT_FALSE(SameBits(start_other_tau.residuals, start_again.residuals));
 }
 
 }  // namespace
