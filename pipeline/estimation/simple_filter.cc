@@ -239,7 +239,7 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
 
   Sens b_sens(kStateSize, want_jacobians ? nc : 0), s_mid(kStateSize, want_jacobians ? nc : 0);
   StateVector x_mid, rk_k;
-  Sens rk_sum(kStateSize, want_jacobians ? nc : 0), rk_s(kStateSize, want_jacobians ? nc : 0);
+  Sens rk_sum(kStateSize, want_jacobians ? nc : 0);
   // d [xdot; specific force] / d C per Coefficient; only the columns of
   // coefficient_used are filled.
   Eigen::Matrix<double, DynamicsJacobian::kRows, kCoefficientCount> d_stab;
@@ -513,6 +513,8 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
             const double step = stage == 3 ? data.dt : h2;
             if (stage == 3) u = data.inputs.col(i + 1);
             x_mid = x + step * *k_prev;
+            // s_mid is formed before the stage overwrites b_sens, so the
+            // previous stage's rate is read in place.
             if (want_jacobians) s_mid = sens + step * *sk_prev;
             if (StageDiverged(x_mid, wind) || !dynamics(x_mid, s_mid, &k_stage, &b_sens, false, -1))
               return false;
@@ -521,10 +523,7 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
             if (want_jacobians) rk_sum += w * b_sens;
             rk_k = k_stage;
             k_prev = &rk_k;
-            if (want_jacobians) {
-              rk_s = b_sens;
-              sk_prev = &rk_s;
-            }
+            sk_prev = &b_sens;
           }
           x += (data.dt / 6.0) * k_sum;
           if (want_jacobians) sens += (data.dt / 6.0) * rk_sum;
