@@ -192,17 +192,25 @@ LmSummary SolveMultiManeuver(const MultiManeuverProblem& problem, const LmOption
         record.step_norm = step_norm;
         cost = trial_cost;
         accepted = true;
-        internal::EvaluateNormals(problem, *estimate, skip, threads, &normals);
-        for (int k = 0; k < m; ++k)
-          AEROID_CHECK_MSG(skip[k] || normals[k].ok,
-                           "maneuver evaluated without Jacobians but failed with them");
-        cost = total_cost();
+        // Converged: the Jacobians at the new point would go unused (the
+        // caller's statistics evaluate their own), so they are not evaluated;
+        // the cost is the trial's (the Jet pass's value part agrees with it
+        // to rounding).
+        const bool converged = relative_decrease < options.function_tolerance;
+        if (!converged) {
+          internal::EvaluateNormals(problem, *estimate, skip, threads, &normals);
+          for (int k = 0; k < m; ++k)
+            AEROID_CHECK_MSG(skip[k] || normals[k].ok,
+                             "maneuver evaluated without Jacobians but failed with them");
+          cost = total_cost();
+        }
         record.cost = cost;
         summary.history.push_back(record);
         if (options.on_iteration) options.on_iteration(record);
         summary.iterations = it;
         summary.final_cost = cost;
-        if (relative_decrease < options.function_tolerance) {
+        if (converged) {
+          summary.num_residuals = n_res;
           summary.termination = LmTermination::kConverged;
           summary.message = "relative cost decrease below tolerance";
           return summary;

@@ -181,6 +181,44 @@ TEST(SolveMultiManeuver, FailsWithAMessageWhenEveryManeuverDivergesAtTheStart) {
   EXPECT_NE(s.BriefReport().find("diverged"), std::string::npos);
 }
 
+// Counts the evaluations with Jacobians, the costly kind.
+class CountingProblem : public DecayProblem {
+ public:
+  using DecayProblem::DecayProblem;
+  bool Evaluate(int k, const Eigen::VectorXd& g, const Eigen::VectorXd& l, bool jac,
+                ManeuverResiduals* out) const override {
+    if (jac) ++jacobian_evaluations_;
+    return DecayProblem::Evaluate(k, g, l, jac, out);
+  }
+  int jacobian_evaluations() const { return jacobian_evaluations_; }
+
+ private:
+  mutable std::atomic<int> jacobian_evaluations_{0};
+};
+
+TEST(SolveMultiManeuver, EvaluatesNoJacobiansAtThePointWhereTheCostStopsDecreasing) {
+  // One Jacobian per maneuver at the start and after each accepted step but
+  // the last: the step that meets the cost tolerance ends the search, and
+  // the Jacobians there would be thrown away. The optimum is the same as
+  // with them (against Ceres above), and the cost is the trial's.
+  CountingProblem problem(MakeDecay(5, 100, 0.02, 5));
+  MultiManeuverEstimate est = StartPoint(problem);
+  const LmSummary s = SolveMultiManeuver(problem, LmOptions{}, &est);
+  ASSERT_EQ(s.termination, LmTermination::kConverged) << s.BriefReport();
+  ASSERT_EQ(s.message, "relative cost decrease below tolerance");
+  ASSERT_GE(s.iterations, 2);
+  EXPECT_EQ(problem.jacobian_evaluations(), 5 * s.iterations);
+  double cost = 0.0;
+  for (int k = 0; k < 5; ++k) {
+    ManeuverResiduals r;
+    ASSERT_TRUE(problem.Evaluate(k, est.global, est.local[k], false, &r));
+    cost += 0.5 * r.residuals.squaredNorm();
+  }
+  EXPECT_DOUBLE_EQ(s.final_cost, cost);
+  EXPECT_EQ(s.history.back().cost, s.final_cost);
+  EXPECT_EQ(s.num_residuals, 500);
+}
+
 // Linear problem y = X theta + Z_k c_k: the bound must equal sqrt(diag((X'X - ...)^-1))
 // computed densely on the joint design matrix.
 class LinearProblem : public MultiManeuverProblem {
