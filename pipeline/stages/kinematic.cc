@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <map>
 
 #include <fmt/format.h>
 
@@ -76,6 +77,38 @@ std::vector<int> NoiseCycleSubset(const std::vector<KinematicData>& data, int n)
   for (int i = 0; i < n; ++i) pick.push_back(keyed[i].second);
   std::sort(pick.begin(), pick.end());
   return pick;
+}
+
+// The warm start (KinematicOptions::start_calibration): the free
+// instrument parameters, the free initial states of the maneuvers the
+// calibration fitted (by id) and the noise levels it ended with. A maneuver
+// whose filter diverges at its warm start keeps its start from the
+// measurements.
+void WarmStart(const std::string& path, const std::vector<KinematicData>& data, bool gusts,
+               KinematicLayout* layout, KinematicNoise* noise) {
+  const Calibration from = ReadCalibrationArtifact(path);
+  auto usable = [](double x) { return std::isfinite(x) && x > 0.0; };
+  for (int j = 0; j < kKinOutputs; ++j)
+    if (usable(from.output_noise[j])) noise->output_rms[j] = from.output_noise[j];
+  for (int a = 0; a < kKinInputs; ++a)
+    if (usable(from.input_noise[a])) noise->input_rms[a] = from.input_noise[a];
+  if (gusts)
+    for (int a = 0; a < 3; ++a)
+      if (usable(from.gust_rms[a])) noise->gust_rms[a] = from.gust_rms[a];
+  for (int g : layout->free_global)
+    if (std::isfinite(from.value[g])) layout->global[g] = from.value[g];
+  std::map<std::string, const ManeuverFit*> fitted;
+  for (const ManeuverFit& f : from.maneuvers)
+    if (f.local.size() == kin::kNumLocal && f.local.allFinite()) fitted[f.id] = &f;
+  for (size_t k = 0; k < data.size(); ++k) {
+    const auto it = fitted.find(data[k].id);
+    if (it == fitted.end()) continue;
+    Eigen::VectorXd l = layout->local[k];
+    for (int i : layout->free_local) l[i] = it->second->local[i];
+    KinematicFilterOutput<double> out;
+    if (RunKinematicFilter<double>(data[k], layout->global.data(), l.data(), *noise, false, &out))
+      layout->local[k] = l;
+  }
 }
 
 std::vector<int> Indices(const std::vector<std::string>& names, int (*find)(const std::string&)) {
@@ -225,7 +258,13 @@ KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
     return s;
   }
 
+  // The a priori start: the "before" statistics, and the values the
+  // unidentifiable parameters are held at.
   const KinematicLayout start_layout = layout;
+  KinematicNoise noise = noise0;
+  if (!options.start_calibration.empty())
+    WarmStart(options.start_calibration, data, options.gust_states, &layout, &noise);
+  s.start_calibration = options.start_calibration;
   LmOptions lm;
   lm.max_iterations = options.max_iterations;
   lm.num_threads = options.num_threads;
@@ -266,14 +305,13 @@ KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
   // subset's instrument parameters, initial states and noise levels.
   const int n_all = static_cast<int>(data.size());
   const int n_sub = options.noise_cycle_maneuvers;
-  KinematicNoise noise = noise0;
   if (options.noise_cycles > 0 && n_sub > 0 && n_all > n_sub) {
     const std::vector<int> pick = NoiseCycleSubset(data, n_sub);
     std::vector<KinematicData> sub_data;
     KinematicLayout sub_layout = layout;
     sub_layout.local.clear();
     for (int k : pick) sub_data.push_back(data[k]), sub_layout.local.push_back(layout.local[k]);
-    KinematicProblem sub(&sub_data, sub_layout, noise0, {1, 1, 1, 1, 1, 1, 1});
+    KinematicProblem sub(&sub_data, sub_layout, noise, {1, 1, 1, 1, 1, 1, 1});
     for (int c = 0; c < options.noise_cycles; ++c) cycle(sub, false);
     layout.global = sub.layout().global;
     for (int i = 0; i < n_sub; ++i) layout.local[pick[i]] = sub.layout().local[i];
@@ -445,6 +483,9 @@ KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
     if (!options.delays_from_model.empty())
       prov.inputs.push_back(
           {options.delays_from_model, Sha256OfFile(options.delays_from_model), "model"});
+    if (!options.start_calibration.empty())
+      prov.inputs.push_back({options.start_calibration, Sha256OfFile(options.start_calibration),
+                             "calibration"});
     // A write that fails now (disk full) must not lose the fit: the summary
     // carries the result and says the artifact is missing.
     try {

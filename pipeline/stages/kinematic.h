@@ -45,6 +45,19 @@ struct KinematicOptions {
   // within 2 bounds of the truth (k_alpha 0.7 bounds, was 1.5; b_alpha 0.5).
   // "" = none (the default).
   std::string delays_from_model;
+  // A calibration artifact of this stage to start from ("" = none, the
+  // default): the fits start at its instrument parameters (those free here;
+  // held ones keep `values` and delays_from_model), its noise levels
+  // (outputs, inputs, gust rms) and the initial states of the maneuvers it
+  // fitted (by id; the others from their measurements) instead of zeros and
+  // the data's own noise estimates; noise_cycles then counts the noise
+  // updates after those levels. The "before" statistics stay at the a priori
+  // values, and unidentifiable parameters are held there. The workflow's
+  // second calibration (recalibrate) starts from the first with no noise
+  // cycles: only the held air-data delays differ, so its one fit starts
+  // near its optimum (demo: 2 LM iterations and 11 CPU-s against 10 and 75
+  // cold; BENCHMARKS.md "The second calibration warm-started").
+  std::string start_calibration;
   bool use_angular_accelerations = true;  // use pdot qdot rdot when recorded, else differentiate
   // Largest output delay |tau| [s] the fit may need, > 0: channels with a free
   // or non-zero delay are compared on the samples this far from both ends.
@@ -109,6 +122,10 @@ struct KinematicOptions {
       "model artifact whose air-data delays (estimated in the aerodynamic mode) are held here "
       "(\"\" = none)",
       "");
+    v("start_calibration", start_calibration,
+      "calibration artifact whose instrument parameters, noise levels and initial states the "
+      "fits start from (\"\" = none)",
+      "");
     v("use_angular_accelerations", use_angular_accelerations,
       "use recorded pdot qdot rdot (else differentiate the rates)", "");
     v("max_delay", max_delay,
@@ -167,6 +184,7 @@ struct KinematicSummary {
   std::vector<KinematicEstimateLine> estimates;  // the free instrument parameters
   std::vector<std::string> unidentifiable;       // free parameters the data could not tell
   std::string delays_model;                      // delays_from_model, "" = none
+  std::string start_calibration;                 // the warm start, "" = none
   std::vector<KinematicHeldDelay> held_delays;   // what it gave
   // Innovation rms per output channel over all maneuvers, before / after.
   std::array<double, kKinOutputs> rms_before{}, rms_after{};

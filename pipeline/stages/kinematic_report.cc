@@ -70,6 +70,8 @@ std::string KinematicSummary::Report(bool console) const {
   if (noise_cycle_maneuvers > 0)
     s += fmt::format("noise cycles on {} of the {} maneuvers (a fixed subset), the last fit on all\n",
                      noise_cycle_maneuvers, maneuvers_used);
+  if (!start_calibration.empty())
+    s += fmt::format("fits started from the calibration {}\n", start_calibration);
   s += fmt::format("cost {:.6g} -> {:.6g} ({}){}\n", initial_cost, final_cost,
                    lm.message.empty() ? "no fit" : lm.message,
                    console ? fmt::format(", {:.2f} s", seconds) : "");

@@ -15,6 +15,8 @@
 
 #include "core/error.h"
 #include "core/progress.h"
+#include "core/sha256.h"
+#include "io/artifact.h"
 #include "estimation/kinematic_test_case.h"
 #include "io/options_toml.h"
 #include "support/test_support.h"
@@ -222,6 +224,48 @@ TEST_F(KinematicStage, RunsTheNoiseCyclesOnASubsetAndTheLastFitOnEveryManeuver) 
   EXPECT_NE(sub.calibration.output_noise, all.calibration.output_noise);
   EXPECT_EQ(sub.lm.num_residuals, all.lm.num_residuals);
   ASSERT_EQ(sub.calibration.maneuvers.size(), 4u);
+}
+
+TEST_F(KinematicStage, StartedFromItsOwnCalibrationFindsTheSameFitAtOnceAndHashesIt) {
+  // The stage again from the calibration it wrote (start_calibration), its
+  // noise levels kept (no noise cycles), as the workflow's second
+  // calibration runs: the same estimates and bounds to a small fraction of
+  // a bound (the channel weights are recomputed at the start point), the
+  // LM converging within two iterations, the noise levels those of the
+  // start, and the start named and hashed in the artifact's provenance.
+  const std::string dir = testing::ScratchDir();
+  const auto ms = Archive(1, 4, 0.0);
+  KinematicOptions o = FastOptions();
+  o.output = dir + "/first.h5";
+  const KinematicSummary cold = RunKinematicOnManeuvers(o, ms);
+  KinematicOptions w = FastOptions();
+  w.start_calibration = o.output;
+  w.noise_cycles = 0;
+  w.output = dir + "/second.h5";
+  const KinematicSummary warm = RunKinematicOnManeuvers(w, ms);
+  ASSERT_EQ(warm.maneuvers_used, 4);
+  EXPECT_EQ(warm.lm.termination, LmTermination::kConverged) << warm.lm.BriefReport();
+  EXPECT_LE(warm.lm.iterations, 2) << warm.lm.BriefReport();
+  ASSERT_EQ(warm.estimates.size(), cold.estimates.size());
+  for (size_t i = 0; i < cold.estimates.size(); ++i) {
+    const auto &a = cold.estimates[i], &b = warm.estimates[i];
+    EXPECT_LT(std::abs(a.value - b.value), 0.05 * a.crlb_colored)
+        << a.name << ": " << a.value << " (cold) vs " << b.value << " (warm) +- " << a.crlb_colored;
+    EXPECT_NEAR(b.crlb_colored, a.crlb_colored, 0.05 * a.crlb_colored) << a.name;
+  }
+  EXPECT_EQ(warm.calibration.output_noise, cold.calibration.output_noise);
+  EXPECT_EQ(warm.calibration.input_noise, cold.calibration.input_noise);
+  EXPECT_EQ(warm.calibration.gust_rms, cold.calibration.gust_rms);
+  EXPECT_NE(warm.BriefReport().find("fits started from the calibration " + o.output),
+            std::string::npos)
+      << warm.BriefReport();
+  bool hashed = false;
+  for (const InputRecord& in :
+       ArtifactReader(w.output, kCalibrationSchema, kCalibrationSchemaVersion)
+           .ReadProvenance()
+           .inputs)
+    hashed |= in.path == o.output && in.sha256 == Sha256OfFile(o.output) && in.role == "calibration";
+  EXPECT_TRUE(hashed) << "the start calibration is not an input of the second";
 }
 
 TEST_F(KinematicStage, FlagsTheManeuverWithADifferentAlphaVaneAndFailsTheOneWithoutRates) {
