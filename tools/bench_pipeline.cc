@@ -325,6 +325,8 @@ int main(int argc, char** argv) {
       KinematicOptions k = kinematic_options;
       k.output = calibration;
       k.delays_from_model = first_model;
+      k.start_calibration = first_calibration;  // warm, as the workflow's recalibrate
+      k.noise_cycles = 0;
       StructureOptions st = structure_options;
       st.calibration = calibration;
       st.output = structure_artifact;

@@ -321,6 +321,20 @@ TEST_F(AeroidRun, RecalibrateRunsTheKinematicStageAgainWithTheFirstModelsDelaysT
   ASSERT_EQ(archive.List().size(), 1u);
   EXPECT_EQ(archive.List()[0].id, Sha256OfFile(dir_ + "/out/model.h5"));
 
+  // The second calibration started from the first (start_calibration, no
+  // noise cycles: its noise levels are the first's), which its provenance
+  // hashes.
+  const std::string first = dir_ + "/out/calibration_first.h5";
+  const Calibration first_cal = ReadCalibrationArtifact(first);
+  EXPECT_EQ(cal.output_noise, first_cal.output_noise);
+  const Provenance prov =
+      ArtifactReader(dir_ + "/out/calibration.h5", kCalibrationSchema, kCalibrationSchemaVersion)
+          .ReadProvenance();
+  bool hashed = false;
+  for (const InputRecord& in : prov.inputs)
+    hashed |= in.path == first && in.sha256 == Sha256OfFile(first) && in.role == "calibration";
+  EXPECT_TRUE(hashed);
+
   RunSmallWorkflow(workflow_, {}, &s);
   EXPECT_EQ(s.Count(UnitAction::kRan), 0) << s.BriefReport();
   // --force recalibrate reruns it and everything after it.
@@ -329,6 +343,24 @@ TEST_F(AeroidRun, RecalibrateRunsTheKinematicStageAgainWithTheFirstModelsDelaysT
   EXPECT_EQ(Ran(RunSmallWorkflow(workflow_, force, &s)),
             (std::vector<std::string>{"recalibrate", "reestimate", "restructure", "validate", kV1,
                                       kV2, kV3}));
+  // Another first calibration (here: a value edited in place) makes the
+  // second stale, naming it.
+  {
+    Calibration edited = first_cal;
+    edited.value[FindKinematicGlobal("b_ax")] += 0.01;
+    WriteCalibrationArtifact(
+        first, edited,
+        ArtifactReader(first, kCalibrationSchema, kCalibrationSchemaVersion).ReadProvenance());
+  }
+  RunOptions dry;
+  dry.dry_run = true;
+  dry.only = "recalibrate";
+  const auto would = RunSmallWorkflow(workflow_, dry, &s);
+  EXPECT_EQ(would.at("recalibrate"), UnitAction::kWouldRun) << s.BriefReport();
+  for (const UnitOutcome& u : s.units) {
+    if (u.unit != "recalibrate") continue;
+    EXPECT_NE(u.reason.find("calibration_first.h5"), std::string::npos) << u.reason;
+  }
 }
 
 }  // namespace
