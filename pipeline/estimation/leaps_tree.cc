@@ -1,11 +1,12 @@
 // Depth-first leaps-and-bounds over the drop tree (see subset_regression.h).
 // Each tree level keeps its own row-major R block; a child is made from its
 // parent's block by deleting one column and restoring the triangle with
-// Givens rotations, so every RSS is computed by orthogonal transformations.
+// Givens rotations, so every RSS comes from orthogonally reduced R and z.
 // Every node carries a lower bound per subset size (its RSS, raised by the
 // separable bounds of subset_bounds.h); a size whose bound reaches its
 // threshold is dropped from the node's subtree, and a child is made only if
-// some size in its range is still open.
+// some size in its range is still open. A child's fixed set alone and plus
+// one column are recorded from the parent's triangle (RecordPrefixes).
 #include "estimation/leaps_tree.h"
 
 #include <algorithm>
@@ -61,6 +62,7 @@ struct Level {
   std::vector<double> lb;    // per size 0..max_size: lower bound below this node
   std::vector<double> w;     // separable weight of each position (subset_bounds.h)
   std::vector<int> order;    // positions by ascending weight
+  std::vector<double> tail;  // m + 1: sum of z_l^2 over l >= i
   int taken = 0;             // index of the child being explored
 };
 
@@ -97,7 +99,7 @@ class LeapsTree {
       for (int j = 0; j < m0_; ++j) root.r[i * m0_ + j] = j >= i ? in_.r(i, j) : 0.0;
     }
     std::fill(root.lb.begin(), root.lb.end(), in_.base_rss);
-    Expand(0, m0_, in_.base_rss);
+    Expand(0, m0_, in_.base_rss, 1);
     return !aborted_;
   }
 
@@ -114,6 +116,7 @@ class LeapsTree {
       L.drop.resize(m);
       L.coef.resize(m);
       L.w.resize(m);
+      L.tail.resize(m + 1);
       L.order.resize(m);
     }
     return L;
@@ -263,8 +266,9 @@ class LeapsTree {
   // Bounds for the subsets below child i (drops position i, fixes 0..i-1):
   // the node's, the child's RSS, and base + w_i + the q-1 smallest weights
   // of the positions after i (every such subset drops i and q-1 of those).
-  void ChildBounds(const Level& L, Level& C, int f, int m, int i, double base, bool weights) {
-    const int lo = std::max(f + i, win_lo_), hi = std::min(f + m - 2, win_hi_);
+  void ChildBounds(const Level& L, Level& C, int f, int m, int i, double base, bool weights,
+                   int clo) {
+    const int lo = std::max(clo, win_lo_), hi = std::min(f + m - 2, win_hi_);
     const double own = base + L.drop[i];
     for (int k = lo; k <= hi; ++k) C.lb[k] = std::max(L.lb[k], own);
     if (!weights) return;
@@ -281,46 +285,98 @@ class LeapsTree {
     }
   }
 
-  void Expand(int d, int m, double base) {
+  // Records the prefix subsets of level d that its children need not reach:
+  // the fixed columns with free positions 0..i-1 (child i's fixed set alone)
+  // and with one more free position j > i (child i's fixed set plus one),
+  // for the sizes lo.. of the window still open. With the triangle in
+  // position order, the first i positions span the first i coordinates, so
+  //   RSS(fixed + 0..i-1) = base + sum_{l >= i} z_l^2,
+  //   RSS(fixed + 0..i-1 + j) = that - (sum_{l=i..j} R_lj z_l)^2 / sum_{l=i..j} R_lj^2.
+  void RecordPrefixes(int d, int f, int m, int lo, double base) {
+    Level& L = levels_[d];
+    double* suffix = L.tail.data();
+    suffix[m] = 0.0;
+    for (int l = m - 1; l >= 0; --l) suffix[l] = suffix[l + 1] + L.z[l] * L.z[l];
+    const double* r = L.r.data();
+    auto open = [&](int k) {
+      return k >= std::max(lo, win_lo_) && k <= win_hi_ && L.lb[k] < threshold_[k];
+    };
+    for (int i = 0; i <= m - 2; ++i) {
+      if (open(f + i)) RecordPrefix(f + i, base + suffix[i], d, i, -1);
+      if (i > m - 3 || !open(f + i + 1)) continue;
+      for (int j = i + 1; j < m; ++j) {
+        double dot = 0.0, n2 = 0.0;
+        for (int l = i; l <= j; ++l) {
+          const double rl = r[static_cast<size_t>(l) * m + j];
+          dot += rl * L.z[l];
+          n2 += rl * rl;
+        }
+        RecordPrefix(f + i + 1, base + suffix[i] - dot * dot / n2, d, i, j);
+      }
+    }
+  }
+
+  // Records the fixed prefixes along the path to level d, free positions
+  // 0..i-1 of level d and position `extra` (-1 = none).
+  void RecordPrefix(int size, double rss, int d, int i, int extra) {
+    ++out_.evaluated[size];
+    if (!(rss < threshold_[size])) return;
+    RankedSubset s;
+    s.rss = rss;
+    s.columns.reserve(size);
+    for (int e = 0; e < d; ++e)
+      for (int p = 0; p < levels_[e].taken; ++p) s.columns.push_back(in_.ids[levels_[e].cand[p]]);
+    const Level& L = levels_[d];
+    for (int p = 0; p < i; ++p) s.columns.push_back(in_.ids[L.cand[p]]);
+    if (extra >= 0) s.columns.push_back(in_.ids[L.cand[extra]]);
+    AEROID_DCHECK(static_cast<int>(s.columns.size()) == size);
+    Insert(size, std::move(s));
+  }
+
+  // A node covers the sizes lo..f+m-1 of its subtree: the root from 1 on,
+  // a child from its fixed count + 2 on (its fixed set alone and plus one
+  // column are recorded by its parent, RecordPrefixes).
+  void Expand(int d, int m, double base, int lo) {
     ++out_.nodes_expanded;
     const int f = fixed_;
     Level& L = levels_[d];
     if (aborted_ || OutOfTime()) {
       aborted_ = true;
-      MarkUnexplored(L.lb, f, f + m - 1);
+      MarkUnexplored(L.lb, lo, f + m - 1);
       return;
     }
     if (m == 0) return;
     ComputeDrops(L, m);
     if (f + m - 1 >= win_lo_ && f + m - 1 <= win_hi_)
       for (int j = 0; j < m; ++j) Record(f + m - 1, base + L.drop[j], d, m, j);
-    if (m < 2 || f + m - 2 < win_lo_ || !AnyOpen(L.lb, f, f + m - 2)) return;
+    if (m < 2 || f + m - 2 < win_lo_ || !AnyOpen(L.lb, lo, f + m - 2)) return;
     for (int i = 1; i < m; ++i)  // insertion sort, most important first
       for (int j = i; j > 0 && L.drop[j - 1] < L.drop[j]; --j) SwapAdjacent(L, m, j - 1);
     const bool weights = root_delta_.size() > 0;
     if (weights) NodeBounds(L, f, m, base);
-    // Children, most promising (smallest bound) first.
-    for (int i = m - 2; i >= 0; --i) {
-      const int fc = f + i, mc = m - i - 1;
-      if (fc > win_hi_ || fc > f + m - 2) continue;
-      if (!AnyOpen(L.lb, fc, f + m - 2)) {
+    RecordPrefixes(d, f, m, lo, base);
+    // Children with 3 or more free columns, most promising (smallest bound) first.
+    for (int i = m - 4; i >= 0; --i) {
+      const int fc = f + i, mc = m - i - 1, clo = fc + 2, chi = f + m - 2;
+      if (clo > win_hi_) continue;
+      if (!AnyOpen(L.lb, clo, chi)) {
         ++out_.nodes_pruned;
         continue;
       }
       Level& C = Resize(d + 1, mc);
-      ChildBounds(L, C, f, m, i, base, weights);
+      ChildBounds(L, C, f, m, i, base, weights, clo);
       if (aborted_) {
-        MarkUnexplored(C.lb, fc, f + m - 2);
+        MarkUnexplored(C.lb, clo, chi);
         continue;
       }
-      if (!AnyOpen(C.lb, fc, f + m - 2)) {
+      if (!AnyOpen(C.lb, clo, chi)) {
         ++out_.nodes_pruned;
         continue;
       }
       const double increase = MakeChild(d, m, i);
       levels_[d].taken = i;
       fixed_ = f + i;
-      Expand(d + 1, mc, base + increase);
+      Expand(d + 1, mc, base + increase, clo);
       fixed_ = f;
     }
   }

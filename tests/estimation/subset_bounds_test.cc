@@ -142,27 +142,31 @@ TEST(SubsetExchangeSearch, ReportsTheTrueRssAndEndsWhereNoSingleSwapImproves) {
 }
 
 TEST(SubsetSeparableDropBound, PrunesNodesWithoutChangingAnyBestSubset) {
-  const auto p = testing::CorrelatedProblem(400, 18, 0.9, 21);
+  // 30 columns: on smaller problems the tree's own RSS bounds already leave
+  // too few nodes for the separable bound to remove.
+  const int m = 30;
+  const auto p = testing::CorrelatedProblem(600, m, 0.9, 21);
   const Reduced red = Reduce(p);
   internal::LeapsTreeInput in;
   in.r = red.r;
   in.z = red.z;
   in.base_rss = red.base;
-  for (int j = 0; j < 18; ++j) in.ids.push_back(j);
-  in.max_size = 18;
+  for (int j = 0; j < m; ++j) in.ids.push_back(j);
+  in.max_size = m;
   in.num_best = 2;
   const internal::LeapsTreeOutput with = internal::RunLeapsTree(in);
   in.separable_bounds = false;
   const internal::LeapsTreeOutput without = internal::RunLeapsTree(in);
   ASSERT_TRUE(with.completed && without.completed);
-  for (int k = 0; k <= 18; ++k) {
+  for (int k = 0; k <= m; ++k) {
     ASSERT_EQ(with.best[k].size(), without.best[k].size()) << "size " << k;
     for (size_t r = 0; r < with.best[k].size(); ++r) {
       EXPECT_EQ(with.best[k][r].columns, without.best[k][r].columns) << "size " << k;
       EXPECT_NEAR(with.best[k][r].rss, without.best[k][r].rss, 1e-12 * red.base) << "size " << k;
     }
   }
-  EXPECT_LT(with.nodes_expanded, without.nodes_expanded);
+  EXPECT_LT(with.nodes_expanded, without.nodes_expanded)
+      << with.nodes_expanded << " vs " << without.nodes_expanded;
 }
 
 }  // namespace

@@ -78,6 +78,22 @@ TEST(FindBestSubsets, MatchesExhaustiveSearchAtEverySizeOnCorrelatedProblems) {
   ExpectSameAsExhaustive(testing::CorrelatedProblem(500, 18, 0.95, 14), Range(0, 18), {}, 2);
 }
 
+TEST(FindBestSubsets, EvaluatesEverySubsetExactlyOnceWhenEveryOneIsKept) {
+  // With num_best = C(11, 5) no size's list fills before the tree has seen
+  // all of its subsets, so nothing is pruned: every subset must come out of
+  // the tree once (as a single drop, a prefix or a prefix plus one column)
+  // with its exact RSS.
+  const int p = 11, keep = 462;
+  const DenseProblem problem = testing::CorrelatedProblem(300, p, 0.9, 16);
+  const SubsetSearchResult got = ExpectSameAsExhaustive(problem, Range(0, p), {}, keep);
+  int64_t choose = 1;
+  for (int k = 0; k <= p; ++k) {
+    EXPECT_EQ(static_cast<int64_t>(got.sizes[k].best.size()), std::min<int64_t>(choose, keep));
+    EXPECT_EQ(got.sizes[k].subsets_evaluated, choose) << "size " << k;
+    choose = choose * (p - k) / (k + 1);
+  }
+}
+
 TEST(FindBestSubsets, GivesIdenticalResultsOnOneAndTwoThreads) {
   const DenseProblem problem = testing::CorrelatedProblem(400, 17, 0.9, 15);
   const SubsetSearchResult one = ExpectSameAsExhaustive(problem, Range(0, 17), {}, 2, 1);
