@@ -6,7 +6,8 @@
 // separable bounds of subset_bounds.h); a size whose bound reaches its
 // threshold is dropped from the node's subtree, and a child is made only if
 // some size in its range is still open. A child's fixed set alone and plus
-// one column are recorded from the parent's triangle (RecordPrefixes).
+// one or two columns are recorded from the parent's triangle
+// (RecordPrefixes).
 #include "estimation/leaps_tree.h"
 
 #include <algorithm>
@@ -287,38 +288,56 @@ class LeapsTree {
 
   // Records the prefix subsets of level d that its children need not reach:
   // the fixed columns with free positions 0..i-1 (child i's fixed set alone)
-  // and with one more free position j > i (child i's fixed set plus one),
-  // for the sizes lo.. of the window still open. With the triangle in
-  // position order, the first i positions span the first i coordinates, so
-  //   RSS(fixed + 0..i-1) = base + sum_{l >= i} z_l^2,
-  //   RSS(fixed + 0..i-1 + j) = that - (sum_{l=i..j} R_lj z_l)^2 / sum_{l=i..j} R_lj^2.
+  // and with one or two more free positions j, l > i (child i's fixed set
+  // plus one or two), for the sizes lo.. of the window still open. With the
+  // triangle in position order, the first i positions span the first i
+  // coordinates, so with a = R_{i..j, j}, c = R_{i..l, l}, y = z_{i..}:
+  //   RSS(fixed + 0..i-1)         = base + sum_{l >= i} z_l^2 =: T_i,
+  //   RSS(fixed + 0..i-1 + j)     = T_i - (a'y)^2 / a'a,
+  //   RSS(fixed + 0..i-1 + j + l) = T_i - (a'y)^2 / a'a - (c'y)^2 / c'c,
+  // c = c - (a'c / a'a) a formed explicitly (no difference of squares, which
+  // nearly collinear pairs would cancel).
   void RecordPrefixes(int d, int f, int m, int lo, double base) {
     Level& L = levels_[d];
-    double* suffix = L.tail.data();
-    suffix[m] = 0.0;
-    for (int l = m - 1; l >= 0; --l) suffix[l] = suffix[l + 1] + L.z[l] * L.z[l];
+    double* tail = L.tail.data();
+    tail[m] = 0.0;
+    for (int l = m - 1; l >= 0; --l) tail[l] = tail[l + 1] + L.z[l] * L.z[l];
     const double* r = L.r.data();
+    const double* z = L.z.data();
+    auto at = [&](int row, int col) { return r[static_cast<size_t>(row) * m + col]; };
     auto open = [&](int k) {
       return k >= std::max(lo, win_lo_) && k <= win_hi_ && L.lb[k] < threshold_[k];
     };
     for (int i = 0; i <= m - 2; ++i) {
-      if (open(f + i)) RecordPrefix(f + i, base + suffix[i], d, i, -1);
-      if (i > m - 3 || !open(f + i + 1)) continue;
+      const double t = base + tail[i];
+      if (open(f + i)) RecordPrefix(f + i, t, d, i, -1, -1);
+      const bool one = i <= m - 3 && open(f + i + 1), two = i <= m - 4 && open(f + i + 2);
+      if (!one && !two) continue;
       for (int j = i + 1; j < m; ++j) {
-        double dot = 0.0, n2 = 0.0;
-        for (int l = i; l <= j; ++l) {
-          const double rl = r[static_cast<size_t>(l) * m + j];
-          dot += rl * L.z[l];
-          n2 += rl * rl;
+        double ay = 0.0, aa = 0.0;
+        for (int row = i; row <= j; ++row) ay += at(row, j) * z[row], aa += at(row, j) * at(row, j);
+        const double tj = t - ay * ay / aa;
+        if (one) RecordPrefix(f + i + 1, tj, d, i, j, -1);
+        if (!two) continue;
+        for (int l = j + 1; l < m; ++l) {
+          double ac = 0.0;
+          for (int row = i; row <= j; ++row) ac += at(row, j) * at(row, l);
+          const double alpha = ac / aa;
+          double cy = 0.0, cc = 0.0;
+          for (int row = i; row <= l; ++row) {
+            const double cr = at(row, l) - (row <= j ? alpha * at(row, j) : 0.0);
+            cy += cr * z[row];
+            cc += cr * cr;
+          }
+          RecordPrefix(f + i + 2, tj - cy * cy / cc, d, i, j, l);
         }
-        RecordPrefix(f + i + 1, base + suffix[i] - dot * dot / n2, d, i, j);
       }
     }
   }
 
   // Records the fixed prefixes along the path to level d, free positions
-  // 0..i-1 of level d and position `extra` (-1 = none).
-  void RecordPrefix(int size, double rss, int d, int i, int extra) {
+  // 0..i-1 of level d and positions j, l (-1 = none).
+  void RecordPrefix(int size, double rss, int d, int i, int j, int l) {
     ++out_.evaluated[size];
     if (!(rss < threshold_[size])) return;
     RankedSubset s;
@@ -328,14 +347,15 @@ class LeapsTree {
       for (int p = 0; p < levels_[e].taken; ++p) s.columns.push_back(in_.ids[levels_[e].cand[p]]);
     const Level& L = levels_[d];
     for (int p = 0; p < i; ++p) s.columns.push_back(in_.ids[L.cand[p]]);
-    if (extra >= 0) s.columns.push_back(in_.ids[L.cand[extra]]);
+    if (j >= 0) s.columns.push_back(in_.ids[L.cand[j]]);
+    if (l >= 0) s.columns.push_back(in_.ids[L.cand[l]]);
     AEROID_DCHECK(static_cast<int>(s.columns.size()) == size);
     Insert(size, std::move(s));
   }
 
   // A node covers the sizes lo..f+m-1 of its subtree: the root from 1 on,
-  // a child from its fixed count + 2 on (its fixed set alone and plus one
-  // column are recorded by its parent, RecordPrefixes).
+  // a child from its fixed count + 3 on (its fixed set alone and plus one or
+  // two columns are recorded by its parent, RecordPrefixes).
   void Expand(int d, int m, double base, int lo) {
     ++out_.nodes_expanded;
     const int f = fixed_;
@@ -355,9 +375,9 @@ class LeapsTree {
     const bool weights = root_delta_.size() > 0;
     if (weights) NodeBounds(L, f, m, base);
     RecordPrefixes(d, f, m, lo, base);
-    // Children with 3 or more free columns, most promising (smallest bound) first.
-    for (int i = m - 4; i >= 0; --i) {
-      const int fc = f + i, mc = m - i - 1, clo = fc + 2, chi = f + m - 2;
+    // Children with 4 or more free columns, most promising (smallest bound) first.
+    for (int i = m - 5; i >= 0; --i) {
+      const int fc = f + i, mc = m - i - 1, clo = fc + 3, chi = f + m - 2;
       if (clo > win_hi_) continue;
       if (!AnyOpen(L.lb, clo, chi)) {
         ++out_.nodes_pruned;

@@ -21,10 +21,11 @@
 // sorted by the RSS increase of dropping them (most important first; drops
 // are read from R^-1 by triangular solves, the reordering is done by
 // adjacent Givens swaps) and children are visited most promising first.
-// A child's smallest subsets, its fixed columns alone and with one free
-// column more, are read off the parent's sorted triangle (a tail sum of z^2
-// and one dot product each) instead of chains of nodes dropping one column
-// at a time, so a child is made only when it has three or more free columns.
+// A child's smallest subsets, its fixed columns alone and with one or two
+// free columns more, are read off the parent's sorted triangle (a tail sum
+// of z^2, one projection per added column) instead of chains of nodes
+// dropping one column at a time, so a child is made only when it has four
+// or more free columns.
 // Before any tree, every size gets good subsets from forward selection,
 // backward elimination and a replacement search from each
 // (subset_incumbents.h), so thresholds are tight from the first node on.

@@ -81,8 +81,8 @@ TEST(FindBestSubsets, MatchesExhaustiveSearchAtEverySizeOnCorrelatedProblems) {
 TEST(FindBestSubsets, EvaluatesEverySubsetExactlyOnceWhenEveryOneIsKept) {
   // With num_best = C(11, 5) no size's list fills before the tree has seen
   // all of its subsets, so nothing is pruned: every subset must come out of
-  // the tree once (as a single drop, a prefix or a prefix plus one column)
-  // with its exact RSS.
+  // the tree once (as a single drop, a prefix or a prefix plus one or two
+  // columns) with its exact RSS.
   const int p = 11, keep = 462;
   const DenseProblem problem = testing::CorrelatedProblem(300, p, 0.9, 16);
   const SubsetSearchResult got = ExpectSameAsExhaustive(problem, Range(0, p), {}, keep);
