@@ -12,8 +12,8 @@
 #include <limits>
 #include <map>
 #include <optional>
-#include <utility>
 #include <sstream>
+#include <utility>
 
 #include "archive/increment_program.h"
 #include "core/channels.h"
@@ -43,8 +43,8 @@ std::string NowUtc() {
 std::vector<std::pair<double, double>> RecordedRanges(const std::vector<std::string>& names,
                                                       const std::vector<VersionInput>& inputs) {
   std::vector<std::pair<double, double>> range(
-      names.size(), {std::numeric_limits<double>::infinity(),
-                     -std::numeric_limits<double>::infinity()});
+      names.size(),
+      {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()});
   for (const VersionInput& in : inputs) {
     if (in.role != "maneuver") continue;
     std::vector<std::pair<double, double>> here = range;
@@ -72,15 +72,14 @@ std::vector<std::pair<double, double>> RecordedRanges(const std::vector<std::str
 std::vector<EnvelopeRange> Envelope(const IncrementModel& model,
                                     const std::vector<VersionInput>& inputs) {
   std::vector<EnvelopeRange> out;
+  const std::vector<IncrementVariable> variables = IncrementInputVariables(model);
   std::vector<std::string> names;
-  for (IncrementVariable v : IncrementInputVariables(model))
-    names.emplace_back(VariableInfo(v).name);
+  for (IncrementVariable v : variables) names.emplace_back(VariableInfo(v).name);
   const std::vector<std::pair<double, double>> recorded = RecordedRanges(names, inputs);
-  size_t index = 0;
-  for (IncrementVariable v : IncrementInputVariables(model)) {
+  for (size_t index = 0; index < variables.size(); ++index) {
+    const IncrementVariable v = variables[index];
     const std::string& name = names[index];
     EnvelopeRange r{name, recorded[index].first, recorded[index].second, "maneuvers"};
-    ++index;
     if (!(r.min <= r.max)) {
       r.source = "knots";
       for (int t = 0; t < model.term_count(); ++t)

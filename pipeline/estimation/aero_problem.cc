@@ -323,6 +323,20 @@ bool AeroProblem::RunFilter(const FilterData& d_in, const Eigen::VectorXd& globa
   return true;
 }
 
+namespace {
+
+// The residual parts of `from` (residuals, channels per sample, measured) into
+// `to`, whose Jacobians are left empty.
+void CopyResidualsOnly(const ManeuverResiduals& from, ManeuverResiduals* to) {
+  to->residuals = from.residuals;
+  to->channels_per_sample = from.channels_per_sample;
+  to->measured = from.measured;
+  to->jac_global.resize(0, 0);
+  to->jac_local.resize(0, 0);
+}
+
+}  // namespace
+
 bool AeroProblem::Evaluate(int k, const Eigen::VectorXd& global, const Eigen::VectorXd& local,
                            bool want_jacobians, ManeuverResiduals* out) const {
   EvaluationMemo& memo = *memo_[k];
@@ -330,11 +344,7 @@ bool AeroProblem::Evaluate(int k, const Eigen::VectorXd& global, const Eigen::Ve
   if (!want_jacobians && !memo.Matches(global, local, settings_, false) &&
       memo.StartMatches(global, local, settings_)) {
     if (!memo.start.ok) return false;
-    out->residuals = memo.start.result.residuals;
-    out->channels_per_sample = memo.start.result.channels_per_sample;
-    out->measured = memo.start.result.measured;
-    out->jac_global.resize(0, 0);
-    out->jac_local.resize(0, 0);
+    CopyResidualsOnly(memo.start.result, out);
     ApplyChannelWeights(data_[k], out);
     return true;
   }
@@ -345,13 +355,7 @@ bool AeroProblem::Evaluate(int k, const Eigen::VectorXd& global, const Eigen::Ve
     const bool keep = !want_jacobians || keeps_jacobians_;
     ManeuverResiduals* target = keep ? &memo.result : out;
     memo.ok = RunFilter(data_[k], global, local, want_jacobians, target, nullptr);
-    if (!keep) {
-      memo.result.residuals = out->residuals;
-      memo.result.channels_per_sample = out->channels_per_sample;
-      memo.result.measured = out->measured;
-      memo.result.jac_global.resize(0, 0);
-      memo.result.jac_local.resize(0, 0);
-    }
+    if (!keep) CopyResidualsOnly(*out, &memo.result);
     memo.jacobians = want_jacobians && keep;
     memo.global = global;
     memo.local = local;
@@ -363,9 +367,7 @@ bool AeroProblem::Evaluate(int k, const Eigen::VectorXd& global, const Eigen::Ve
       st.global = global;
       st.local = local;
       st.settings = settings_;
-      st.result.residuals = memo.result.residuals;
-      st.result.channels_per_sample = memo.result.channels_per_sample;
-      st.result.measured = memo.result.measured;
+      CopyResidualsOnly(memo.result, &st.result);
       st.valid = true;
     }
     if (!keep) {
@@ -374,16 +376,10 @@ bool AeroProblem::Evaluate(int k, const Eigen::VectorXd& global, const Eigen::Ve
     }
   }
   if (!memo.ok) return false;
-  out->residuals = memo.result.residuals;
-  out->channels_per_sample = memo.result.channels_per_sample;
-  out->measured = memo.result.measured;
-  if (want_jacobians) {
-    out->jac_global = memo.result.jac_global;
-    out->jac_local = memo.result.jac_local;
-  } else {
-    out->jac_global.resize(0, 0);
-    out->jac_local.resize(0, 0);
-  }
+  if (want_jacobians)
+    *out = memo.result;
+  else
+    CopyResidualsOnly(memo.result, out);
   ApplyChannelWeights(data_[k], out);
   return true;
 }

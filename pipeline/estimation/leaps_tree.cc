@@ -142,9 +142,11 @@ class LeapsTree {
     return false;
   }
 
-  // Records the subset: fixed prefixes along the path to level d, plus the
-  // m free columns of level d except position `skip` (-1 = none).
-  void Record(int size, double rss, int d, int m, int skip) {
+  // Counts a subset of `size` columns at `rss` and keeps it if it beats the
+  // size's threshold: the fixed prefixes along the path to level d, then the
+  // positions of level d that `level_columns(push)` pushes.
+  template <typename LevelColumns>
+  void Keep(int size, double rss, int d, LevelColumns level_columns) {
     ++out_.evaluated[size];
     if (!(rss < threshold_[size])) return;
     RankedSubset s;
@@ -153,10 +155,18 @@ class LeapsTree {
     for (int e = 0; e < d; ++e)
       for (int i = 0; i < levels_[e].taken; ++i) s.columns.push_back(in_.ids[levels_[e].cand[i]]);
     const Level& L = levels_[d];
-    for (int i = 0; i < m; ++i)
-      if (i != skip) s.columns.push_back(in_.ids[L.cand[i]]);
+    level_columns([&](int position) { s.columns.push_back(in_.ids[L.cand[position]]); });
     AEROID_DCHECK(static_cast<int>(s.columns.size()) == size);
     Insert(size, std::move(s));
+  }
+
+  // Records the subset: fixed prefixes along the path to level d, plus the
+  // m free columns of level d except position `skip` (-1 = none).
+  void Record(int size, double rss, int d, int m, int skip) {
+    Keep(size, rss, d, [&](auto push) {
+      for (int i = 0; i < m; ++i)
+        if (i != skip) push(i);
+    });
   }
 
   // Inserts unless the same subset is already listed (a seed found again).
@@ -338,19 +348,11 @@ class LeapsTree {
   // Records the fixed prefixes along the path to level d, free positions
   // 0..i-1 of level d and positions j, l (-1 = none).
   void RecordPrefix(int size, double rss, int d, int i, int j, int l) {
-    ++out_.evaluated[size];
-    if (!(rss < threshold_[size])) return;
-    RankedSubset s;
-    s.rss = rss;
-    s.columns.reserve(size);
-    for (int e = 0; e < d; ++e)
-      for (int p = 0; p < levels_[e].taken; ++p) s.columns.push_back(in_.ids[levels_[e].cand[p]]);
-    const Level& L = levels_[d];
-    for (int p = 0; p < i; ++p) s.columns.push_back(in_.ids[L.cand[p]]);
-    if (j >= 0) s.columns.push_back(in_.ids[L.cand[j]]);
-    if (l >= 0) s.columns.push_back(in_.ids[L.cand[l]]);
-    AEROID_DCHECK(static_cast<int>(s.columns.size()) == size);
-    Insert(size, std::move(s));
+    Keep(size, rss, d, [&](auto push) {
+      for (int p = 0; p < i; ++p) push(p);
+      if (j >= 0) push(j);
+      if (l >= 0) push(l);
+    });
   }
 
   // A node covers the sizes lo..f+m-1 of its subtree: the root from 1 on,
