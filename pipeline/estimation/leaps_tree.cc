@@ -142,31 +142,29 @@ class LeapsTree {
     return false;
   }
 
-  // Counts a subset of `size` columns at `rss` and keeps it if it beats the
-  // size's threshold: the fixed prefixes along the path to level d, then the
-  // positions of level d that `level_columns(push)` pushes.
-  template <typename LevelColumns>
-  void Keep(int size, double rss, int d, LevelColumns level_columns) {
+  // Counts a subset of `size` columns at `rss`; if it beats the size's
+  // threshold, starts it in `s` with the fixed prefixes along the path to
+  // level d (the caller adds level d's columns and inserts it).
+  bool StartSubset(int size, double rss, int d, RankedSubset* s) {
     ++out_.evaluated[size];
-    if (!(rss < threshold_[size])) return;
-    RankedSubset s;
-    s.rss = rss;
-    s.columns.reserve(size);
+    if (!(rss < threshold_[size])) return false;
+    s->rss = rss;
+    s->columns.reserve(size);
     for (int e = 0; e < d; ++e)
-      for (int i = 0; i < levels_[e].taken; ++i) s.columns.push_back(in_.ids[levels_[e].cand[i]]);
-    const Level& L = levels_[d];
-    level_columns([&](int position) { s.columns.push_back(in_.ids[L.cand[position]]); });
-    AEROID_DCHECK(static_cast<int>(s.columns.size()) == size);
-    Insert(size, std::move(s));
+      for (int i = 0; i < levels_[e].taken; ++i) s->columns.push_back(in_.ids[levels_[e].cand[i]]);
+    return true;
   }
 
   // Records the subset: fixed prefixes along the path to level d, plus the
   // m free columns of level d except position `skip` (-1 = none).
   void Record(int size, double rss, int d, int m, int skip) {
-    Keep(size, rss, d, [&](auto push) {
-      for (int i = 0; i < m; ++i)
-        if (i != skip) push(i);
-    });
+    RankedSubset s;
+    if (!StartSubset(size, rss, d, &s)) return;
+    const Level& L = levels_[d];
+    for (int i = 0; i < m; ++i)
+      if (i != skip) s.columns.push_back(in_.ids[L.cand[i]]);
+    AEROID_DCHECK(static_cast<int>(s.columns.size()) == size);
+    Insert(size, std::move(s));
   }
 
   // Inserts unless the same subset is already listed (a seed found again).
@@ -348,11 +346,14 @@ class LeapsTree {
   // Records the fixed prefixes along the path to level d, free positions
   // 0..i-1 of level d and positions j, l (-1 = none).
   void RecordPrefix(int size, double rss, int d, int i, int j, int l) {
-    Keep(size, rss, d, [&](auto push) {
-      for (int p = 0; p < i; ++p) push(p);
-      if (j >= 0) push(j);
-      if (l >= 0) push(l);
-    });
+    RankedSubset s;
+    if (!StartSubset(size, rss, d, &s)) return;
+    const Level& L = levels_[d];
+    for (int p = 0; p < i; ++p) s.columns.push_back(in_.ids[L.cand[p]]);
+    if (j >= 0) s.columns.push_back(in_.ids[L.cand[j]]);
+    if (l >= 0) s.columns.push_back(in_.ids[L.cand[l]]);
+    AEROID_DCHECK(static_cast<int>(s.columns.size()) == size);
+    Insert(size, std::move(s));
   }
 
   // A node covers the sizes lo..f+m-1 of its subtree: the root from 1 on,
