@@ -168,14 +168,18 @@ int main(int argc, char** argv) {
 
   double eval_time[3] = {0, 0, 0}, schedule_time[3] = {0, 0, 0};
   for (int threads : {1, 2}) {
-    auto problem = make_problem();
-    problem->SetTau(0.5);
-    const MultiManeuverEstimate start = problem->InitialEstimate();
+    std::unique_ptr<AeroProblem> problem;
+    MultiManeuverEstimate start;
     // One evaluation: residuals, Jacobians and each maneuver's J^T J, J^T r.
-    const int ng = problem->num_global();
     std::vector<double> costs(maneuvers);
     double best = 1e30, best_cpu = 1e30;
     for (int rep = 0; rep < 2; ++rep) {
+      // A fresh problem per repetition: an archive whose whole Jacobian fits
+      // the evaluation memo (aero_problem.h, up to 128 MiB: about 20 of these
+      // maneuvers) would answer the second one from the memo.
+      problem = make_problem();
+      problem->SetTau(0.5);
+      start = problem->InitialEstimate();
       t0 = std::chrono::steady_clock::now();
       const double c0 = CpuSeconds();
       ParallelFor(maneuvers, threads, [&](int k) {
@@ -188,6 +192,7 @@ int main(int argc, char** argv) {
       best_cpu = std::min(best_cpu, CpuSeconds() - c0);
     }
     eval_time[threads] = best;
+    const int ng = problem->num_global();
     std::printf(
         "threads %d: one residual+Jacobian evaluation %.3f s (cpu %.3f s, %.1f us/sample)\n",
         threads, best, best_cpu, 1e6 * best_cpu / samples);
