@@ -36,6 +36,44 @@ if(AEROID_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_NOHASHDIR=1 ${AEROID_CCACHE})
 endif()
 
+# Instruction set. aeroid is built from source on the machine that runs it
+# (README), so by default ("auto") it uses x86-64-v3 (AVX2, FMA, BMI2: x86
+# processors since 2013-2015) when the build machine has it: the kinematic
+# filter's Jet derivatives then run on four doubles at a time instead of two
+# (the kinematic stage on the demo archive 1.5-1.75 times faster,
+# BENCHMARKS.md). -ffp-contract=off keeps every a * b + c two roundings, as
+# without it (no fused multiply-add: the symmetric kernels stay symmetric).
+# The results differ from a baseline build's in the last bits, not between
+# thread counts. "portable" builds for any x86-64 (e.g. binaries for older
+# machines); "x86-64-v3" forces it.
+set(AEROID_ISA "auto" CACHE STRING "Instruction set: auto, x86-64-v3 or portable")
+set_property(CACHE AEROID_ISA PROPERTY STRINGS auto x86-64-v3 portable)
+if(NOT AEROID_ISA MATCHES "^(auto|x86-64-v3|portable)$")
+  message(FATAL_ERROR "AEROID_ISA is '${AEROID_ISA}': use auto, x86-64-v3 or portable")
+endif()
+set(AEROID_USE_V3 OFF)
+if(AEROID_ISA STREQUAL "x86-64-v3")
+  set(AEROID_USE_V3 ON)
+elseif(AEROID_ISA STREQUAL "auto" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS "-march=x86-64-v3")
+  check_cxx_source_runs([=[
+    int main() {
+      __builtin_cpu_init();
+      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+             __builtin_cpu_supports("bmi2") ? 0 : 1;
+    }]=] AEROID_HOST_HAS_X86_64_V3)
+  unset(CMAKE_REQUIRED_FLAGS)
+  set(AEROID_USE_V3 ${AEROID_HOST_HAS_X86_64_V3})
+endif()
+if(AEROID_USE_V3)
+  string(APPEND CMAKE_C_FLAGS " -march=x86-64-v3 -ffp-contract=off")
+  string(APPEND CMAKE_CXX_FLAGS " -march=x86-64-v3 -ffp-contract=off")
+  message(STATUS "aeroid: instruction set x86-64-v3 (AEROID_ISA=${AEROID_ISA})")
+else()
+  message(STATUS "aeroid: instruction set baseline x86-64 (AEROID_ISA=${AEROID_ISA})")
+endif()
+
 # -Wno-restrict: GCC 12 reports false positives inside libstdc++'s string
 # concatenation (GCC bug 105329).
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter -Wno-restrict)
