@@ -281,6 +281,7 @@ KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
       MultiManeuverEstimate est = p.InitialEstimate();
       est.global_fixed = held;
       s.lm = SolveMultiManeuver(p, lm, &est);
+      s.fit_iterations.push_back(s.lm.iterations);
       p.Adopt(est);
       stats = ComputeParameterStatistics(p, est, lm);
       bool newly = false;

@@ -194,6 +194,7 @@ struct KinematicSummary {
   std::array<double, 2> force_rms{};
   std::vector<ItemFailure> flagged;  // inconsistent maneuvers and why
   LmSummary lm;                      // the last fit
+  std::vector<int> fit_iterations;   // LM iterations of every fit, in order (refits included)
   double initial_cost = 0.0, final_cost = 0.0, seconds = 0.0;
   Calibration calibration;
   // For the console: with the run time, failures counted (FailureLines on stderr).

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <map>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "core/error.h"
@@ -224,6 +225,19 @@ TEST_F(KinematicStage, RunsTheNoiseCyclesOnASubsetAndTheLastFitOnEveryManeuver) 
   EXPECT_NE(sub.calibration.output_noise, all.calibration.output_noise);
   EXPECT_EQ(sub.lm.num_residuals, all.lm.num_residuals);
   ASSERT_EQ(sub.calibration.maneuvers.size(), 4u);
+}
+
+TEST_F(KinematicStage, ListsTheIterationsOfEveryFitInItsSummary) {
+  // One noise cycle: two fits, the last one the summary's LM result.
+  KinematicOptions o = FastOptions();
+  const KinematicSummary s = RunKinematicOnManeuvers(o, Archive(1, 4, 0.0));
+  ASSERT_EQ(s.fit_iterations.size(), 2u);
+  EXPECT_EQ(s.fit_iterations.back(), s.lm.iterations);
+  EXPECT_GT(s.fit_iterations.front(), 0);
+  EXPECT_NE(s.BriefReport().find(fmt::format("LM iterations per fit {}, {}", s.fit_iterations[0],
+                                             s.fit_iterations[1])),
+            std::string::npos)
+      << s.BriefReport();
 }
 
 TEST_F(KinematicStage, StartedFromItsOwnCalibrationFindsTheSameFitAtOnceAndHashesIt) {
