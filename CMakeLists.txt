@@ -40,8 +40,8 @@ endif()
 # (README), so by default ("auto") it uses x86-64-v3 (AVX2, FMA, BMI2: x86
 # processors since 2013-2015) when the build machine has it: the kinematic
 # filter's Jet derivatives then run on four doubles at a time instead of two
-# (the kinematic stage on the demo archive 1.5-1.75 times faster,
-# BENCHMARKS.md). -ffp-contract=off keeps every a * b + c two roundings, as
+# (its Jacobian 1.9 times, the demo's kinematic stage 1.5 times faster, the
+# same calibration; BENCHMARKS.md "The x86-64-v3 build"). -ffp-contract=off keeps every a * b + c two roundings, as
 # without it (no fused multiply-add: the symmetric kernels stay symmetric).
 # The results differ from a baseline build's in the last bits, not between
 # thread counts. "portable" builds for any x86-64 (e.g. binaries for older
