@@ -264,12 +264,7 @@ int main(int argc, char** argv) {
       eo.num_threads = threads;
       EstimateSummary es = RunEstimate(eo, aircraft);
       if (recalibrate) {
-        KinematicOptions k2 = ko;
-        k2.output = calibration_final;
-        k2.delays_from_model = eo.output;
-        k2.start_calibration = ko.output;  // warm, as the workflow's recalibrate
-        k2.noise_cycles = 0;
-        RunKinematic(k2);
+        RunKinematic(SecondCalibrationOptions(ko, ko.output, eo.output, calibration_final));
         st.calibration = calibration_final;
         st.output = (dir / "structure.h5").string();
         RunStructure(st, aircraft);

@@ -322,11 +322,8 @@ int main(int argc, char** argv) {
     ok = ok && run("structure", structure(structure_options));
     ok = ok && run("estimate", estimate(estimate_options));
     if (recalibrate) {
-      KinematicOptions k = kinematic_options;
-      k.output = calibration;
-      k.delays_from_model = first_model;
-      k.start_calibration = first_calibration;  // warm, as the workflow's recalibrate
-      k.noise_cycles = 0;
+      const KinematicOptions k =
+          SecondCalibrationOptions(kinematic_options, first_calibration, first_model, calibration);
       StructureOptions st = structure_options;
       st.calibration = calibration;
       st.output = structure_artifact;

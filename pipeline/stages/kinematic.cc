@@ -498,6 +498,17 @@ KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
   return s;
 }
 
+KinematicOptions SecondCalibrationOptions(KinematicOptions first,
+                                          const std::string& first_calibration,
+                                          const std::string& first_model,
+                                          const std::string& output) {
+  first.output = output;
+  first.delays_from_model = first_model;
+  first.start_calibration = first_calibration;
+  first.noise_cycles = 0;
+  return first;
+}
+
 KinematicSummary RunKinematic(const KinematicOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw InputError("kinematic options", error, "Fix the option");

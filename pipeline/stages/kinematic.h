@@ -204,6 +204,18 @@ struct KinematicSummary {
   std::string Report(bool console) const;
 };
 
+// The options of the second calibration (a workflow's recalibrate = true):
+// the first calibration's `first` options writing `output`, with the first
+// model's air-data delays held (delays_from_model = first_model), started
+// from the first calibration (start_calibration = first_calibration) and
+// keeping its noise levels (noise_cycles = 0: the sensors and the air are
+// those of the first; BENCHMARKS.md "The second calibration warm-started").
+// The workflow, bench_coverage and bench_pipeline all calibrate again so.
+KinematicOptions SecondCalibrationOptions(KinematicOptions first,
+                                          const std::string& first_calibration,
+                                          const std::string& first_model,
+                                          const std::string& output);
+
 // Reads options.inputs, runs, writes options.output (if set).
 KinematicSummary RunKinematic(const KinematicOptions& options);
 // The same on maneuvers already in memory (no artifact read; the output is

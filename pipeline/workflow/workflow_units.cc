@@ -204,17 +204,12 @@ Unit StageUnit(const Workflow& w, WorkflowStage stage, const std::vector<std::st
       KinematicOptions o = w.kinematic.options;
       o.inputs = Select(maneuvers, w.kinematic.maneuver_ids, "kinematic");
       o.num_threads = num_threads;
-      const bool again = stage == WorkflowStage::kRecalibrate;
-      o.output = again ? w.CalibrationPath() : w.FirstCalibrationPath();
-      // The second calibration holds the first model's air-data delays and
-      // starts from the first calibration, keeping its noise levels (no noise
-      // cycles: the sensors and the air are those of the first; BENCHMARKS.md
-      // "The second calibration warm-started"); its provenance hashes both.
-      if (again) {
-        o.delays_from_model = w.FirstModelPath();
-        o.start_calibration = w.FirstCalibrationPath();
-        o.noise_cycles = 0;
-      }
+      o.output = w.FirstCalibrationPath();
+      // The second calibration's provenance hashes the first calibration and
+      // the first model it starts from and holds the delays of.
+      if (stage == WorkflowStage::kRecalibrate)
+        o = SecondCalibrationOptions(o, w.FirstCalibrationPath(), w.FirstModelPath(),
+                                     w.CalibrationPath());
       u.options = ResultOptions(OptionFields(o));
       u.stale = ArtifactCheck(o.output, {kCalibrationSchema, kCalibrationSchemaVersion, ""});
       u.run = [o] {
