@@ -45,7 +45,10 @@ endif()
 # without it (no fused multiply-add: the symmetric kernels stay symmetric).
 # The results differ from a baseline build's in the last bits, not between
 # thread counts. "portable" builds for any x86-64 (e.g. binaries for older
-# machines); "x86-64-v3" forces it.
+# machines); "x86-64-v3" forces it. With it GCC 12 prints a few
+# -Warray-bounds warnings about 256-bit loads from Eigen's 2- and 3-vectors:
+# a known false positive of GCC on Eigen's AVX code (GCC bug 106247, Eigen
+# issue 2506), in branches Eigen never takes for those sizes.
 set(AEROID_ISA "auto" CACHE STRING "Instruction set: auto, x86-64-v3 or portable")
 set_property(CACHE AEROID_ISA PROPERTY STRINGS auto x86-64-v3 portable)
 if(NOT AEROID_ISA MATCHES "^(auto|x86-64-v3|portable)$")
