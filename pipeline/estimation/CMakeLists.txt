@@ -17,6 +17,7 @@ add_library(aeroid_estimation
   kinematic_data.cc
   kinematic_model.cc
   kinematic_problem.cc
+  brent_minimise.cc
   kinematic_noise.cc
   calibration.cc
   calibration_artifact.cc

@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "core/parallel.h"
+#include "estimation/brent_minimise.h"
 #include "estimation/noise_level.h"
 
 namespace aeroid {
@@ -79,6 +80,7 @@ NoiseSearchResult MaximiseNoiseLikelihood(const KinematicProblem& problem,
     return KinematicNegLogLikelihood(problem, trial, options.num_threads);
   };
   res.initial_nll = KinematicNegLogLikelihood(problem, res.noise, options.num_threads);
+  res.evaluations = 1;
   double best = res.initial_nll;
   std::vector<bool> used(kNumLevels, true);
   for (int a = 0; a < kKinGusts; ++a) used[kKinOutputs + kKinInputs + a] = res.noise.gusts();
@@ -93,29 +95,20 @@ NoiseSearchResult MaximiseNoiseLikelihood(const KinematicProblem& problem,
     for (int k = 0; k < problem.num_maneuvers(); ++k) any |= problem.data(k).has_output[j];
     used[j] = any;
   }
-  const double golden = 0.5 * (std::sqrt(5.0) - 1.0);
+  BrentOptions brent;
+  brent.tolerance = options.tolerance;
+  brent.max_evaluations = options.evaluations_per_level;
   for (int sweep = 0; sweep < options.sweeps; ++sweep) {
     for (int c = 0; c < kNumLevels; ++c) {
       if (!used[c]) continue;
+      // Started at the current level, whose -ln L is `best` (no run).
       const double x0 = std::log(std::max(Level(res.noise, c), 1e-12));
-      double lo = x0 - std::log(10.0), hi = x0 + std::log(10.0);
-      double x1 = hi - golden * (hi - lo), x2 = lo + golden * (hi - lo);
-      double f1 = nll_at(c, x1), f2 = nll_at(c, x2);
-      for (int e = 2; e < options.evaluations_per_level; ++e) {
-        if (f1 < f2) {
-          hi = x2, x2 = x1, f2 = f1;
-          x1 = hi - golden * (hi - lo);
-          f1 = nll_at(c, x1);
-        } else {
-          lo = x1, x1 = x2, f1 = f2;
-          x2 = lo + golden * (hi - lo);
-          f2 = nll_at(c, x2);
-        }
-      }
-      const double xb = f1 < f2 ? x1 : x2, fb = std::min(f1, f2);
-      if (fb < best) {  // never accept a worse level than the current one
-        best = fb;
-        Level(res.noise, c) = std::exp(xb);
+      const BrentResult r =
+          BrentMinimise([&](double x) { return nll_at(c, x); }, x0 - std::log(10.0),
+                        x0 + std::log(10.0), x0, best, brent);
+      if (r.f < best) {  // never accept a worse level than the current one
+        best = r.f;
+        Level(res.noise, c) = std::exp(r.x);
       }
     }
   }

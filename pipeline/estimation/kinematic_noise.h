@@ -4,10 +4,10 @@
 // the Eq. 5 cost.
 //
 // Likelihood: -ln L = 1/2 sum_k sum_i (v' S^-1 v + ln det S) (EKF innovations
-// v, covariances S). Maximisation: coordinate-wise golden-section search on
-// ln(rms) of each noise level (outputs, inputs, and the gust rms per axis when
-// the filter has gust states) (each bracketed to a factor 10 either side of
-// its current value), a few sweeps; the instrument parameters stay at their
+// v, covariances S). Maximisation: coordinate-wise search (Brent's method,
+// brent_minimise.h) on ln(rms) of each noise level (outputs, inputs, and the
+// gust rms per axis when the filter has gust states), each bracketed to a
+// factor 10 either side of its current value and started there, a few sweeps; the instrument parameters stay at their
 // current values. Alternating this with Levenberg-Marquardt on the instrument
 // parameters is the stage's outer loop.
 #pragma once
@@ -31,14 +31,17 @@ double KinematicNegLogLikelihood(const KinematicProblem& problem, const Kinemati
 
 struct NoiseSearchOptions {
   int sweeps = 2;                  // passes over all noise levels, >= 1
-  int evaluations_per_level = 10;  // golden-section evaluations per level and sweep, >= 3
+  // Each level's search ends when ln(rms) is bracketed to about 2 tolerance
+  // (2 %), or after this many filter runs of the archive, >= 1.
+  double tolerance = 1e-2;
+  int evaluations_per_level = 10;
   int num_threads = 0;             // 0 = all cores
 };
 
 struct NoiseSearchResult {
   KinematicNoise noise;
   double initial_nll = 0.0, final_nll = 0.0;
-  int evaluations = 0;
+  int evaluations = 0;  // -ln L evaluations of the whole archive, the start's included
 };
 
 // Maximises the likelihood over output_rms (channels some maneuver has),

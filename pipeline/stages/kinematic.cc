@@ -297,7 +297,9 @@ KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
       NoiseSearchOptions no;
       no.sweeps = options.noise_sweeps;
       no.num_threads = options.num_threads;
-      p.set_noise(MaximiseNoiseLikelihood(p, no).noise);
+      const NoiseSearchResult found = MaximiseNoiseLikelihood(p, no);
+      s.noise_evaluations.push_back(found.evaluations);
+      p.set_noise(found.noise);
     }
     progress.Advance();
   };

@@ -63,7 +63,7 @@ struct KinematicOptions {
   // or non-zero delay are compared on the samples this far from both ends.
   double max_delay = 0.5;
   int noise_cycles = 2;                 // noise-likelihood updates between LM fits, >= 0
-  int noise_sweeps = 1;                 // golden-section sweeps per noise update, >= 1
+  int noise_sweeps = 1;                 // sweeps of the noise search per update, >= 1
   // Maneuvers the noise cycles use (every fit before the last and every
   // noise-likelihood update) when there are more: a fixed pseudo-random
   // subset (the ids that hash lowest); the last fit uses every maneuver,
@@ -133,7 +133,7 @@ struct KinematicOptions {
       "this much at the ends",
       "s");
     v("noise_cycles", noise_cycles, "noise-likelihood updates between fits, >= 0", "");
-    v("noise_sweeps", noise_sweeps, "golden-section sweeps per noise update, >= 1", "");
+    v("noise_sweeps", noise_sweeps, "sweeps of the noise search per update, >= 1", "");
     v("noise_cycle_maneuvers", noise_cycle_maneuvers,
       "maneuvers (a fixed pseudo-random subset) the noise cycles use when there are more, the "
       "last fit all; 0 = all, >= 0",
@@ -195,6 +195,8 @@ struct KinematicSummary {
   std::vector<ItemFailure> flagged;  // inconsistent maneuvers and why
   LmSummary lm;                      // the last fit
   std::vector<int> fit_iterations;   // LM iterations of every fit, in order (refits included)
+  // Filter runs of the (noise-cycle) archive of every noise-likelihood update, in order.
+  std::vector<int> noise_evaluations;
   double initial_cost = 0.0, final_cost = 0.0, seconds = 0.0;
   Calibration calibration;
   // For the console: with the run time, failures counted (FailureLines on stderr).

@@ -73,11 +73,15 @@ std::string KinematicSummary::Report(bool console) const {
                      noise_cycle_maneuvers, maneuvers_used);
   if (!start_calibration.empty())
     s += fmt::format("fits started from the calibration {}\n", start_calibration);
-  s += fmt::format("cost {:.6g} -> {:.6g} ({}{}){}\n", initial_cost, final_cost,
+  s += fmt::format("cost {:.6g} -> {:.6g} ({}{}{}){}\n", initial_cost, final_cost,
                    lm.message.empty() ? "no fit" : lm.message,
                    fit_iterations.empty()
                        ? std::string()
                        : fmt::format("; LM iterations per fit {}", fmt::join(fit_iterations, ", ")),
+                   noise_evaluations.empty()
+                       ? std::string()
+                       : fmt::format("; filter runs per noise update {}",
+                                     fmt::join(noise_evaluations, ", ")),
                    console ? fmt::format(", {:.2f} s", seconds) : "");
   s += "estimates (SI) +- Cramer-Rao bounds: colored = corrected for coloured residuals "
        "(Morelli-Klein), white = assuming white residuals, scaled by the fit's residual "

@@ -238,6 +238,13 @@ TEST_F(KinematicStage, ListsTheIterationsOfEveryFitInItsSummary) {
                                              s.fit_iterations[1])),
             std::string::npos)
       << s.BriefReport();
+  // and the filter runs of its noise update (the start's and the search's).
+  ASSERT_EQ(s.noise_evaluations.size(), 1u);
+  EXPECT_GT(s.noise_evaluations[0], 1);
+  EXPECT_NE(s.BriefReport().find(fmt::format("filter runs per noise update {}",
+                                             s.noise_evaluations[0])),
+            std::string::npos)
+      << s.BriefReport();
 }
 
 TEST_F(KinematicStage, StartedFromItsOwnCalibrationFindsTheSameFitAtOnceAndHashesIt) {
