@@ -94,14 +94,15 @@ class IncrementCoefficientModel final : public CoefficientModel {
     IncrementVariables v;
     for (size_t i = 0; i < inputs_.size(); ++i) v[inputs_[i]] = in[i];
     model_.FillDerivedVariables(&v);
-    model_.Evaluate(v, theta_, &eval);
-    if (!jac) {  // the coefficients alone: no rotation of the variable Jacobian
+    if (!jac) {  // the coefficients alone: no derivatives, no rotation of them
+      model_.EvaluateCoefficients(v, theta_, &eval);
       const Eigen::Map<const Eigen::Matrix<double, kCoefficientCount, 1>> c(eval.coefficient.data());
       const Eigen::Matrix<double, 6, 1> body =
           BodyFromCoefficients(v[IncrementVariable::kAlpha]) * c;
       for (int r = 0; r < 6; ++r) out[r] = body[r];
       return;
     }
+    model_.Evaluate(v, theta_, &eval);
     const BodyIncrement body = ToBodyAxes(eval, v);
     for (int r = 0; r < 6; ++r) out[r] = body.coefficient[r];
     VariableJacobian<6> d = body.d_coefficient_d_variable;  // fixed size: no allocation

@@ -254,4 +254,45 @@ void IncrementModel::Evaluate(const IncrementVariables& v_in, std::span<const do
   if (low) out->d_coefficient_d_variable.col(static_cast<int>(IncrementVariable::kMach)).setZero();
 }
 
+void IncrementModel::EvaluateCoefficients(const IncrementVariables& v_in,
+                                          std::span<const double> theta,
+                                          IncrementEvaluation* out) const {
+  AEROID_CHECK(static_cast<int>(theta.size()) == parameter_count());
+  AEROID_CHECK(static_cast<int>(out->weights.size()) == weight_count_);
+  IncrementVariables v = v_in;
+  const bool low = spec_.mach_switch && v[IncrementVariable::kMach] <= *spec_.mach_switch;
+  if (low) v[IncrementVariable::kMach] = *spec_.mach_switch;
+  out->low_regime = low;
+  // The same weights (their slopes are needed for linear extrapolation) and
+  // the same sums in the same order as Evaluate.
+  for (const Basis& b : bases_)
+    b.spline.Weights(v[b.variable], b.extrapolation, &out->weights[b.offset],
+                     &out->slopes[b.offset]);
+  out->coefficient.fill(0.0);
+  for (int t = 0; t < term_count(); ++t) {
+    const IncrementTermSpec& term = spec_.terms[t];
+    const TermPlan& p = plans_[t];
+    if (!Active(term.regime, low)) continue;
+    const double m = term.multiplier.Evaluate(v, nullptr);
+    const double* c = theta.data() + p.first;
+    double s = 0.0;
+    if (p.dims == 0) {
+      s = c[0];
+    } else if (p.dims == 1) {
+      const double* w = &out->weights[bases_[p.basis[0]].offset];
+      for (int i = 0; i < p.size[0]; ++i) s += w[i] * c[i];
+    } else {
+      const double* wx = &out->weights[bases_[p.basis[0]].offset];
+      const double* wy = &out->weights[bases_[p.basis[1]].offset];
+      const int ny = p.size[1];
+      for (int i = 0; i < p.size[0]; ++i) {
+        double row = 0.0;
+        for (int j = 0; j < ny; ++j) row += wy[j] * c[i * ny + j];
+        s += wx[i] * row;
+      }
+    }
+    out->coefficient[static_cast<int>(term.coefficient)] += s * m;
+  }
+}
+
 }  // namespace aeroid

@@ -145,6 +145,13 @@ class IncrementModel {
   // parameters `theta` (parameter_count() values). No heap allocation.
   void Evaluate(const IncrementVariables& v, std::span<const double> theta,
                 IncrementEvaluation* out) const;
+  // The coefficients alone (out->coefficient and low_regime; the derivatives
+  // are left as they were), bit for bit those of Evaluate: a filter run
+  // without Jacobians (a trial point, a perturbed calibration, an
+  // input-noise draw) needs no parameter gradients or variable Jacobian,
+  // about half of Evaluate's arithmetic on a spline model.
+  void EvaluateCoefficients(const IncrementVariables& v, std::span<const double> theta,
+                            IncrementEvaluation* out) const;
 
  private:
   struct Basis {  // a distinct (variable, knots, extrapolation)

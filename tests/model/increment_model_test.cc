@@ -1,8 +1,8 @@
 // The incremental model: term sums against direct spline evaluation, 2-D
 // tensor splines against successive 1-D dense interpolation, exact parameter
 // and variable derivatives against central differences, the low-Mach freeze
-// (continuity), parameter names and free sets, build errors, and that a
-// sample is evaluated without heap allocation.
+// (continuity), the coefficients alone bit for bit, parameter names and free
+// sets, build errors, and that a sample is evaluated without heap allocation.
 #include "model/increment_model.h"
 
 #include <gtest/gtest.h>
@@ -181,6 +181,26 @@ TEST(IncrementModel, VariableJacobianMatchesCentralDifferences) {
   }
 }
 
+TEST(IncrementModel, GivesTheSameCoefficientsBitForBitWithoutDerivatives) {
+  // The filter's runs without Jacobians take the coefficients alone: they
+  // must be exactly those of the full evaluation, inside and beyond the
+  // knots (linear and clamped inputs) and in both Mach regimes.
+  const IncrementModel model = SmallModel();
+  IncrementEvaluation full = model.MakeEvaluation(), alone = model.MakeEvaluation();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> alpha(-15.0, 50.0), mach(0.1, 1.05);
+  for (int k = 0; k < 200; ++k) {
+    const std::vector<double> theta = RandomTheta(model.parameter_count(), 100 + k);
+    const IncrementVariables v = Flight(alpha(rng), mach(rng));
+    model.Evaluate(v, theta, &full);
+    model.EvaluateCoefficients(v, theta, &alone);
+    EXPECT_EQ(alone.low_regime, full.low_regime);
+    for (int c = 0; c < kCoefficientCount; ++c)
+      ASSERT_EQ(alone.coefficient[c], full.coefficient[c])
+          << "coefficient " << c << " alpha " << v[V::kAlpha] << " mach " << v[V::kMach];
+  }
+}
+
 TEST(IncrementModel, FreezesMachBelowTheSwitchAndIsContinuousAcrossIt) {
   IncrementModel model = SmallModel();
   std::vector<double> theta = RandomTheta(model.parameter_count(), 7);
@@ -275,6 +295,8 @@ TEST(IncrementModel, EvaluatesASampleWithoutHeapAllocation) {
   double sum = 0.0;
   for (int i = 0; i < 100; ++i) {
     model.Evaluate(v, theta, &eval);
+    sum += eval.coefficient[0];
+    model.EvaluateCoefficients(v, theta, &eval);
     sum += eval.coefficient[0];
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
