@@ -265,8 +265,8 @@ int main(int argc, char** argv) {
       EstimateSummary es = RunEstimate(eo, aircraft);
       if (recalibrate) {
         RunKinematic(SecondCalibrationOptions(ko, ko.output, eo.output, calibration_final));
-        st.calibration = calibration_final;
-        st.output = (dir / "structure.h5").string();
+        st = SecondStructureOptions(st, eo.output, calibration_final,
+                                    (dir / "structure.h5").string());
         RunStructure(st, aircraft);
         eo.calibration = ko.output = calibration_final;
         eo.structure_selection = st.output;

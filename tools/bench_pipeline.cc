@@ -324,9 +324,8 @@ int main(int argc, char** argv) {
     if (recalibrate) {
       const KinematicOptions k =
           SecondCalibrationOptions(kinematic_options, first_calibration, first_model, calibration);
-      StructureOptions st = structure_options;
-      st.calibration = calibration;
-      st.output = structure_artifact;
+      const StructureOptions st =
+          SecondStructureOptions(structure_options, first_model, calibration, structure_artifact);
       EstimateOptions e = estimate_options;
       e.calibration = calibration;
       e.structure_selection = structure_artifact;

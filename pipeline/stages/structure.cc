@@ -146,6 +146,15 @@ SubsetSelectionOptions StructureOptions::Selection() const {
   return s;
 }
 
+StructureOptions SecondStructureOptions(StructureOptions first, const std::string& first_model,
+                                        const std::string& calibration, const std::string& output) {
+  first.model = first_model;
+  first.fit_iterations = std::min(first.fit_iterations, kSecondStructureFitIterations);
+  first.calibration = calibration;
+  first.output = output;
+  return first;
+}
+
 StructureSummary RunStructure(const StructureOptions& options, const Aircraft& aircraft) {
   std::string error;
   if (!options.IsValid(&error)) throw InputError("structure options", error, "Fix the option");

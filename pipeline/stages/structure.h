@@ -158,6 +158,21 @@ struct StructureSummary {
   std::string FullReport() const;
 };
 
+// The workflow's second structure (restructure), after the second
+// calibration: the first's options, on `calibration`, written to `output`,
+// linearised at the first model's estimates (`first_model`) after at most
+// kSecondStructureFitIterations LM iterations with every candidate free
+// instead of fit_iterations from the start values. Only the calibration
+// changed since the first structure, so the fit starts near where the
+// first's ended: on the 40-maneuver bench_pipeline archive, 2 or 4 iterations
+// from the first model select the same 74 terms as 10 from the start values,
+// in half the stage's time (BENCHMARKS.md "The structure stage"). The
+// workflow, bench_coverage and bench_pipeline all determine the structure
+// again so.
+inline constexpr int kSecondStructureFitIterations = 3;
+StructureOptions SecondStructureOptions(StructureOptions first, const std::string& first_model,
+                                        const std::string& calibration, const std::string& output);
+
 // Reads the maneuvers (a bad one fails alone), applies the calibration,
 // linearises, searches, writes the artifact. InputError for bad options, a
 // bad structure, calibration or model artifact, or when no maneuver is usable.

@@ -223,8 +223,11 @@ Unit StageUnit(const Workflow& w, WorkflowStage stage, const std::vector<std::st
     case WorkflowStage::kRestructure: {
       StructureOptions o = w.structure.options;
       o.maneuvers = Select(maneuvers, w.structure.maneuver_ids, "structure");
-      o.calibration = stage == WorkflowStage::kRestructure ? w.CalibrationPath() : calibration;
-      o.output = stage == WorkflowStage::kRestructure ? w.StructurePath() : w.FirstStructurePath();
+      o.calibration = calibration;
+      o.output = w.FirstStructurePath();
+      // The second starts from the first model (its provenance hashes it).
+      if (stage == WorkflowStage::kRestructure)
+        o = SecondStructureOptions(o, w.FirstModelPath(), w.CalibrationPath(), w.StructurePath());
       o.num_threads = num_threads;
       u.options = ResultOptions(OptionFields(o));
       u.stale = ArtifactCheck(o.output, {kStructureSchema, kStructureSchemaVersion, w.aircraft});

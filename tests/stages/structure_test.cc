@@ -168,6 +168,36 @@ TEST(Structure, WritesASelectionThatFollowsItsSchemaReadsBackAndFeedsTheEstimate
   EXPECT_EQ(e.parameters.back().name, "K_e");
 }
 
+// The workflow's second structure (SecondStructureOptions): linearised at the
+// first model's estimates after at most kSecondStructureFitIterations LM
+// iterations with every candidate free, the model named in the summary and
+// hashed in the artifact's provenance; on this archive it selects what the
+// first did.
+TEST(Structure, TheSecondStructureStartsFromTheFirstModelWithFewerIterations) {
+  Case c = MakeCase();
+  StructureOptions first = Options(c);
+  first.output = c.dir + "/structure_first.h5";
+  ASSERT_GT(first.fit_iterations, kSecondStructureFitIterations);
+  const StructureSummary s1 = RunStructureOnManeuvers(first, testing_aero::Baseline(), c.archive);
+  const EstimateOptions estimate = EstimateOnSelection(c, first, 3);
+  RunEstimateOnManeuvers(estimate, testing_aero::Baseline(), c.archive);
+
+  const StructureOptions second =
+      SecondStructureOptions(first, estimate.output, "", c.dir + "/structure.h5");
+  EXPECT_EQ(second.model, estimate.output);
+  EXPECT_EQ(second.fit_iterations, kSecondStructureFitIterations);
+  EXPECT_EQ(second.output, c.dir + "/structure.h5");
+  EXPECT_EQ(second.structure, first.structure);
+  EXPECT_EQ(second.initial_states, first.initial_states);
+  const StructureSummary s2 = RunStructureOnManeuvers(second, testing_aero::Baseline(), c.archive);
+  EXPECT_NE(s2.linearisation_point.find("estimates of " + estimate.output), std::string::npos)
+      << s2.linearisation_point;
+  EXPECT_LE(s2.fit_iterations, kSecondStructureFitIterations);
+  EXPECT_EQ(s2.selected, s1.selected);
+  const StructureArtifact a = ReadStructureArtifact(second.output);
+  EXPECT_NE(a.linearisation_point.find(estimate.output), std::string::npos);
+}
+
 // On the twin-jet archive of `aeroid simulate` (light turbulence, sensors off
 // the CG; 4 maneuvers, 20 s each, seed 1), with the default criterion,
 // colored_t. BICe, the default before it, missed CD.CD0 (truth 0.006) and
