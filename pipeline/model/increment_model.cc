@@ -187,18 +187,24 @@ IncrementEvaluation IncrementModel::MakeEvaluation() const {
   return e;
 }
 
+IncrementVariables IncrementModel::PrepareBases(const IncrementVariables& v_in,
+                                                IncrementEvaluation* out) const {
+  IncrementVariables v = v_in;
+  out->low_regime = spec_.mach_switch && v[IncrementVariable::kMach] <= *spec_.mach_switch;
+  if (out->low_regime) v[IncrementVariable::kMach] = *spec_.mach_switch;
+  for (const Basis& b : bases_)
+    b.spline.Weights(v[b.variable], b.extrapolation, &out->weights[b.offset],
+                     &out->slopes[b.offset]);
+  return v;
+}
+
 void IncrementModel::Evaluate(const IncrementVariables& v_in, std::span<const double> theta,
                               IncrementEvaluation* out) const {
   AEROID_CHECK(static_cast<int>(theta.size()) == parameter_count());
   AEROID_CHECK(static_cast<int>(out->d_coefficient_d_parameter.size()) == parameter_count() &&
                static_cast<int>(out->weights.size()) == weight_count_);
-  IncrementVariables v = v_in;
-  const bool low = spec_.mach_switch && v[IncrementVariable::kMach] <= *spec_.mach_switch;
-  if (low) v[IncrementVariable::kMach] = *spec_.mach_switch;
-  out->low_regime = low;
-  for (const Basis& b : bases_)
-    b.spline.Weights(v[b.variable], b.extrapolation, &out->weights[b.offset],
-                     &out->slopes[b.offset]);
+  const IncrementVariables v = PrepareBases(v_in, out);
+  const bool low = out->low_regime;
   out->coefficient.fill(0.0);
   out->d_coefficient_d_variable.setZero();
   double* grad = out->d_coefficient_d_parameter.data();
@@ -259,15 +265,10 @@ void IncrementModel::EvaluateCoefficients(const IncrementVariables& v_in,
                                           IncrementEvaluation* out) const {
   AEROID_CHECK(static_cast<int>(theta.size()) == parameter_count());
   AEROID_CHECK(static_cast<int>(out->weights.size()) == weight_count_);
-  IncrementVariables v = v_in;
-  const bool low = spec_.mach_switch && v[IncrementVariable::kMach] <= *spec_.mach_switch;
-  if (low) v[IncrementVariable::kMach] = *spec_.mach_switch;
-  out->low_regime = low;
   // The same weights (their slopes are needed for linear extrapolation) and
   // the same sums in the same order as Evaluate.
-  for (const Basis& b : bases_)
-    b.spline.Weights(v[b.variable], b.extrapolation, &out->weights[b.offset],
-                     &out->slopes[b.offset]);
+  const IncrementVariables v = PrepareBases(v_in, out);
+  const bool low = out->low_regime;
   out->coefficient.fill(0.0);
   for (int t = 0; t < term_count(); ++t) {
     const IncrementTermSpec& term = spec_.terms[t];

@@ -166,6 +166,10 @@ class IncrementModel {
     int basis[2] = {-1, -1};
     int size[2] = {1, 1};
   };
+  // What Evaluate and EvaluateCoefficients share: `v` with Mach held at the
+  // switch in the low regime (out->low_regime), and every basis's weights
+  // and slopes at it in out's scratch. Returns the variables the terms use.
+  IncrementVariables PrepareBases(const IncrementVariables& v_in, IncrementEvaluation* out) const;
   bool Active(Regime r, bool low) const;
 
   IncrementModelSpec spec_;
