@@ -66,7 +66,14 @@ struct StateOutputs {
 };
 // h(x): air data (relative to the constant wind_ned, m/s), rates, attitude
 // and altitude of state x, with the exact Jacobian.
+// In calm air (wind_ned zero, the aerodynamic filter's case) in closed form,
+// bit for bit the forward-mode result of internal::EvaluateStateOutputsByJets.
 StateOutputs EvaluateStateOutputs(const StateVector& x, const Eigen::Vector3d& wind_ned);
+namespace internal {
+// The same by ceres::Jet over (u, v, w, phi, theta, psi), in any wind: the
+// general path and the closed form's reference.
+StateOutputs EvaluateStateOutputsByJets(const StateVector& x, const Eigen::Vector3d& wind_ned);
+}  // namespace internal
 
 // h^-1: the state from measured state outputs z (NaN where not measured).
 // Velocity needs airspeed and alpha (beta absent counts as 0, and v is then
@@ -77,8 +84,13 @@ struct MeasuredState {
   std::array<bool, kStateSize> measured{};
   Eigen::Matrix<double, kStateSize, kStateOutputCount> d_outputs;  // d x / d z
 };
+// In calm air in closed form, bit for bit internal::MeasuredStateFromOutputsByJets.
 MeasuredState MeasuredStateFromOutputs(const Eigen::Matrix<double, kStateOutputCount, 1>& z,
                                        const Eigen::Vector3d& wind_ned);
+namespace internal {
+MeasuredState MeasuredStateFromOutputsByJets(const Eigen::Matrix<double, kStateOutputCount, 1>& z,
+                                             const Eigen::Vector3d& wind_ned);
+}  // namespace internal
 
 // Names of the state elements, "u v w p q r phi theta psi north east down".
 std::string_view StateName(int index);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -45,6 +46,91 @@ TEST(AeroSensors, AirDataAtTheSensorsAreTheRigidBodyKinematicsOfTheModelLayer) {
   // And they differ from the CG's (the test has teeth): q x = 0.55 m/s at the boom.
   const StateOutputs cg = EvaluateStateOutputs(x, wind);
   EXPECT_GT(std::abs(h.value[1] - cg.value[1]), 1e-3);
+}
+
+TEST(AeroSensors, CalmAirOutputsAreTheJetsBitForBit) {
+  // The closed form EvaluateStateOutputs takes in calm air against the
+  // forward-mode reference, over states of every sign and size the filter
+  // meets (slow, fast, side-slipping, flying backwards in a spin).
+  std::mt19937 rng(20261217);
+  std::uniform_real_distribution<double> speed(-300.0, 300.0), small(-2.0, 2.0),
+      angle(-1.5, 1.5);
+  const Eigen::Vector3d calm = Eigen::Vector3d::Zero();
+  int compared = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    StateVector x;
+    for (int i = 0; i < kStateSize; ++i) x[i] = angle(rng);
+    const int kind = trial % 3;
+    x[kStateU] = kind == 0 ? speed(rng) : (kind == 1 ? small(rng) : 100.0 + speed(rng));
+    x[kStateV] = kind == 2 ? small(rng) : speed(rng);
+    x[kStateW] = kind == 1 ? speed(rng) : small(rng) * 10.0;
+    x[kStateDown] = -3000.0 + speed(rng);
+    const StateOutputs fast = EvaluateStateOutputs(x, calm);
+    const StateOutputs jets = internal::EvaluateStateOutputsByJets(x, calm);
+    for (int r = 0; r < kStateOutputCount; ++r) {
+      ASSERT_EQ(fast.value[r], jets.value[r]) << "output " << r << " trial " << trial;
+      for (int c = 0; c < kStateSize; ++c)
+        ASSERT_EQ(fast.d_state(r, c), jets.d_state(r, c))
+            << "output " << r << " state " << c << " trial " << trial;
+    }
+    ++compared;
+  }
+  EXPECT_EQ(compared, 20000);
+  // In a wind both paths are the one Jet evaluation.
+  const Eigen::Vector3d wind(5.0, -3.0, 0.5);
+  const StateOutputs a = EvaluateStateOutputs(TestState(), wind);
+  const StateOutputs b = internal::EvaluateStateOutputsByJets(TestState(), wind);
+  EXPECT_EQ(a.value, b.value);
+  EXPECT_EQ(a.d_state, b.d_state);
+  EXPECT_NE(a.value, EvaluateStateOutputs(TestState(), calm).value);
+}
+
+TEST(AeroSensors, CalmAirMeasuredStateIsTheJetsBitForBit) {
+  // x_meas = h^-1(z) in closed form against the forward-mode reference, with
+  // and without beta (v then not measured) and with missing attitude.
+  std::mt19937 rng(20261218);
+  std::uniform_real_distribution<double> speed(1.0, 300.0), angle(-3.0, 3.0);
+  const Eigen::Vector3d calm = Eigen::Vector3d::Zero();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int trial = 0; trial < 20000; ++trial) {
+    Eigen::Matrix<double, kStateOutputCount, 1> z;
+    for (int i = 0; i < kStateOutputCount; ++i) z[i] = angle(rng);
+    z[0] = speed(rng);
+    if (trial % 4 == 1) z[2] = nan;
+    if (trial % 4 == 2) z[7] = nan;
+    const MeasuredState fast = MeasuredStateFromOutputs(z, calm);
+    const MeasuredState jets = internal::MeasuredStateFromOutputsByJets(z, calm);
+    for (int s = 0; s < kStateSize; ++s) {
+      ASSERT_EQ(fast.measured[s], jets.measured[s]) << "state " << s << " trial " << trial;
+      ASSERT_EQ(fast.x[s], jets.x[s]) << "state " << s << " trial " << trial;
+      for (int o = 0; o < kStateOutputCount; ++o)
+        ASSERT_EQ(fast.d_outputs(s, o), jets.d_outputs(s, o))
+            << "state " << s << " output " << o << " trial " << trial;
+    }
+  }
+  // Its Jacobian against central differences (the velocity rows).
+  Eigen::Matrix<double, kStateOutputCount, 1> z0;
+  z0 << 120.0, 0.12, -0.05, 0.1, -0.2, 0.05, 0.3, 0.08, 1.2, 2500.0;
+  auto f = [&](const Eigen::VectorXd& z) {
+    return Eigen::VectorXd(MeasuredStateFromOutputs(z, calm).x);
+  };
+  const Eigen::MatrixXd numeric = CentralDifferenceJacobian(f, Eigen::VectorXd(z0));
+  const MeasuredState m = MeasuredStateFromOutputs(z0, calm);
+  EXPECT_LT(MaxRelativeError(Eigen::MatrixXd(m.d_outputs), numeric), 1e-7);
+}
+
+TEST(AeroSensors, CalmAirJacobianMatchesCentralDifferences) {
+  const Eigen::Vector3d calm = Eigen::Vector3d::Zero();
+  const AeroSensors s = TestSensors();
+  StateOutputs h = EvaluateStateOutputs(TestState(), calm);
+  AirDataAtSensors(TestState(), calm, s, &h);
+  auto f = [&](const Eigen::VectorXd& x) {
+    StateOutputs o = EvaluateStateOutputs(x, calm);
+    AirDataAtSensors(x, calm, s, &o);
+    return Eigen::VectorXd(o.value);
+  };
+  const Eigen::MatrixXd numeric = CentralDifferenceJacobian(f, Eigen::VectorXd(TestState()));
+  EXPECT_LT(MaxRelativeError(Eigen::MatrixXd(h.d_state), numeric), 1e-7);
 }
 
 TEST(AeroSensors, AirDataJacobianMatchesCentralDifferences) {
