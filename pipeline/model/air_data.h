@@ -70,10 +70,16 @@ FlightCondition<T> ComputeFlightCondition(const T* x, const AircraftGeometry& ge
                                           const T* measured_temperature_k) {
   using std::sqrt;
   FlightCondition<T> fc;
-  const Eigen::Matrix<T, 3, 3> body_from_ned =
-      BodyFromNed(x[kStatePhi], x[kStateTheta], x[kStatePsi]);
   const Eigen::Matrix<T, 3, 1> vel(x[kStateU], x[kStateV], x[kStateW]);
-  fc.vel_air_body = vel - body_from_ned * wind_ned.cast<T>();
+  // In calm air the attitude does not enter (vel - R 0 is vel: the rotation
+  // of a zero wind, three sines and cosines, changed no bit).
+  if (wind_ned.isZero()) {
+    fc.vel_air_body = vel;
+  } else {
+    const Eigen::Matrix<T, 3, 3> body_from_ned =
+        BodyFromNed(x[kStatePhi], x[kStateTheta], x[kStatePsi]);
+    fc.vel_air_body = vel - body_from_ned * wind_ned.cast<T>();
+  }
   const AirAngles<T> air = AirAnglesFromVelocity(fc.vel_air_body);
   const T altitude = -x[kStateDown];
   T offset(0.0);

@@ -62,11 +62,11 @@ void EvaluateBound(const BoundModel& b, const FlightCondition<T>& fc, const T* u
   }
 }
 
-// Six coefficients of `axes` turned into body-axis ones.
+// Six coefficients of `axes` turned into body-axis ones (body_from_stab =
+// StabilityFromBody(alpha)^T, computed once for the baseline and increment).
 template <typename T>
-void ToBodyAxes(CoefficientAxes axes, const T& alpha, T* c) {
+void ToBodyAxes(CoefficientAxes axes, const Eigen::Matrix<T, 3, 3>& body_from_stab, T* c) {
   if (axes == CoefficientAxes::kBody) return;
-  const Eigen::Matrix<T, 3, 3> body_from_stab = StabilityFromBody(alpha).transpose();
   const Vec3<T> f = body_from_stab * Vec3<T>(-c[0], c[1], -c[2]);
   const Vec3<T> m = body_from_stab * Vec3<T>(c[3], c[4], c[5]);
   for (int i = 0; i < 3; ++i) {
@@ -92,12 +92,17 @@ void Derivative(const Aircraft& ac, const T* x, const T* u, const T& ke, const T
 
   // Aerodynamics: baseline + increment + coefficient offsets, body axes.
   std::array<T, 6>& cb = c->coeff_body;
+  const bool stability = ac.baseline_axes == CoefficientAxes::kStability ||
+                         (ac.increment.bound() && ac.increment_axes == CoefficientAxes::kStability);
+  const Eigen::Matrix<T, 3, 3> body_from_stab =
+      stability ? Eigen::Matrix<T, 3, 3>(StabilityFromBody(alpha).transpose())
+                : Eigen::Matrix<T, 3, 3>::Identity();
   EvaluateBound(ac.baseline, fc, u, cb.data());
-  ToBodyAxes(ac.baseline_axes, alpha, cb.data());
+  ToBodyAxes(ac.baseline_axes, body_from_stab, cb.data());
   if (ac.increment.bound()) {
     std::array<T, 6> ci;
     EvaluateBound(ac.increment, fc, u, ci.data());
-    ToBodyAxes(ac.increment_axes, alpha, ci.data());
+    ToBodyAxes(ac.increment_axes, body_from_stab, ci.data());
     for (int i = 0; i < 6; ++i) cb[i] += ci[i];
   }
   for (int i = 0; i < 6; ++i) cb[i] += dc[i];
@@ -128,12 +133,20 @@ void Derivative(const Aircraft& ac, const T* x, const T* u, const T& ke, const T
   const Vec3<T> w(x[kStateP], x[kStateQ], x[kStateR]);
   const MassProperties& mp = ac.mass;
   c->specific_force = force / mp.mass_kg;
+  // The attitude's sines and cosines once for gravity, Euler rates and the
+  // position rate (the same values each helper computed for itself).
+  using std::cos;
+  using std::sin;
+  using std::tan;
+  const T sf = sin(x[kStatePhi]), cf = cos(x[kStatePhi]);
+  const T st = sin(x[kStateTheta]), ct = cos(x[kStateTheta]);
   const Vec3<T> vdot =
-      c->specific_force + GravityInBody(x[kStatePhi], x[kStateTheta], ac.gravity_mps2) - w.cross(v);
+      c->specific_force + GravityInBodyFromTrig(sf, cf, st, ct, ac.gravity_mps2) - w.cross(v);
   const Eigen::Matrix<T, 3, 3> inertia = mp.inertia_body.cast<T>();
   c->omega_dot = mp.inverse_inertia_body.cast<T>() * (moment - w.cross(inertia * w));
-  const Vec3<T> euler_dot = EulerRates(x[kStatePhi], x[kStateTheta], w);
-  const Vec3<T> pos_dot = BodyFromNed(x[kStatePhi], x[kStateTheta], x[kStatePsi]).transpose() * v;
+  const Vec3<T> euler_dot = EulerRatesFromTrig(sf, cf, tan(x[kStateTheta]), ct, w);
+  const Vec3<T> pos_dot =
+      BodyFromNedFromTrig(sf, cf, st, ct, sin(x[kStatePsi]), cos(x[kStatePsi])).transpose() * v;
   for (int i = 0; i < 3; ++i) {
     xdot[kStateU + i] = vdot[i];
     xdot[kStateP + i] = c->omega_dot[i];

@@ -15,7 +15,16 @@
 
 namespace aeroid {
 
-// Rotation taking NED-expressed vectors into body axes: v_body = R * v_ned.
+// Rotation taking NED-expressed vectors into body axes: v_body = R * v_ned,
+// from the sines and cosines of phi, theta, psi, and from the angles.
+template <typename T>
+Eigen::Matrix<T, 3, 3> BodyFromNedFromTrig(const T& sf, const T& cf, const T& st, const T& ct,
+                                           const T& sp, const T& cp) {
+  Eigen::Matrix<T, 3, 3> r;
+  r << ct * cp, ct * sp, -st, sf * st * cp - cf * sp, sf * st * sp + cf * cp, sf * ct,
+      cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct;
+  return r;
+}
 template <typename T>
 Eigen::Matrix<T, 3, 3> BodyFromNed(const T& phi, const T& theta, const T& psi) {
   using std::cos;
