@@ -36,7 +36,25 @@ using Sens = Sensitivities;
 // longitudinal case's lateral sensitivities stay zero), on the raw rows:
 // Eigen's dynamic-size row expressions cost more than the arithmetic of a
 // row of a dozen columns. Up to 16 columns the row length is a constant the
-// compiler unrolls.
+// compiler unrolls, and each output row is summed in registers over the
+// row's non-zero entries in ascending order: the same sums, in the same
+// order, as adding into the stored row one entry at a time, which loaded
+// and stored the row again for every entry.
+// o = sum over t < np of as[t] * row ks[t] of s, kWidth columns.
+template <int kWidth>
+[[gnu::always_inline]] inline void SumRow(const std::array<int, kStateSize>& ks,
+                                          const std::array<double, kStateSize>& as, int np,
+                                          const Sens& s, double* __restrict o) {
+  double acc[kWidth];
+  for (int j = 0; j < kWidth; ++j) acc[j] = 0.0;
+  for (int t = 0; t < np; ++t) {
+    const double a = as[t];
+    const double* __restrict sk = s.row(ks[t]).data();
+    for (int j = 0; j < kWidth; ++j) acc[j] += a * sk[j];
+  }
+  for (int j = 0; j < kWidth; ++j) o[j] = acc[j];
+}
+
 template <int kCols, typename M, typename Out>
 AEROID_VECTOR_CLONES void SparseTimesOf(const M& m, const Sens& s, int nc, Out* out) {
   const int n = kCols > 0 ? kCols : nc;
@@ -50,15 +68,30 @@ AEROID_VECTOR_CLONES void SparseTimesOf(const M& m, const Sens& s, int nc, Out* 
         break;
       }
   }
-  for (int r = 0; r < m.rows(); ++r) {
-    double* __restrict o = out->row(r).data();
-    for (int c = 0; c < n; ++c) o[c] = 0.0;
-    for (int t = 0; t < num_live; ++t) {
-      const int k = live[t];
-      const double a = m(r, k);
-      if (a == 0.0) continue;
-      const double* __restrict sk = s.row(k).data();
-      for (int c = 0; c < n; ++c) o[c] += a * sk[c];
+  if constexpr (kCols == 0) {  // a long row: into the stored row, entry by entry
+    for (int r = 0; r < m.rows(); ++r) {
+      double* __restrict o = out->row(r).data();
+      for (int c = 0; c < n; ++c) o[c] = 0.0;
+      for (int t = 0; t < num_live; ++t) {
+        const int k = live[t];
+        const double a = m(r, k);
+        if (a == 0.0) continue;
+        const double* __restrict sk = s.row(k).data();
+        for (int c = 0; c < n; ++c) o[c] += a * sk[c];
+      }
+    }
+  } else {
+    std::array<int, kStateSize> ks;
+    std::array<double, kStateSize> as;
+    for (int r = 0; r < m.rows(); ++r) {
+      int np = 0;  // the row's non-zero entries on live rows of s
+      for (int t = 0; t < num_live; ++t) {
+        const double a = m(r, live[t]);
+        if (a == 0.0) continue;
+        ks[np] = live[t];
+        as[np++] = a;
+      }
+      SumRow<kCols>(ks, as, np, s, out->row(r).data());
     }
   }
 }
