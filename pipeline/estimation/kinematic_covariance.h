@@ -103,24 +103,29 @@ void PropagateCovariance(const Eigen::Matrix<T, 7, 7>& ad, const Eigen::Matrix<T
                          const std::array<double, kKinInputs>& sigma, const T& dt,
                          Eigen::Matrix<T, N, N>* p_inout, int ns = N) {
   using Mat7 = Eigen::Matrix<T, 7, 7>;
-  std::array<std::array<bool, 7>, 7> ad_nz;  // ad_nz[r][q]: ad(r, q) not constant zero
+  // Bit k of row_nz[r] / col_nz[q]: ad(r, k) / ad(k, q) not constant zero.
+  std::array<unsigned, 7> row_nz{}, col_nz{};
   std::array<int, 7> act;
   int na = 0;
   for (int q = 0; q < 7; ++q) {
-    bool zero = true;
-    for (int r = 0; r < 7; ++r) {
-      ad_nz[r][q] = !IsConstantZero(ad(r, q));
-      zero &= !ad_nz[r][q];
-    }
-    if (!zero) act[na++] = q;
+    for (int r = 0; r < 7; ++r)
+      if (!IsConstantZero(ad(r, q))) {
+        row_nz[r] |= 1u << q;
+        col_nz[q] |= 1u << r;
+      }
+    if (col_nz[q] != 0) act[na++] = q;
   }
   Mat7 b = ad;  // columns outside `act` are zero
   for (int jj = 0; jj < na; ++jj) {
     const int j = act[jj];
     for (int r = 0; r < 7; ++r) {
+      // The k with both factors non-zero, ascending (an inactive k has a
+      // zero column, so it never appears).
       T sum(0.0);
-      for (int kk = 0; kk < na; ++kk)
-        if (ad_nz[r][act[kk]] && ad_nz[act[kk]][j]) AddProduct(&sum, ad(r, act[kk]), ad(act[kk], j));
+      for (unsigned m = row_nz[r] & col_nz[j]; m != 0; m &= m - 1) {
+        const int k = __builtin_ctz(m);
+        AddProduct(&sum, ad(r, k), ad(k, j));
+      }
       b(r, j) += T(0.5) * sum;
     }
   }
@@ -131,13 +136,23 @@ void PropagateCovariance(const Eigen::Matrix<T, 7, 7>& ad, const Eigen::Matrix<T
     for (int kk = 0; kk < na; ++kk)
       if (!IsConstantZero(b(r, act[kk]))) b_nz[r][b_nnz[r]++] = act[kk];
   Eigen::Matrix<T, N, N>& p = *p_inout;
-  Eigen::Matrix<T, 7, N> bp;  // B P, on the first ns columns
-  for (int r = 0; r < 7; ++r)
-    for (int q = 0; q < ns; ++q) {
-      T sum(0.0);
-      for (int kk = 0; kk < b_nnz[r]; ++kk) AddProduct(&sum, b(r, b_nz[r][kk]), p(b_nz[r][kk], q));
-      bp(r, q) = sum;
+  // (B P)' on the first ns rows: column r is sum_k b(r, k) P(:, k), P being
+  // exactly symmetric here (mirrored after the updates, kept so by the
+  // propagation), so each term runs down a contiguous column of P where
+  // B P's rows ran across P's rows, an element a stride apart; the same
+  // products summed in the same order.
+  Eigen::Matrix<T, N, 7> bpt;
+  for (int r = 0; r < 7; ++r) {
+    T* __restrict o = bpt.col(r).data();
+    for (int q = 0; q < ns; ++q) o[q] = T(0.0);
+    for (int kk = 0; kk < b_nnz[r]; ++kk) {
+      const int k = b_nz[r][kk];
+      const T& bk = b(r, k);
+      const T* __restrict pk = p.col(k).data();
+      for (int q = 0; q < ns; ++q) AddProduct(&o[q], bk, pk[q]);
     }
+  }
+  auto bp = [&](int r, int q) -> const T& { return bpt(q, r); };
   // Per row of G, its non-zero entries among the inputs with noise.
   std::array<std::array<int, kKinInputs>, 7> g_nz;
   std::array<int, 7> g_nnz{};
