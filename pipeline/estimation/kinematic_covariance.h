@@ -64,15 +64,26 @@ T ScalarUpdate(const std::array<int, kKinAllStates>& nz, int nnz, const Row& row
   for (int a = 0; a < nnz; ++a) {
     const T& ca = row(a);
     const int q = nz[a];
-    for (int r = 0; r < ns; ++r) AddProduct(&pc[r], r >= q ? p(r, q) : p(q, r), ca);
+    // P(r, q) from the lower half: across row q above the diagonal, down
+    // column q (contiguous) from it.
+    for (int r = 0; r < q && r < ns; ++r) AddProduct(&pc[r], p(q, r), ca);
+    const T* __restrict col = p.col(q).data();
+    for (int r = q; r < ns; ++r) AddProduct(&pc[r], col[r], ca);
   }
   T s = r2;
   for (int a = 0; a < nnz; ++a) AddProduct(&s, row(a), pc[nz[a]]);
   const T s_inv = T(1.0) / s;
+  Eigen::Matrix<T, N, 1> k;
   for (int r = 0; r < ns; ++r) {
-    const T k = pc[r] * s_inv;
-    AddProduct(&x[r], k, e);
-    for (int q = 0; q <= r; ++q) SubProduct(&p(r, q), k, pc[q]);
+    k[r] = pc[r] * s_inv;
+    AddProduct(&x[r], k[r], e);
+  }
+  // P(r, q) -= k_r pc_q on the lower half, down each column (each element
+  // gets the one product it got row by row).
+  for (int q = 0; q < ns; ++q) {
+    T* __restrict col = p.col(q).data();
+    const T& pq = pc[q];
+    for (int r = q; r < ns; ++r) SubProduct(&col[r], k[r], pq);
   }
   return s;
 }
@@ -91,7 +102,9 @@ void MirrorLower(int ns, Eigen::Matrix<T, N, N>* p_inout) {
 // on the lower half of the symmetric result, mirrored. Exactly the dense
 // formula otherwise. With N > 7 (gust states 7..ns-1, which the kinematics do
 // not depend on) the cross block becomes Phi P_kg; the gust block is left to
-// the caller.
+// the caller. P must be exactly symmetric on its first ns rows and columns
+// (the filter mirrors it after each sample's updates, and the propagation
+// keeps it so): B P is read down P's columns.
 //
 // Every sum skips the terms with a constant-zero factor (the zeros of Ad, B
 // and G: B has 26 non-zero entries of 35 in the active columns, G 16 of 42):
