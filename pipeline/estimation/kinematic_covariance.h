@@ -142,12 +142,11 @@ void PropagateCovariance(const Eigen::Matrix<T, 7, 7>& ad, const Eigen::Matrix<T
       b(r, j) += T(0.5) * sum;
     }
   }
-  // Per row of B, its non-zero entries among the active columns.
-  std::array<std::array<int, 7>, 7> b_nz;
-  std::array<int, 7> b_nnz{};
+  // Per row of B, bit k: a non-zero entry (in an active column).
+  std::array<unsigned, 7> b_nz{};
   for (int r = 0; r < 7; ++r)
     for (int kk = 0; kk < na; ++kk)
-      if (!IsConstantZero(b(r, act[kk]))) b_nz[r][b_nnz[r]++] = act[kk];
+      if (!IsConstantZero(b(r, act[kk]))) b_nz[r] |= 1u << act[kk];
   Eigen::Matrix<T, N, N>& p = *p_inout;
   // (B P)' on the first ns rows: column r is sum_k b(r, k) P(:, k), P being
   // exactly symmetric here (mirrored after the updates, kept so by the
@@ -158,39 +157,34 @@ void PropagateCovariance(const Eigen::Matrix<T, 7, 7>& ad, const Eigen::Matrix<T
   for (int r = 0; r < 7; ++r) {
     T* __restrict o = bpt.col(r).data();
     for (int q = 0; q < ns; ++q) o[q] = T(0.0);
-    for (int kk = 0; kk < b_nnz[r]; ++kk) {
-      const int k = b_nz[r][kk];
+    for (unsigned m = b_nz[r]; m != 0; m &= m - 1) {
+      const int k = __builtin_ctz(m);
       const T& bk = b(r, k);
       const T* __restrict pk = p.col(k).data();
       for (int q = 0; q < ns; ++q) AddProduct(&o[q], bk, pk[q]);
     }
   }
   auto bp = [&](int r, int q) -> const T& { return bpt(q, r); };
-  // Per row of G, its non-zero entries among the inputs with noise.
-  std::array<std::array<int, kKinInputs>, 7> g_nz;
-  std::array<int, 7> g_nnz{};
+  // Per row of G, bit a: a non-zero entry for an input with noise.
+  std::array<unsigned, 7> g_nz{};
   for (int r = 0; r < 7; ++r)
     for (int a = 0; a < kKinInputs; ++a)
-      if (sigma[a] > 0.0 && !IsConstantZero(gm(r, a))) g_nz[r][g_nnz[r]++] = a;
+      if (sigma[a] > 0.0 && !IsConstantZero(gm(r, a))) g_nz[r] |= 1u << a;
   const T dt2 = dt * dt;
   Mat7 out;
   for (int r = 0; r < 7; ++r)
     for (int q = 0; q <= r; ++q) {
       T sum = p(r, q) + bp(r, q) + bp(q, r);
-      for (int kk = 0; kk < b_nnz[q]; ++kk) AddProduct(&sum, bp(r, b_nz[q][kk]), b(q, b_nz[q][kk]));
+      for (unsigned m = b_nz[q]; m != 0; m &= m - 1) {
+        const int k = __builtin_ctz(m);
+        AddProduct(&sum, bp(r, k), b(q, k));
+      }
       T noise(0.0);
-      // The inputs both rows depend on (ascending in each list, as the dense sum).
-      for (int ar = 0, aq = 0; ar < g_nnz[r] && aq < g_nnz[q];) {
-        const int a = g_nz[r][ar];
-        if (a < g_nz[q][aq]) {
-          ++ar;
-        } else if (a > g_nz[q][aq]) {
-          ++aq;
-        } else {
-          const double s2 = sigma[a] * sigma[a];
-          AddScaledProduct(&noise, gm(r, a), gm(q, a), s2);
-          ++ar, ++aq;
-        }
+      // The inputs both rows depend on, ascending as in the dense sum.
+      for (unsigned m = g_nz[r] & g_nz[q]; m != 0; m &= m - 1) {
+        const int a = __builtin_ctz(m);
+        const double s2 = sigma[a] * sigma[a];
+        AddScaledProduct(&noise, gm(r, a), gm(q, a), s2);
       }
       out(r, q) = sum + dt2 * noise;
     }
