@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <type_traits>
 
 #include <ceres/jet.h>
 #include <Eigen/Core>
@@ -79,11 +80,14 @@ T ScalarUpdate(const std::array<int, kKinAllStates>& nz, int nnz, const Row& row
     AddProduct(&x[r], k[r], e);
   }
   // P(r, q) -= k_r pc_q on the lower half, down each column (each element
-  // gets the one product it got row by row).
+  // gets the one product it got row by row). On doubles whole columns: the
+  // upper half's extra entries (stale, overwritten by MirrorLower and read
+  // by nothing before it) cost less than the triangle's ragged loops.
   for (int q = 0; q < ns; ++q) {
     T* __restrict col = p.col(q).data();
     const T& pq = pc[q];
-    for (int r = q; r < ns; ++r) SubProduct(&col[r], k[r], pq);
+    const int r0 = std::is_same_v<T, double> ? 0 : q;
+    for (int r = r0; r < ns; ++r) SubProduct(&col[r], k[r], pq);
   }
   return s;
 }
