@@ -133,7 +133,19 @@ void PropagateCovariance(const Eigen::Matrix<T, 7, 7>& ad, const Eigen::Matrix<T
     if (col_nz[q] != 0) act[na++] = q;
   }
   Mat7 b = ad;  // columns outside `act` are zero
-  for (int jj = 0; jj < na; ++jj) {
+  constexpr bool kDense = std::is_same_v<T, double>;
+  for (int jj = 0; jj < na && kDense; ++jj) {
+    // On doubles the dense sum, a column of Ad at a time (the zero terms add
+    // nothing, as above), which vectorises where the index lists did not.
+    const int j = act[jj];
+    T sum[7] = {};
+    for (int k = 0; k < 7; ++k) {
+      const T akj = ad(k, j);
+      for (int r = 0; r < 7; ++r) AddProduct(&sum[r], ad(r, k), akj);
+    }
+    for (int r = 0; r < 7; ++r) b(r, j) += T(0.5) * sum[r];
+  }
+  for (int jj = 0; jj < na && !kDense; ++jj) {
     const int j = act[jj];
     for (int r = 0; r < 7; ++r) {
       // The k with both factors non-zero, ascending (an inactive k has a
@@ -176,7 +188,29 @@ void PropagateCovariance(const Eigen::Matrix<T, 7, 7>& ad, const Eigen::Matrix<T
       if (sigma[a] > 0.0 && !IsConstantZero(gm(r, a))) g_nz[r] |= 1u << a;
   const T dt2 = dt * dt;
   Mat7 out;
-  for (int r = 0; r < 7; ++r)
+  if constexpr (kDense) {
+    // Whole columns of the result (the upper half unused), the dense sums in
+    // the same order as the sparse ones below.
+    Mat7 bp7;  // (B P) on the kinematic columns
+    for (int k = 0; k < 7; ++k)
+      for (int r = 0; r < 7; ++r) bp7(r, k) = bpt(k, r);
+    std::array<double, kKinInputs> s2;
+    for (int a = 0; a < kKinInputs; ++a) s2[a] = sigma[a] * sigma[a];
+    for (int q = 0; q < 7; ++q) {
+      T sum[7], noise[7] = {};
+      for (int r = 0; r < 7; ++r) sum[r] = p(r, q) + bp7(r, q) + bp7(q, r);
+      for (int k = 0; k < 7; ++k) {
+        const T bqk = b(q, k);
+        for (int r = 0; r < 7; ++r) AddProduct(&sum[r], bp7(r, k), bqk);
+      }
+      for (int a = 0; a < kKinInputs; ++a) {
+        const T gqa = gm(q, a);
+        for (int r = 0; r < 7; ++r) AddScaledProduct(&noise[r], gm(r, a), gqa, s2[a]);
+      }
+      for (int r = 0; r < 7; ++r) out(r, q) = sum[r] + dt2 * noise[r];
+    }
+  }
+  for (int r = 0; r < 7 && !kDense; ++r)
     for (int q = 0; q <= r; ++q) {
       T sum = p(r, q) + bp(r, q) + bp(q, r);
       for (unsigned m = b_nz[q]; m != 0; m &= m - 1) {

@@ -116,6 +116,47 @@ TEST(KinematicFilterKernels, SparsePropagationIsBitwiseTheDenseSumsOnJets) {
   }
 }
 
+TEST(KinematicFilterKernels, PropagationOnDoublesIsBitwiseTheJetsValues) {
+  // The double instantiation sums densely (zeros included), the Jet one
+  // skips constant zeros: the value parts must agree to the bit, with the
+  // kinematics' zeros, a state where some rates are exactly zero, and an
+  // input without noise.
+  std::mt19937_64 rng(11);
+  using MatD = Eigen::Matrix<double, N, N>;
+  for (int trial = 0; trial < 40; ++trial) {
+    KinState<Jet> x;
+    for (int s = 0; s < kKinStates; ++s) x[s] = RandomJet(&rng, s < 3 ? 50.0 : 0.5);
+    x[0].a += 120.0;
+    KinInputs<Jet> u;
+    for (int a = 0; a < 3; ++a) u.force_cg[a] = RandomJet(&rng, 3.0), u.omega[a] = RandomJet(&rng, 0.2);
+    if (trial % 4 == 1) u.omega[0] = Jet(0.0), u.omega[2] = Jet(0.0);
+    Eigen::Matrix<Jet, 7, 7> a;
+    Eigen::Matrix<Jet, 7, 6> gm;
+    KinematicDerivative(x, u, &a, &gm);
+    const Jet dt(0.05);
+    const Eigen::Matrix<Jet, 7, 7> ad = (a * dt).eval();
+    std::array<double, kKinInputs> sigma = {0.02, 0.03, 0.0, 0.001, 0.002, 0.0015};
+    const int ns = trial % 3 == 0 ? kKinStates : (trial % 3 == 1 ? kKinFilterStates : N);
+    MatJ p = RandomCovariance(&rng, ns);
+    Eigen::Matrix<double, 7, 7> ad_d;
+    Eigen::Matrix<double, 7, 6> gm_d;
+    MatD p_d;
+    for (int r = 0; r < 7; ++r) {
+      for (int q = 0; q < 7; ++q) ad_d(r, q) = ad(r, q).a;
+      for (int q = 0; q < 6; ++q) gm_d(r, q) = gm(r, q).a;
+    }
+    for (int r = 0; r < N; ++r)
+      for (int q = 0; q < N; ++q) p_d(r, q) = p(r, q).a;
+    internal::PropagateCovariance<Jet, N>(ad, gm, sigma, dt, &p, ns);
+    internal::PropagateCovariance<double, N>(ad_d, gm_d, sigma, dt.a, &p_d, ns);
+    for (int r = 0; r < N; ++r)
+      for (int q = 0; q < N; ++q)
+        ASSERT_EQ(std::memcmp(&p_d(r, q), &p(r, q).a, sizeof(double)), 0)
+            << "trial " << trial << " P(" << r << ", " << q << ") " << p_d(r, q) << " vs "
+            << p(r, q).a;
+  }
+}
+
 TEST(KinematicFilterKernels, UpdatesOnTheLowerHalfAreBitwiseTheMirroredUpdates) {
   // Three sequential scalar updates (an air-data row of six states, a gust
   // row, an attitude row) on P's lower half and one mirror, against the old
