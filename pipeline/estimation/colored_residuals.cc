@@ -78,7 +78,17 @@ Eigen::MatrixXd ColoredResidualMiddle(const Eigen::VectorXd& residuals, int chan
         buf[i] = is_measured(row) ? jacobian(row, j) : 0.0;
       }
       fft.fwd(spec.data(), buf.data(), l);
-      for (int f = 0; f < half; ++f) u(f, j) += std::conj(spec[f]) * v_spec[f] * scale;
+      // u += conj(J) V scale, written out: the complex product of
+      // std::complex went through libgcc's __muldc3 (its NaN and infinity
+      // recovery) on every bin. For finite values these are its very
+      // operations (x - (-y) is x + y exactly), so the same bits.
+      std::complex<double>* uj = u.col(j).data();
+      for (int f = 0; f < half; ++f) {
+        const double a = spec[f].real(), b = spec[f].imag();
+        const double c = v_spec[f].real(), d = v_spec[f].imag();
+        const double re = (a * c + b * d) * scale, im = (a * d - b * c) * scale;
+        uj[f] = std::complex<double>(uj[f].real() + re, uj[f].imag() + im);
+      }
     }
   }
   // middle = 1/L sum over all L bins of Re(conj(U_j) U_k): the half spectrum,
