@@ -222,7 +222,10 @@ KinOutputVec<T> KinematicOutputs(const KinematicData& d, const KinState<T>& x, c
   using namespace kin;
   using std::cos;
   using std::sin;
-  const Vec3<T> wind_body = BodyFromNed(x[3], x[4], x[5]) * wind_ned;
+  // The attitude's sines and cosines once, for the rotation and (with c_out)
+  // its derivative: the same values BodyFromNed computes for itself.
+  const T sf = sin(x[3]), cf = cos(x[3]), st = sin(x[4]), ct = cos(x[4]);
+  const Vec3<T> wind_body = BodyFromNedFromTrig(sf, cf, st, ct, T(sin(x[5])), T(cos(x[5]))) * wind_ned;
   const Vec3<T> delta(g[kAirOffset], g[kAirOffset + 1], g[kAirOffset + 2]);
   Vec3<T> va_cg = x.template head<3>() - wind_body + omega.cross(delta);
   if (gust_body) va_cg -= *gust_body;
@@ -231,7 +234,6 @@ KinOutputVec<T> KinematicOutputs(const KinematicData& d, const KinState<T>& x, c
   // Derivative of the air-relative velocity w.r.t. phi, theta, psi: a_i x (R w).
   Eigen::Matrix<T, 3, 3> dva_dangles;
   if (c_out) {
-    const T sf = sin(x[3]), cf = cos(x[3]), st = sin(x[4]), ct = cos(x[4]);
     const Vec3<T> a1(T(1.0), T(0.0), T(0.0)), a2(T(0.0), cf, -sf), a3(-st, sf * ct, cf * ct);
     dva_dangles.col(0) = a1.cross(wind_body);
     dva_dangles.col(1) = a2.cross(wind_body);
