@@ -15,6 +15,7 @@
 
 #include "core/error.h"
 #include "model/equations_of_motion.h"
+#include "model/frames.h"
 
 namespace aeroid {
 namespace {
@@ -71,13 +72,9 @@ struct EulerTrig {
         sp(std::sin(x[kStatePsi])) {}
 };
 
-// BodyFromNed (model/frames.h), the same products from the same sines.
+// BodyFromNed (model/frames.h) from the sines already at hand.
 Eigen::Matrix3d BodyFromNedOf(const EulerTrig& e) {
-  const double cf = e.cf, sf = e.sf, ct = e.ct, st = e.st, cp = e.cp, sp = e.sp;
-  Eigen::Matrix3d r;
-  r << ct * cp, ct * sp, -st, sf * st * cp - cf * sp, sf * st * sp + cf * cp, sf * ct,
-      cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct;
-  return r;
+  return BodyFromNedFromTrig(e.sf, e.cf, e.st, e.ct, e.sp, e.cp);
 }
 
 // d R / d phi, d theta, d psi of BodyFromNed.

@@ -29,12 +29,7 @@ template <typename T>
 Eigen::Matrix<T, 3, 3> BodyFromNed(const T& phi, const T& theta, const T& psi) {
   using std::cos;
   using std::sin;
-  const T cf = cos(phi), sf = sin(phi), ct = cos(theta), st = sin(theta), cp = cos(psi),
-          sp = sin(psi);
-  Eigen::Matrix<T, 3, 3> r;
-  r << ct * cp, ct * sp, -st, sf * st * cp - cf * sp, sf * st * sp + cf * cp, sf * ct,
-      cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct;
-  return r;
+  return BodyFromNedFromTrig<T>(sin(phi), cos(phi), sin(theta), cos(theta), sin(psi), cos(psi));
 }
 
 // Gravity (NED (0,0,g)) expressed in body axes, from the sines and cosines
