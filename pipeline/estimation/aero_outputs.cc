@@ -77,6 +77,17 @@ double WrapAngle(double a) {
 
 namespace {
 
+// The outputs that read a state directly (p q r phi theta psi, altitude) and
+// their unit derivatives; the caller has zeroed out->d_state.
+void DirectStateOutputs(const StateVector& x, StateOutputs* out) {
+  for (int i = 0; i < 6; ++i) {  // p q r phi theta psi
+    out->value[3 + i] = x[kStateP + i];
+    out->d_state(3 + i, kStateP + i) = 1.0;
+  }
+  out->value[9] = -x[kStateDown];
+  out->d_state(9, kStateDown) = -1.0;
+}
+
 // EvaluateStateOutputs in calm air, without Jets: the air data of (u, v, w)
 // and their gradient, by the very operations ceres::Jet performs on the
 // forward-mode path below (a zero wind adds and subtracts only zeros there,
@@ -109,12 +120,7 @@ StateOutputs CalmAirStateOutputs(const StateVector& x) {
   out.d_state(2, kStateU) = root * ((0.0 - q * dv_du) * inv);
   out.d_state(2, kStateV) = root * ((1.0 - q * dv_dv) * inv);
   out.d_state(2, kStateW) = root * ((0.0 - q * dv_dw) * inv);
-  for (int i = 0; i < 6; ++i) {  // p q r phi theta psi
-    out.value[3 + i] = x[kStateP + i];
-    out.d_state(3 + i, kStateP + i) = 1.0;
-  }
-  out.value[9] = -x[kStateDown];
-  out.d_state(9, kStateDown) = -1.0;
+  DirectStateOutputs(x, &out);
   return out;
 }
 
@@ -143,12 +149,7 @@ StateOutputs EvaluateStateOutputsByJets(const StateVector& x, const Eigen::Vecto
     out.value[r] = air_values[r]->a;
     for (int i = 0; i < 6; ++i) out.d_state(r, idx[i]) = air_values[r]->v[i];
   }
-  for (int i = 0; i < 6; ++i) {  // p q r phi theta psi
-    out.value[3 + i] = x[kStateP + i];
-    out.d_state(3 + i, kStateP + i) = 1.0;
-  }
-  out.value[9] = -x[kStateDown];
-  out.d_state(9, kStateDown) = -1.0;
+  DirectStateOutputs(x, &out);
   return out;
 }
 

@@ -133,29 +133,30 @@ void PropagateCovariance(const Eigen::Matrix<T, 7, 7>& ad, const Eigen::Matrix<T
     if (col_nz[q] != 0) act[na++] = q;
   }
   Mat7 b = ad;  // columns outside `act` are zero
+  // On doubles the dense sums (the zero terms add nothing, as above), which
+  // vectorise where the index lists did not; on Jets, where a term costs
+  // nine products, the sparse ones.
   constexpr bool kDense = std::is_same_v<T, double>;
-  for (int jj = 0; jj < na && kDense; ++jj) {
-    // On doubles the dense sum, a column of Ad at a time (the zero terms add
-    // nothing, as above), which vectorises where the index lists did not.
+  for (int jj = 0; jj < na; ++jj) {
     const int j = act[jj];
-    T sum[7] = {};
-    for (int k = 0; k < 7; ++k) {
-      const T akj = ad(k, j);
-      for (int r = 0; r < 7; ++r) AddProduct(&sum[r], ad(r, k), akj);
-    }
-    for (int r = 0; r < 7; ++r) b(r, j) += T(0.5) * sum[r];
-  }
-  for (int jj = 0; jj < na && !kDense; ++jj) {
-    const int j = act[jj];
-    for (int r = 0; r < 7; ++r) {
-      // The k with both factors non-zero, ascending (an inactive k has a
-      // zero column, so it never appears).
-      T sum(0.0);
-      for (unsigned m = row_nz[r] & col_nz[j]; m != 0; m &= m - 1) {
-        const int k = __builtin_ctz(m);
-        AddProduct(&sum, ad(r, k), ad(k, j));
+    if constexpr (kDense) {  // a column of Ad at a time
+      T sum[7] = {};
+      for (int k = 0; k < 7; ++k) {
+        const T akj = ad(k, j);
+        for (int r = 0; r < 7; ++r) AddProduct(&sum[r], ad(r, k), akj);
       }
-      b(r, j) += T(0.5) * sum;
+      for (int r = 0; r < 7; ++r) b(r, j) += T(0.5) * sum[r];
+    } else {
+      for (int r = 0; r < 7; ++r) {
+        // The k with both factors non-zero, ascending (an inactive k has a
+        // zero column, so it never appears).
+        T sum(0.0);
+        for (unsigned m = row_nz[r] & col_nz[j]; m != 0; m &= m - 1) {
+          const int k = __builtin_ctz(m);
+          AddProduct(&sum, ad(r, k), ad(k, j));
+        }
+        b(r, j) += T(0.5) * sum;
+      }
     }
   }
   // Per row of B, bit k: a non-zero entry (in an active column).
@@ -181,11 +182,6 @@ void PropagateCovariance(const Eigen::Matrix<T, 7, 7>& ad, const Eigen::Matrix<T
     }
   }
   auto bp = [&](int r, int q) -> const T& { return bpt(q, r); };
-  // Per row of G, bit a: a non-zero entry for an input with noise.
-  std::array<unsigned, 7> g_nz{};
-  for (int r = 0; r < 7; ++r)
-    for (int a = 0; a < kKinInputs; ++a)
-      if (sigma[a] > 0.0 && !IsConstantZero(gm(r, a))) g_nz[r] |= 1u << a;
   const T dt2 = dt * dt;
   Mat7 out;
   if constexpr (kDense) {
@@ -209,23 +205,29 @@ void PropagateCovariance(const Eigen::Matrix<T, 7, 7>& ad, const Eigen::Matrix<T
       }
       for (int r = 0; r < 7; ++r) out(r, q) = sum[r] + dt2 * noise[r];
     }
+  } else {
+    // Per row of G, bit a: a non-zero entry for an input with noise.
+    std::array<unsigned, 7> g_nz{};
+    for (int r = 0; r < 7; ++r)
+      for (int a = 0; a < kKinInputs; ++a)
+        if (sigma[a] > 0.0 && !IsConstantZero(gm(r, a))) g_nz[r] |= 1u << a;
+    for (int r = 0; r < 7; ++r)
+      for (int q = 0; q <= r; ++q) {
+        T sum = p(r, q) + bp(r, q) + bp(q, r);
+        for (unsigned m = b_nz[q]; m != 0; m &= m - 1) {
+          const int k = __builtin_ctz(m);
+          AddProduct(&sum, bp(r, k), b(q, k));
+        }
+        T noise(0.0);
+        // The inputs both rows depend on, ascending as in the dense sum.
+        for (unsigned m = g_nz[r] & g_nz[q]; m != 0; m &= m - 1) {
+          const int a = __builtin_ctz(m);
+          const double s2 = sigma[a] * sigma[a];
+          AddScaledProduct(&noise, gm(r, a), gm(q, a), s2);
+        }
+        out(r, q) = sum + dt2 * noise;
+      }
   }
-  for (int r = 0; r < 7 && !kDense; ++r)
-    for (int q = 0; q <= r; ++q) {
-      T sum = p(r, q) + bp(r, q) + bp(q, r);
-      for (unsigned m = b_nz[q]; m != 0; m &= m - 1) {
-        const int k = __builtin_ctz(m);
-        AddProduct(&sum, bp(r, k), b(q, k));
-      }
-      T noise(0.0);
-      // The inputs both rows depend on, ascending as in the dense sum.
-      for (unsigned m = g_nz[r] & g_nz[q]; m != 0; m &= m - 1) {
-        const int a = __builtin_ctz(m);
-        const double s2 = sigma[a] * sigma[a];
-        AddScaledProduct(&noise, gm(r, a), gm(q, a), s2);
-      }
-      out(r, q) = sum + dt2 * noise;
-    }
   for (int r = 0; r < 7; ++r)
     for (int q = 0; q <= r; ++q) p(r, q) = p(q, r) = out(r, q);
   if constexpr (N > 7) {

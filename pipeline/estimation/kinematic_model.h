@@ -225,7 +225,8 @@ KinOutputVec<T> KinematicOutputs(const KinematicData& d, const KinState<T>& x, c
   // The attitude's sines and cosines once, for the rotation and (with c_out)
   // its derivative: the same values BodyFromNed computes for itself.
   const T sf = sin(x[3]), cf = cos(x[3]), st = sin(x[4]), ct = cos(x[4]);
-  const Vec3<T> wind_body = BodyFromNedFromTrig(sf, cf, st, ct, T(sin(x[5])), T(cos(x[5]))) * wind_ned;
+  const Vec3<T> wind_body =
+      BodyFromNedFromTrig<T>(sf, cf, st, ct, sin(x[5]), cos(x[5])) * wind_ned;
   const Vec3<T> delta(g[kAirOffset], g[kAirOffset + 1], g[kAirOffset + 2]);
   Vec3<T> va_cg = x.template head<3>() - wind_body + omega.cross(delta);
   if (gust_body) va_cg -= *gust_body;

@@ -90,21 +90,29 @@ void ReferencePropagation(const Eigen::Matrix<Jet, 7, 7>& ad, const Eigen::Matri
     }
 }
 
+// Ad = A dt and G with the kinematics' zeros: KinematicDerivative at a random
+// state and input, its entries given random derivative lanes; with
+// zero_rates, p and r exactly zero (more of Ad's entries zero in value).
+void RandomKinematics(std::mt19937_64* rng, const Jet& dt, bool zero_rates,
+                      Eigen::Matrix<Jet, 7, 7>* ad, Eigen::Matrix<Jet, 7, 6>* gm) {
+  KinState<Jet> x;
+  for (int s = 0; s < kKinStates; ++s) x[s] = RandomJet(rng, s < 3 ? 50.0 : 0.5);
+  x[0].a += 120.0;
+  KinInputs<Jet> u;
+  for (int a = 0; a < 3; ++a) u.force_cg[a] = RandomJet(rng, 3.0), u.omega[a] = RandomJet(rng, 0.2);
+  if (zero_rates) u.omega[0] = Jet(0.0), u.omega[2] = Jet(0.0);
+  Eigen::Matrix<Jet, 7, 7> a;
+  KinematicDerivative(x, u, &a, gm);
+  *ad = (a * dt).eval();
+}
+
 TEST(KinematicFilterKernels, SparsePropagationIsBitwiseTheDenseSumsOnJets) {
   std::mt19937_64 rng(5);
   for (int trial = 0; trial < 20; ++trial) {
-    // Ad and G with the kinematics' zeros (KinematicDerivative at a random
-    // state and input, its entries given random derivative lanes).
-    KinState<Jet> x;
-    for (int s = 0; s < kKinStates; ++s) x[s] = RandomJet(&rng, s < 3 ? 50.0 : 0.5);
-    x[0].a += 120.0;
-    KinInputs<Jet> u;
-    for (int a = 0; a < 3; ++a) u.force_cg[a] = RandomJet(&rng, 3.0), u.omega[a] = RandomJet(&rng, 0.2);
-    Eigen::Matrix<Jet, 7, 7> a;
-    Eigen::Matrix<Jet, 7, 6> gm;
-    KinematicDerivative(x, u, &a, &gm);
     const Jet dt(0.05);
-    const Eigen::Matrix<Jet, 7, 7> ad = (a * dt).eval();
+    Eigen::Matrix<Jet, 7, 7> ad;
+    Eigen::Matrix<Jet, 7, 6> gm;
+    RandomKinematics(&rng, dt, false, &ad, &gm);
     std::array<double, kKinInputs> sigma = {0.02, 0.03, 0.0, 0.001, 0.002, 0.0015};
     const int ns = trial % 2 ? kKinFilterStates : kKinStates;
     const MatJ p0 = RandomCovariance(&rng, ns);
@@ -124,17 +132,10 @@ TEST(KinematicFilterKernels, PropagationOnDoublesIsBitwiseTheJetsValues) {
   std::mt19937_64 rng(11);
   using MatD = Eigen::Matrix<double, N, N>;
   for (int trial = 0; trial < 40; ++trial) {
-    KinState<Jet> x;
-    for (int s = 0; s < kKinStates; ++s) x[s] = RandomJet(&rng, s < 3 ? 50.0 : 0.5);
-    x[0].a += 120.0;
-    KinInputs<Jet> u;
-    for (int a = 0; a < 3; ++a) u.force_cg[a] = RandomJet(&rng, 3.0), u.omega[a] = RandomJet(&rng, 0.2);
-    if (trial % 4 == 1) u.omega[0] = Jet(0.0), u.omega[2] = Jet(0.0);
-    Eigen::Matrix<Jet, 7, 7> a;
-    Eigen::Matrix<Jet, 7, 6> gm;
-    KinematicDerivative(x, u, &a, &gm);
     const Jet dt(0.05);
-    const Eigen::Matrix<Jet, 7, 7> ad = (a * dt).eval();
+    Eigen::Matrix<Jet, 7, 7> ad;
+    Eigen::Matrix<Jet, 7, 6> gm;
+    RandomKinematics(&rng, dt, trial % 4 == 1, &ad, &gm);
     std::array<double, kKinInputs> sigma = {0.02, 0.03, 0.0, 0.001, 0.002, 0.0015};
     const int ns = trial % 3 == 0 ? kKinStates : (trial % 3 == 1 ? kKinFilterStates : N);
     MatJ p = RandomCovariance(&rng, ns);
