@@ -1,6 +1,7 @@
 // The schedule's loop.
 #include "estimation/tau_schedule.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -39,16 +40,28 @@ TauScheduleResult RunTauSchedule(AeroProblem* problem, const TauScheduleOptions&
     throw InputError("tau schedule", "cost_jump_ratio must be > 1", "Fix the value");
   if (options.ml_noise && !(options.ml.tolerance > 0.0 && options.ml.tolerance < 1.0))
     throw InputError("tau schedule", "the ML tolerance must be in (0, 1)", "Fix the value");
+  if (!(options.continuation_tolerance > 0.0 && options.continuation_tolerance < 1.0))
+    throw InputError("tau schedule", "the continuation tolerance must be in (0, 1)",
+                     "Fix the value");
+  auto solve = [&](const LmOptions& lm) {
+    return options.ml_noise ? SolveWithMlNoise(problem, lm, options.ml, estimate)
+                            : SolveMultiManeuver(*problem, lm, estimate);
+  };
   TauScheduleResult result;
   result.converged = true;
+  const int num_cases = static_cast<int>(options.taus_s.size());
   for (double tau : options.taus_s) {
-    if (options.on_case) options.on_case(static_cast<int>(result.cases.size()), tau);
+    const int index = static_cast<int>(result.cases.size());
+    if (options.on_case) options.on_case(index, tau);
     problem->SetTau(tau);
     TauCase c;
     c.tau_s = tau;
+    LmOptions lm = options.lm;
+    if (index + 1 < num_cases)
+      lm.function_tolerance = std::max(lm.function_tolerance, options.continuation_tolerance);
+    c.function_tolerance = lm.function_tolerance;
     const MultiManeuverEstimate before = *estimate;
-    c.lm = options.ml_noise ? SolveWithMlNoise(problem, options.lm, options.ml, estimate)
-                            : SolveMultiManeuver(*problem, options.lm, estimate);
+    c.lm = solve(lm);
     switch (c.lm.termination) {
       case LmTermination::kConverged:
         c.outcome = TauCaseOutcome::kConverged;
@@ -80,6 +93,8 @@ TauScheduleResult RunTauSchedule(AeroProblem* problem, const TauScheduleOptions&
       c.message = TauCaseOutcomeName(c.outcome);
       if (c.outcome != TauCaseOutcome::kConverged && !c.lm.message.empty())
         c.message += " (" + c.lm.message + ")";
+      else if (c.function_tolerance > options.lm.function_tolerance)
+        c.message += fmt::format(" (a continuation step: to {:g})", c.function_tolerance);
       if (c.cost_jump)
         c.message += fmt::format(", but its cost {:.4g} is {:.0f} x the tau = {:g} s case's", c.lm.final_cost,
                                  c.lm.final_cost / prev->lm.final_cost, prev->tau_s);
@@ -97,7 +112,32 @@ TauScheduleResult RunTauSchedule(AeroProblem* problem, const TauScheduleOptions&
   if (result.final_case < 0)
     throw InputError("tau schedule", "every case diverged",
                      "Check the a priori model and the data; start from better values");
-  problem->SetTau(result.cases[result.final_case].tau_s);
+  TauCase& last = result.cases[result.final_case];
+  problem->SetTau(last.tau_s);
+  if (last.function_tolerance > options.lm.function_tolerance) {
+    // The estimates come from a continuation step (every later case
+    // diverged): converge it to the final tolerance from where it stopped.
+    const LmSummary more = solve(options.lm);
+    last.lm.iterations += more.iterations;
+    last.lm.final_cost = more.final_cost;
+    last.lm.termination = more.termination;
+    last.function_tolerance = options.lm.function_tolerance;
+    last.fit = ComputeArchiveFit(*problem, *estimate, options.lm.num_threads);
+    last.global = estimate->global;
+    last.message += fmt::format("; resumed to the final tolerance {:g} ({})",
+                                options.lm.function_tolerance,
+                                more.termination == LmTermination::kConverged
+                                    ? "converged"
+                                    : more.message);
+    if (more.termination != LmTermination::kConverged) {
+      last.outcome = more.termination == LmTermination::kMaxIterations
+                         ? TauCaseOutcome::kIterationLimit
+                         : TauCaseOutcome::kNoProgress;
+      result.converged = false;
+      result.message += fmt::format("{}tau {:g} s: {}", result.message.empty() ? "" : "; ",
+                                    last.tau_s, last.message);
+    }
+  }
   result.statistics = ComputeParameterStatistics(*problem, *estimate, options.lm);
   for (int j = 0; j < problem->num_global(); ++j) {
     const bool fixed = !estimate->global_fixed.empty() && estimate->global_fixed[j];

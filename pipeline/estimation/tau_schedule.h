@@ -27,6 +27,15 @@ namespace aeroid {
 struct TauScheduleOptions {
   std::vector<double> taus_s = {0.05, 0.5, 1.0, 3.0};  // s, each > 0 (inf = output error)
   LmOptions lm;                                        // per case
+  // The relative cost decrease that ends each case before the last, in
+  // (0, 1) (lm.function_tolerance where that is larger). Those cases are
+  // steps of a continuation: each only starts the next, and the last alone
+  // gives the estimates and bounds, to lm.function_tolerance. On the
+  // demo's first estimate the tau = 0.05 s case took 17 iterations to
+  // 1e-6, the last 9 of them lowering its cost by 5e-5 together, which the
+  // next case's first iteration undoes. If the last case diverges, the case
+  // whose estimates are kept is resumed to lm.function_tolerance.
+  double continuation_tolerance = 1e-4;
   // A case whose final cost exceeds this many times the previous case's is
   // reported as a cost jump (its fit is far worse than the last one's: the
   // model or the data do not support the larger tau). > 1.
@@ -56,6 +65,9 @@ struct TauCase {
   std::string message;     // one line: how it ended and what was done about it
   ArchiveFit fit;          // per channel at the case's estimate
   Eigen::VectorXd global;  // estimates after the case
+  // The relative cost decrease its LM ended at: the continuation's for a
+  // case before the last, unless it was resumed (the last case diverged).
+  double function_tolerance = 0.0;
 };
 
 struct TauScheduleResult {

@@ -99,6 +99,8 @@ bool EstimateOptions::IsValid(std::string* error) const {
     return fail("give free or structure_selection, not both");
   if (!(function_tolerance > 0.0 && function_tolerance < 1.0))
     return fail("function_tolerance must be in (0, 1)");
+  if (!(continuation_tolerance > 0.0 && continuation_tolerance < 1.0))
+    return fail("continuation_tolerance must be in (0, 1)");
   if (!(ml_tolerance > 0.0 && ml_tolerance < 1.0)) return fail("ml_tolerance must be in (0, 1)");
   try {
     ValidateAeroProblemConfig(EstimateProblemConfig(*this), "estimate options");
@@ -282,6 +284,7 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
   schedule.taus_s = options.taus_s;
   schedule.lm.max_iterations = options.max_iterations;
   schedule.lm.function_tolerance = options.function_tolerance;
+  schedule.continuation_tolerance = options.continuation_tolerance;
   schedule.lm.num_threads = options.num_threads;
   schedule.ml_noise = options.weights == "ml";
   schedule.ml.tolerance = options.ml_tolerance;

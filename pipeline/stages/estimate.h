@@ -55,6 +55,10 @@ struct EstimateOptions : AeroStageOptions {
   double engine_scale_start = 1.0;           // K_e start, (0, 1]
   int max_iterations = 30;                   // LM iterations per case, >= 1
   double function_tolerance = 1e-6;          // relative cost decrease that ends a case, (0, 1)
+  // ... that ends each case before the last (steps of the continuation that
+  // only start the next; the last gives the estimates), (0, 1); the larger
+  // of this and function_tolerance is used.
+  double continuation_tolerance = 1e-4;
   // Estimates excited by fewer samples (estimation/aero_problem.h,
   // CountExcitingSamples) are held at their start value and reported as not
   // excited, not as estimated; >= 0 (0 = estimate everything). Not applied to
@@ -91,6 +95,10 @@ struct EstimateOptions : AeroStageOptions {
     v("engine_scale_start", engine_scale_start, "start value of K_e, (0, 1]", "");
     v("max_iterations", max_iterations, "LM iterations per case, >= 1", "");
     v("function_tolerance", function_tolerance, "relative cost decrease ending a case", "");
+    v("continuation_tolerance", continuation_tolerance,
+      "relative cost decrease ending each case before the last (they only start the next), "
+      "(0, 1); at least function_tolerance",
+      "");
     v("min_exciting_samples", min_exciting_samples,
       "estimates excited by fewer samples are held, not estimated, >= 0", "");
     v("num_threads", num_threads, "worker threads, 0 = all cores", "");

@@ -67,6 +67,43 @@ TEST(TauSchedule, RecoversTheTruthIncrementWithinThreeColouredBoundsOnTheDefault
       << "identified " << identified.cost << ", a priori " << prior.cost;
 }
 
+// The cases before the last are steps of a continuation: stopped at the
+// looser continuation tolerance they take fewer iterations, say so, and the
+// last case, converged to the final tolerance, gives the estimates of a
+// schedule that converges every case to it.
+TEST(TauSchedule, StopsTheCasesBeforeTheLastAtTheContinuationToleranceWithTheSameEstimates) {
+  Archive archive;
+  TauScheduleOptions options;
+  options.lm.num_threads = 2;
+  auto loose_problem = archive.Problem(), full_problem = archive.Problem();
+  MultiManeuverEstimate loose = loose_problem->InitialEstimate(), full = loose;
+  const TauScheduleResult a = RunTauSchedule(loose_problem.get(), options, &loose);
+  TauScheduleOptions every = options;
+  every.continuation_tolerance = options.lm.function_tolerance;
+  const TauScheduleResult b = RunTauSchedule(full_problem.get(), every, &full);
+  ASSERT_EQ(a.cases.size(), 4u);
+  ASSERT_EQ(b.cases.size(), 4u);
+  EXPECT_TRUE(a.converged) << a.message;
+  EXPECT_TRUE(b.converged) << b.message;
+  int iterations_a = 0, iterations_b = 0;
+  for (int c = 0; c < 4; ++c) {
+    iterations_a += a.cases[c].lm.iterations;
+    iterations_b += b.cases[c].lm.iterations;
+    const bool continuation = c < 3;
+    EXPECT_EQ(a.cases[c].function_tolerance,
+              continuation ? options.continuation_tolerance : options.lm.function_tolerance);
+    EXPECT_EQ(a.cases[c].message.find("continuation step") != std::string::npos, continuation)
+        << a.cases[c].message;
+    EXPECT_EQ(b.cases[c].function_tolerance, options.lm.function_tolerance);
+  }
+  EXPECT_LT(iterations_a, iterations_b);
+  const std::vector<std::string> names = loose_problem->GlobalNames();
+  for (int j = 0; j < loose_problem->num_global(); ++j)
+    EXPECT_LT(std::abs(loose.global[j] - full.global[j]), 0.01 * b.statistics.crlb_colored[j])
+        << names[j] << ": " << loose.global[j] << " against " << full.global[j] << " +- "
+        << b.statistics.crlb_colored[j];
+}
+
 TEST(TauSchedule, WarmStartsEachCaseFromThePrevious) {
   Archive archive;
   auto problem = archive.Problem();
@@ -132,6 +169,11 @@ TEST(TauSchedule, KeepsTheLastGoodCaseWhenACaseDivergesAndSaysSo) {
   EXPECT_EQ(problem->settings().tau[0], 0.05);  // statistics at the kept case's tau
   EXPECT_TRUE(estimate.global.isApprox(result.cases[0].global));
   EXPECT_NE(result.message.find("diverged"), std::string::npos) << result.message;
+  // The kept case was a continuation step: it is resumed to the final
+  // tolerance, and says so.
+  EXPECT_EQ(result.cases[0].function_tolerance, options.lm.function_tolerance);
+  EXPECT_NE(result.cases[0].message.find("resumed to the final tolerance"), std::string::npos)
+      << result.cases[0].message;
   EXPECT_GT(result.statistics.crlb_colored[0], 0.0);
 }
 
