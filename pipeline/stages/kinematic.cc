@@ -274,13 +274,17 @@ KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
   // One cycle on `p`: weights from its filter, the LM fit (refitted once
   // with the unidentifiable parameters held at their start), and, unless it
   // is the last, the noise-likelihood update.
+  // A fit before the last stops at the continuation tolerance.
+  LmOptions lm_continuation = lm;
+  lm_continuation.function_tolerance =
+      std::max(lm.function_tolerance, options.continuation_tolerance);
   auto cycle = [&](KinematicProblem& p, bool last) {
     p.set_weights(InnovationWeights(p, options.num_threads));
     p.set_force_weights(ForceInnovationWeights(p, options.num_threads));
     for (int attempt = 0; attempt < 2; ++attempt) {
       MultiManeuverEstimate est = p.InitialEstimate();
       est.global_fixed = held;
-      s.lm = SolveMultiManeuver(p, lm, &est);
+      s.lm = SolveMultiManeuver(p, last ? lm : lm_continuation, &est);
       s.fit_iterations.push_back(s.lm.iterations);
       p.Adopt(est);
       stats = ComputeParameterStatistics(p, est, lm);
@@ -330,7 +334,7 @@ KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
     locals.set_weights(InnovationWeights(locals, options.num_threads));
     locals.set_force_weights(ForceInnovationWeights(locals, options.num_threads));
     MultiManeuverEstimate est = locals.InitialEstimate();
-    SolveMultiManeuver(locals, lm, &est);
+    SolveMultiManeuver(locals, lm_continuation, &est);
     locals.Adopt(est);
     layout.local = locals.layout().local;
   }

@@ -106,6 +106,11 @@ struct KinematicOptions {
   double force_walk = 0.1;  // m/s^2 per sqrt(s)
   double flag_ratio = 3.0;           // flag a maneuver whose rms exceeds this x median, > 1
   int max_iterations = 30;           // LM iterations per fit, >= 1
+  // Relative cost decrease that ends each fit before the last, in (0, 1):
+  // they only start the noise update and the next fit (a continuation, as
+  // the tau schedule's cases before its last); the last fit, whose
+  // estimates and bounds are reported, runs to the solver's 1e-8.
+  double continuation_tolerance = 1e-4;
   bool keep_states = true;           // store the reconstructed states
   int num_threads = 0;               // 0 = all cores
 
@@ -152,6 +157,10 @@ struct KinematicOptions {
       "m/s^2/sqrt(s)");
     v("flag_ratio", flag_ratio, "flag a maneuver whose rms exceeds this times the median, > 1", "");
     v("max_iterations", max_iterations, "Levenberg-Marquardt iterations per fit, >= 1", "");
+    v("continuation_tolerance", continuation_tolerance,
+      "relative cost decrease ending each fit before the last (they only start the next), "
+      "(0, 1)",
+      "");
     v("keep_states", keep_states, "store the reconstructed states in the artifact", "");
     v("num_threads", num_threads, "worker threads, 0 = all cores", "");
   }

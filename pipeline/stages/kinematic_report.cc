@@ -52,6 +52,8 @@ bool KinematicOptions::IsValid(std::string* error) const {
     return fail("initial_*_sigma must be > 0");
   if (!(flag_ratio > 1.0)) return fail("flag_ratio must be > 1");
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  if (!(continuation_tolerance > 0.0 && continuation_tolerance < 1.0))
+    return fail("continuation_tolerance must be in (0, 1)");
   if (!(gust_scale_length > 0) || !std::isfinite(gust_scale_length))
     return fail("gust_scale_length must be > 0 (m)");
   if (!(gust_rms > 0) || !std::isfinite(gust_rms)) return fail("gust_rms must be > 0 (m/s)");

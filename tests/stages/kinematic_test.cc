@@ -247,6 +247,29 @@ TEST_F(KinematicStage, ListsTheIterationsOfEveryFitInItsSummary) {
       << s.BriefReport();
 }
 
+// The fits before the last only start the noise update and the next fit:
+// stopped at the continuation tolerance they take fewer iterations, and the
+// last fit, run to the solver's tolerance, gives the calibration of a run
+// that converges every fit to it.
+TEST_F(KinematicStage, StopsTheFitsBeforeTheLastAtTheContinuationToleranceWithTheSameCalibration) {
+  KinematicOptions o = FastOptions();
+  o.noise_cycles = 2;
+  const std::vector<Maneuver> archive = Archive(1, 4, 0.0);
+  const KinematicSummary loose = RunKinematicOnManeuvers(o, archive);
+  o.continuation_tolerance = 1e-8;  // the last fit's
+  const KinematicSummary full = RunKinematicOnManeuvers(o, archive);
+  ASSERT_EQ(loose.fit_iterations.size(), 3u);
+  ASSERT_EQ(full.fit_iterations.size(), 3u);
+  EXPECT_LT(loose.fit_iterations[0] + loose.fit_iterations[1],
+            full.fit_iterations[0] + full.fit_iterations[1]);
+  ASSERT_EQ(loose.estimates.size(), full.estimates.size());
+  for (size_t i = 0; i < loose.estimates.size(); ++i)
+    EXPECT_LT(std::abs(loose.estimates[i].value - full.estimates[i].value),
+              0.01 * full.estimates[i].crlb_colored)
+        << full.estimates[i].name << ": " << loose.estimates[i].value << " against "
+        << full.estimates[i].value << " +- " << full.estimates[i].crlb_colored;
+}
+
 TEST_F(KinematicStage, StartedFromItsOwnCalibrationFindsTheSameFitAtOnceAndHashesIt) {
   // The stage again from the calibration it wrote (start_calibration), its
   // noise levels kept (no noise cycles), as the workflow's second
