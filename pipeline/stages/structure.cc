@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "core/parallel.h"
+#include "core/progress.h"
 #include "core/sha256.h"
 #include "estimation/calibration.h"
 #include "estimation/increment_binding.h"
@@ -119,6 +120,7 @@ bool StructureOptions::IsValid(std::string* error) const {
   }
   if (num_threads < 0) return fail("num_threads must be >= 0");
   if (fit_iterations < 0 || fit_iterations > 1000) return fail("fit_iterations must be in 0..1000");
+  if (!(fit_tolerance > 0.0 && fit_tolerance < 1.0)) return fail("fit_tolerance must be in (0, 1)");
   if (!Selection().IsValid(error)) return false;
   try {
     ValidateAeroProblemConfig(ProblemConfig(*this), "structure options");
@@ -254,8 +256,17 @@ StructureSummary RunStructureOnManeuvers(const StructureOptions& options,
   if (options.fit_iterations > 0) {
     LmOptions lm;
     lm.max_iterations = options.fit_iterations;
-    lm.function_tolerance = 1e-6;
+    lm.function_tolerance = options.fit_tolerance;
     lm.num_threads = options.num_threads;
+    // Progress: a line after each LM iteration, as the estimate stage's.
+    const auto fit_start = std::chrono::steady_clock::now();
+    lm.on_iteration = [&](const LmIteration& it) {
+      ProgressLine(fmt::format(
+          "structure: fit with every candidate free, iteration {} of at most {}: cost {:.6g}, "
+          "damping {:.2g} ({:.1f} s)",
+          it.iteration, lm.max_iterations, it.cost, it.lambda,
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - fit_start).count()));
+    };
     const LmSummary fit = SolveMultiManeuver(problem, lm, &at);
     s.start_cost = fit.initial_cost;
     s.fit_iterations = fit.iterations;

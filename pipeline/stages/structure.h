@@ -52,6 +52,15 @@ struct StructureOptions : AeroStageOptions {
   // is linearised at the current estimate of the full candidate model; 0 =
   // linearise at the point itself. [0, 1000]
   int fit_iterations = 10;
+  // ... or fewer: the fit ends when an iteration lowers the cost by less than
+  // this, relative, (0, 1). It only places the linearisation point, and the
+  // subsets' linearised residuals rank the candidates the same to first
+  // order wherever along the full model's flat directions (201 candidates
+  // on a few maneuvers) it stops: on the bench archive's 20 maneuvers
+  // (bench_pipeline 40) the last 4 of 10 iterations at 1e-6 lowered the cost
+  // by 2e-4 together, and 1e-4 (6 iterations) chose the same terms, as on
+  // the demo (3 iterations instead of 4).
+  double fit_tolerance = 1e-4;
   // The fitted channels, noise levels, corrections, instrument biases, K_e,
   // prediction, sensor model and delays: AeroStageOptions
   // (stages/aero_stage_options.h), shared with the estimate stage.
@@ -107,6 +116,8 @@ struct StructureOptions : AeroStageOptions {
     v("tau_s", tau_s, "filter time constant of the linearisation, > 0 (inf = output error)", "s");
     v("fit_iterations", fit_iterations,
       "LM iterations of the full candidate model before linearising, 0..1000", "");
+    v("fit_tolerance", fit_tolerance,
+      "relative cost decrease that ends that fit earlier, (0, 1)", "");
     VisitShared(v);  // stages/aero_stage_options.h
     v("equations", equations, "equations searched, [] = every one with parameters", "");
     v("whole_problem", whole_problem, "also search all candidates as one group", "");

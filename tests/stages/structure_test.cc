@@ -198,6 +198,24 @@ TEST(Structure, TheSecondStructureStartsFromTheFirstModelWithFewerIterations) {
   EXPECT_NE(a.linearisation_point.find(estimate.output), std::string::npos);
 }
 
+// The fit with every candidate free only places the linearisation point: it
+// ends at fit_tolerance (relative cost decrease) before fit_iterations, and
+// selects what a fit run to 1e-8 selects; a tolerance outside (0, 1) is
+// refused.
+TEST(Structure, EndsTheFullCandidateFitAtItsToleranceAndSelectsAsALongerFit) {
+  Case c = MakeCase();
+  StructureOptions loose = Options(c), full = Options(c);
+  full.fit_tolerance = 1e-8;
+  const StructureSummary a = RunStructureOnManeuvers(loose, testing_aero::Baseline(), c.archive);
+  const StructureSummary b = RunStructureOnManeuvers(full, testing_aero::Baseline(), c.archive);
+  EXPECT_LT(a.fit_iterations, b.fit_iterations);
+  EXPECT_EQ(a.selected, b.selected);
+  std::string error;
+  loose.fit_tolerance = 0.0;
+  EXPECT_FALSE(loose.IsValid(&error));
+  EXPECT_NE(error.find("fit_tolerance"), std::string::npos) << error;
+}
+
 // On the twin-jet archive of `aeroid simulate` (light turbulence, sensors off
 // the CG; 4 maneuvers, 20 s each, seed 1), with the default criterion,
 // colored_t. BICe, the default before it, missed CD.CD0 (truth 0.006) and
