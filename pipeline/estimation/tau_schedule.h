@@ -30,11 +30,11 @@ struct TauScheduleOptions {
   // The relative cost decrease that ends each case before the last, in
   // (0, 1) (lm.function_tolerance where that is larger). Those cases are
   // steps of a continuation: each only starts the next, and the last alone
-  // gives the estimates and bounds, to lm.function_tolerance. On the
-  // demo's first estimate the tau = 0.05 s case took 17 iterations to
-  // 1e-6, the last 9 of them lowering its cost by 5e-5 together, which the
-  // next case's first iteration undoes. If the last case diverges, the case
-  // whose estimates are kept is resumed to lm.function_tolerance.
+  // gives the estimates and bounds, to lm.function_tolerance. On
+  // bench_pipeline 40's first estimate the tau = 0.05 s case took 17
+  // iterations to 1e-6, the last 9 of them lowering its cost by 5e-5
+  // together. If the last case diverges, the case whose estimates are kept
+  // is resumed to lm.function_tolerance.
   double continuation_tolerance = 1e-4;
   // A case whose final cost exceeds this many times the previous case's is
   // reported as a cost jump (its fit is far worse than the last one's: the

@@ -271,13 +271,13 @@ KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
   std::vector<bool> held(layout.free_global.size(), false);  // unidentifiable -> held at start
   ParameterStatistics stats;
   Progress progress("kinematic", options.noise_cycles + 1, "fits");
-  // One cycle on `p`: weights from its filter, the LM fit (refitted once
-  // with the unidentifiable parameters held at their start), and, unless it
-  // is the last, the noise-likelihood update.
   // A fit before the last stops at the continuation tolerance.
   LmOptions lm_continuation = lm;
   lm_continuation.function_tolerance =
       std::max(lm.function_tolerance, options.continuation_tolerance);
+  // One cycle on `p`: weights from its filter, the LM fit (refitted once
+  // with the unidentifiable parameters held at their start), and, unless it
+  // is the last, the noise-likelihood update.
   auto cycle = [&](KinematicProblem& p, bool last) {
     p.set_weights(InnovationWeights(p, options.num_threads));
     p.set_force_weights(ForceInnovationWeights(p, options.num_threads));
