@@ -25,6 +25,22 @@ const char* TauCaseOutcomeName(TauCaseOutcome o) {
   return "?";
 }
 
+namespace {
+TauCaseOutcome OutcomeOf(LmTermination t) {
+  switch (t) {
+    case LmTermination::kConverged:
+      return TauCaseOutcome::kConverged;
+    case LmTermination::kMaxIterations:
+      return TauCaseOutcome::kIterationLimit;
+    case LmTermination::kNoProgress:
+      return TauCaseOutcome::kNoProgress;
+    case LmTermination::kFailed:
+      break;
+  }
+  return TauCaseOutcome::kDiverged;
+}
+}  // namespace
+
 TauScheduleResult RunTauSchedule(AeroProblem* problem, const TauScheduleOptions& options,
                                  MultiManeuverEstimate* estimate) {
   if (options.taus_s.empty())
@@ -62,20 +78,7 @@ TauScheduleResult RunTauSchedule(AeroProblem* problem, const TauScheduleOptions&
     c.function_tolerance = lm.function_tolerance;
     const MultiManeuverEstimate before = *estimate;
     c.lm = solve(lm);
-    switch (c.lm.termination) {
-      case LmTermination::kConverged:
-        c.outcome = TauCaseOutcome::kConverged;
-        break;
-      case LmTermination::kMaxIterations:
-        c.outcome = TauCaseOutcome::kIterationLimit;
-        break;
-      case LmTermination::kNoProgress:
-        c.outcome = TauCaseOutcome::kNoProgress;
-        break;
-      case LmTermination::kFailed:
-        c.outcome = TauCaseOutcome::kDiverged;
-        break;
-    }
+    c.outcome = OutcomeOf(c.lm.termination);
     if (c.outcome == TauCaseOutcome::kDiverged || !std::isfinite(c.lm.final_cost)) {
       // Nothing to keep: the next case (or the statistics) start from the
       // last good estimates.
@@ -130,9 +133,7 @@ TauScheduleResult RunTauSchedule(AeroProblem* problem, const TauScheduleOptions&
                                     ? "converged"
                                     : more.message);
     if (more.termination != LmTermination::kConverged) {
-      last.outcome = more.termination == LmTermination::kMaxIterations
-                         ? TauCaseOutcome::kIterationLimit
-                         : TauCaseOutcome::kNoProgress;
+      last.outcome = OutcomeOf(more.termination);
       result.converged = false;
       result.message += fmt::format("{}tau {:g} s: {}", result.message.empty() ? "" : "; ",
                                     last.tau_s, last.message);
