@@ -38,6 +38,7 @@ void WriteModelArtifact(const std::string& path, const ModelArtifact& a,
   w.WriteMatrix("/estimates/covariance_colored", a.covariance_colored, "1");
   w.WriteMatrix("/estimates/correlation", a.correlation, "1");
   w.WriteIntVector("/estimates/flagged", a.flagged, "1");
+  w.WriteIntVector("/estimates/tau_sensitive", a.tau_sensitive, "1");
   w.WriteIntVector("/estimates/unidentifiable", a.unidentifiable, "1");
   w.WriteIntVector("/estimates/not_excited", a.not_excited, "1");
   w.WriteIntVector("/estimates/exciting_samples", a.exciting_samples, "1");
@@ -102,6 +103,8 @@ ModelArtifact ReadModelArtifact(const ArtifactReader& r) {
   }
   a.correlation = r.ReadMatrix("/estimates/correlation", "1");
   a.flagged = r.ReadIntVector("/estimates/flagged", "1");
+  if (r.Has("/estimates/tau_sensitive"))  // absent in artifacts written before
+    a.tau_sensitive = r.ReadIntVector("/estimates/tau_sensitive", "1");
   a.unidentifiable = r.ReadIntVector("/estimates/unidentifiable", "1");
   if (r.Has("/estimates/not_excited")) {  // absent in artifacts written before
     a.not_excited = r.ReadIntVector("/estimates/not_excited", "1");

@@ -55,6 +55,11 @@ struct ModelArtifact {
   Eigen::MatrixXd covariance_white, covariance_colored;
   Eigen::MatrixXd correlation;      // of covariance_white
   std::vector<int> flagged;         // estimates whose coloured bound exceeds the value
+  // Estimates that moved by more than their coloured bound between the
+  // schedule's last two cases (TauScheduleResult::tau_sensitive; empty in
+  // artifacts written before it). The moves themselves follow from the
+  // cases' values (schedule) and crlb_colored.
+  std::vector<int> tau_sensitive;
   std::vector<int> unidentifiable;  // in a near-null direction of the information
   // Estimates the data do not excite (estimation/aero_problem.h,
   // CountExcitingSamples): held at their start value, not estimated.

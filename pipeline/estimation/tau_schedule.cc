@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -56,6 +57,8 @@ TauScheduleResult RunTauSchedule(AeroProblem* problem, const TauScheduleOptions&
     throw InputError("tau schedule", "cost_jump_ratio must be > 1", "Fix the value");
   if (options.ml_noise && !(options.ml.tolerance > 0.0 && options.ml.tolerance < 1.0))
     throw InputError("tau schedule", "the ML tolerance must be in (0, 1)", "Fix the value");
+  if (!(options.tau_sensitivity_limit > 0.0))
+    throw InputError("tau schedule", "the tau-sensitivity limit must be > 0", "Fix the value");
   if (!(options.continuation_tolerance > 0.0 && options.continuation_tolerance < 1.0))
     throw InputError("tau schedule", "the continuation tolerance must be in (0, 1)",
                      "Fix the value");
@@ -145,6 +148,20 @@ TauScheduleResult RunTauSchedule(AeroProblem* problem, const TauScheduleOptions&
     // The coloured bound: the one reported and compared with (schemas/model.md).
     if (!fixed && result.statistics.crlb_colored[j] > std::abs(estimate->global[j]))
       result.flagged.push_back(j);
+  }
+  const TauCase* previous = nullptr;
+  for (int i = result.final_case - 1; i >= 0 && !previous; --i)
+    if (result.cases[i].outcome != TauCaseOutcome::kDiverged) previous = &result.cases[i];
+  result.tau_shift.assign(problem->num_global(), std::numeric_limits<double>::quiet_NaN());
+  if (previous) {
+    result.tau_previous_s = previous->tau_s;
+    for (int j = 0; j < problem->num_global(); ++j) {
+      const bool fixed = !estimate->global_fixed.empty() && estimate->global_fixed[j];
+      const double bound = result.statistics.crlb_colored[j];
+      if (fixed || !(bound > 0.0) || !std::isfinite(bound)) continue;
+      result.tau_shift[j] = std::abs(estimate->global[j] - previous->global[j]) / bound;
+      if (result.tau_shift[j] > options.tau_sensitivity_limit) result.tau_sensitive.push_back(j);
+    }
   }
   return result;
 }

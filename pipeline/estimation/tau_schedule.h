@@ -5,7 +5,9 @@
 // approaches the filter-error optimum. After the last case the Cramer-Rao
 // bounds (white and coloured) and correlations of the final estimates are
 // computed, and the parameters whose coloured bound exceeds their value are
-// flagged.
+// flagged. Each estimate's move between the last two cases, in units of its
+// coloured bound, says how much it depends on the filter's time constant:
+// a move larger than the bound means the bound does not cover that choice.
 //
 //   TauScheduleOptions options;              // taus 0.05, 0.5, 1, 3 s
 //   TauScheduleResult result = RunTauSchedule(&problem, options, &estimate);
@@ -46,6 +48,9 @@ struct TauScheduleOptions {
   MlNoiseOptions ml;  // its options (validated when ml_noise)
   // Called as each case starts (0-based index, tau), e.g. to show progress.
   std::function<void(int index, double tau_s)> on_case;
+  // An estimate that moved by more than this many of its coloured bounds
+  // between the last two cases is reported tau-sensitive. > 0.
+  double tau_sensitivity_limit = 1.0;
 };
 
 // How one case ended, as a user reads it.
@@ -77,6 +82,16 @@ struct TauScheduleResult {
   int final_case = -1;
   ParameterStatistics statistics;  // at the final estimate, the final case's tau
   std::vector<int> flagged;        // globals with crlb_colored > |value|
+  // |final - previous case| / crlb_colored per global, the previous case
+  // being the last one before final_case that did not diverge; NaN for a
+  // held global, a zero bound, or when there is no such case.
+  std::vector<double> tau_shift;
+  // Tau-sensitive globals: tau_shift > options.tau_sensitivity_limit. Their
+  // estimate depends on the filter's time constant by more than the bound
+  // says (e.g. the aerodynamic mode's air-data delays over a large archive:
+  // BENCHMARKS.md, "air-data delays").
+  std::vector<int> tau_sensitive;
+  double tau_previous_s = 0.0;  // the previous case's tau, when there is one
   // Every case converged. An iteration limit, no progress, a divergence or a
   // cost jump makes it false, and `message` says which cases.
   bool converged = false;

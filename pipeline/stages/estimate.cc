@@ -342,9 +342,13 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
     const bool flagged =
         std::find(result.flagged.begin(), result.flagged.end(), j) != result.flagged.end();
     const bool held = estimate.global_fixed[j];
+    const bool sensitive = std::find(result.tau_sensitive.begin(), result.tau_sensitive.end(),
+                                     j) != result.tau_sensitive.end();
     s.parameters.push_back({names[j], estimate.global[j], st.crlb_white[j], st.crlb_colored[j],
-                            flagged, held, exciting[j]});
+                            flagged, held, exciting[j], result.tau_shift[j], sensitive});
   }
+  s.tau_previous_s = result.tau_previous_s;
+  s.tau_final_s = result.cases[result.final_case].tau_s;
   // The identified fits first: an output-error schedule's last simulation was
   // at this estimate and tau, and the problem answers from it (AeroProblem's
   // memo); the a priori fit simulates the start once more.
@@ -375,6 +379,7 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
   a.covariance_colored = st.covariance_colored;
   a.correlation = st.correlation;
   a.flagged = result.flagged;
+  a.tau_sensitive = result.tau_sensitive;
   a.unidentifiable = st.unidentifiable;
   a.not_excited = not_excited;
   for (long c : exciting) a.exciting_samples.push_back(static_cast<int>(c));

@@ -115,6 +115,10 @@ struct EstimateParameter {
   bool flagged = false;       // coloured bound larger than the value
   bool not_excited = false;   // held at its start value: no data in its support
   long exciting_samples = 0;  // samples in its knot support
+  // Its move between the schedule's last two cases in coloured bounds (NaN:
+  // held, or one case), and whether that exceeds the limit (TauScheduleResult).
+  double tau_shift = std::numeric_limits<double>::quiet_NaN();
+  bool tau_sensitive = false;
 };
 
 // The weight W_j of one fitted channel and where it came from: "given"
@@ -141,6 +145,8 @@ struct EstimateSummary {
   long samples = 0;
   std::vector<EstimateCase> cases;
   std::vector<EstimateParameter> parameters;  // final estimates, K_e last if estimated
+  // The taus tau_shift compares (previous 0: a single case).
+  double tau_previous_s = 0.0, tau_final_s = 0.0;
   std::vector<EstimateWeight> weights;        // W_j of the fitted channels
   // Noise rms of each measured input (SI, from the data) and the number of
   // draws of it the coloured bounds count (0 = inputs taken as exact).

@@ -1,5 +1,7 @@
 // EstimateSummary::BriefReport.
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -56,16 +58,40 @@ std::string EstimateSummary::Report(bool console) const {
                          "false or sensor_model = cg): the bounds leave out its uncertainty");
   s += "\n  estimates +- Cramer-Rao bounds: colored = corrected for coloured residuals "
        "(Morelli-Klein), for input noise and for the calibration's uncertainty, white = assuming white residuals and exact inputs, "
-       "scaled by the fit's residual variance; * = colored bound larger than the value:\n";
-  s += fmt::format("    {:<24} {:>13} {:>13} {:>13}\n", "", "value", "colored", "white");
+       "scaled by the fit's residual variance; * = colored bound larger than the value";
+  const bool shifts = tau_previous_s > 0.0;
+  if (shifts)
+    s += fmt::format("; tau move = change from the tau = {:g} s case to the tau = {:g} s case, in "
+                     "colored bounds; ~ = more than one bound",
+                     tau_previous_s, tau_final_s);
+  s += ":\n";
+  s += fmt::format("    {:<24} {:>13} {:>13} {:>13}{}\n", "", "value", "colored", "white",
+                   shifts ? fmt::format(" {:>9}", "tau move") : "");
   int held = 0;
+  std::vector<std::string> sensitive;
   for (const EstimateParameter& p : parameters) {
     if (p.not_excited) {
       ++held;
       continue;
     }
-    s += fmt::format("    {:<24} {:>13.6g} {:>13.3g} {:>13.3g}{}\n", p.name, p.value,
-                     p.crlb_colored, p.crlb_white, p.flagged ? " *" : "");
+    std::string move;
+    if (shifts)
+      move = std::isfinite(p.tau_shift) ? fmt::format(" {:>9.2f}", p.tau_shift)
+                                        : fmt::format(" {:>9}", "-");
+    std::string marks = std::string(p.flagged ? " *" : "") + (p.tau_sensitive ? " ~" : "");
+    s += fmt::format("    {:<24} {:>13.6g} {:>13.3g} {:>13.3g}{}{}\n", p.name, p.value,
+                     p.crlb_colored, p.crlb_white, move, marks);
+    if (p.tau_sensitive) sensitive.push_back(fmt::format("{} {:.1f}", p.name, p.tau_shift));
+  }
+  if (!sensitive.empty()) {
+    s += fmt::format(
+        "  tau-sensitive: {} of {} estimates moved by more than their colored bound from the tau = "
+        "{:g} s case to the last; their bounds do not cover the filter's time constant, and the "
+        "error may be larger than they say:",
+        sensitive.size(), parameters.size() - held, tau_previous_s);
+    for (size_t i = 0; i < sensitive.size(); ++i)
+      s += (i ? ", " : " ") + sensitive[i];
+    s += "\n";
   }
   if (held > 0) {
     s += fmt::format("  not excited by the data, held at their start value ({}):\n", held);

@@ -5,6 +5,7 @@
 // fits in output error far better than the a priori one.
 #include "estimation/tau_schedule.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -127,6 +128,53 @@ TEST(TauSchedule, WarmStartsEachCaseFromThePrevious) {
   EXPECT_GT(at_first, 0.0);
 }
 
+// Each estimate's move between the last two cases, in its coloured bounds:
+// equation error (tau = 0.05 s) and filter error (0.5 s) differ by more than
+// the bounds here, so some estimates are tau-sensitive, and exactly those
+// whose move exceeds the limit. One case alone has nothing to compare with.
+TEST(TauSchedule, ReportsTheEstimatesThatMoveByMoreThanTheirBoundBetweenTheLastTwoCases) {
+  Archive archive;
+  auto problem = archive.Problem();
+  MultiManeuverEstimate estimate = problem->InitialEstimate();
+  TauScheduleOptions options;
+  options.taus_s = {0.05, 0.5};
+  options.lm.num_threads = 2;
+  const TauScheduleResult result = RunTauSchedule(problem.get(), options, &estimate);
+  ASSERT_EQ(result.final_case, 1);
+  EXPECT_EQ(result.tau_previous_s, 0.05);
+  ASSERT_EQ(result.tau_shift.size(), static_cast<size_t>(problem->num_global()));
+  std::vector<int> expected;
+  double largest = 0.0;
+  for (int j = 0; j < problem->num_global(); ++j) {
+    const double move = std::abs(estimate.global[j] - result.cases[0].global[j]) /
+                        result.statistics.crlb_colored[j];
+    EXPECT_DOUBLE_EQ(result.tau_shift[j], move) << j;
+    if (move > options.tau_sensitivity_limit) expected.push_back(j);
+    largest = std::max(largest, move);
+  }
+  EXPECT_EQ(result.tau_sensitive, expected);
+  EXPECT_FALSE(expected.empty()) << "largest move " << largest << " bounds";
+
+  // A limit above the largest move flags none; the same numbers otherwise.
+  auto again = archive.Problem();
+  MultiManeuverEstimate e2 = again->InitialEstimate();
+  options.tau_sensitivity_limit = 1.01 * largest;
+  const TauScheduleResult relaxed = RunTauSchedule(again.get(), options, &e2);
+  EXPECT_TRUE(relaxed.tau_sensitive.empty());
+  EXPECT_EQ(relaxed.tau_shift, result.tau_shift);
+
+  auto single = archive.Problem();
+  MultiManeuverEstimate e3 = single->InitialEstimate();
+  options.taus_s = {0.05};
+  const TauScheduleResult one = RunTauSchedule(single.get(), options, &e3);
+  EXPECT_TRUE(one.tau_sensitive.empty());
+  EXPECT_EQ(one.tau_previous_s, 0.0);
+  for (double m : one.tau_shift) EXPECT_TRUE(std::isnan(m));
+
+  options.tau_sensitivity_limit = 0.0;
+  EXPECT_THROW(RunTauSchedule(single.get(), options, &e3), InputError);
+}
+
 TEST(TauSchedule, ReportsAnIterationLimitAsNotConverged) {
   Archive archive;
   auto problem = archive.Problem();
@@ -175,6 +223,9 @@ TEST(TauSchedule, KeepsTheLastGoodCaseWhenACaseDivergesAndSaysSo) {
   EXPECT_NE(result.cases[0].message.find("resumed to the final tolerance"), std::string::npos)
       << result.cases[0].message;
   EXPECT_GT(result.statistics.crlb_colored[0], 0.0);
+  // No case before the kept one: nothing to measure a move against.
+  EXPECT_TRUE(result.tau_sensitive.empty());
+  for (double m : result.tau_shift) EXPECT_TRUE(std::isnan(m));
 }
 
 TEST(TauSchedule, GivesTheSameNumbersOnOneAndTwoThreads) {

@@ -62,6 +62,20 @@ TEST(Estimate, WritesAModelArtifactThatFollowsItsSchemaAndReadsBack) {
   for (int j = 0; j < back.parameter_count(); ++j)
     EXPECT_DOUBLE_EQ(back.parameter_values()[j], a.parameter_values[j]);
   EXPECT_NEAR(a.engine_scale, s.parameters.back().value, 0.0);
+  // Each estimate's move between the two cases, in coloured bounds, in the
+  // summary; the tau-sensitive ones (more than one bound) in the artifact.
+  EXPECT_NE(s.BriefReport().find("tau move = change from the tau = 0.05 s case to the tau = 0.5 s "
+                                 "case"),
+            std::string::npos)
+      << s.BriefReport();
+  std::vector<int> sensitive;
+  for (size_t j = 0; j < s.parameters.size(); ++j) {
+    const double move = std::abs(a.estimate_values[j] - a.schedule[0].values[j]) /
+                        a.crlb_colored[j];
+    EXPECT_NEAR(s.parameters[j].tau_shift, move, 1e-12 * (1.0 + move)) << a.estimate_names[j];
+    if (move > 1.0) sensitive.push_back(static_cast<int>(j));
+  }
+  EXPECT_EQ(a.tau_sensitive, sensitive);
 }
 
 TEST(Estimate, RejectsANonPositiveTauAndAnUnknownChannel) {
