@@ -28,9 +28,12 @@ void AddGradeCommand(CLI::App& app, int* exit_code) {
       if (!flags->calibration.empty())
         std::cout << GradingReport("calibration (" + flags->calibration + ")",
                                    GradeCalibrationAgainstTruth(flags->calibration, flags->truth));
-      if (!flags->model.empty())
-        std::cout << GradingReport("estimates (" + flags->model + ")",
-                                   GradeModelAgainstTruth(flags->model, flags->truth, flags->calibration));
+      if (!flags->model.empty()) {
+        std::vector<std::string> no_truth;
+        const std::vector<GradedEstimate> graded =
+            GradeModelAgainstTruth(flags->model, flags->truth, flags->calibration, &no_truth);
+        std::cout << GradingReport("estimates (" + flags->model + ")", graded, no_truth);
+      }
       *exit_code = kExitOk;
     } catch (const InputError& e) {
       std::cerr << "aeroid grade: " << e.what() << "\n";

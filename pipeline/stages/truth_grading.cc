@@ -58,7 +58,8 @@ double GradedEstimate::off_by() const {
 
 std::vector<GradedEstimate> GradeModelAgainstTruth(const std::string& model_artifact,
                                                    const std::string& truth_dir,
-                                                   const std::string& calibration_artifact) {
+                                                   const std::string& calibration_artifact,
+                                                   std::vector<std::string>* no_truth) {
   namespace fs = std::filesystem;
   const toml::table truth = ParseTomlFile((fs::path(truth_dir) / "truth.toml").string());
   const IncrementModel truth_model =
@@ -73,6 +74,11 @@ std::vector<GradedEstimate> GradeModelAgainstTruth(const std::string& model_arti
     if (!cal || std::find(names.begin(), names.end(), name) == names.end()) return 0.0;
     return cal->Value(name);
   };
+  // The coefficients the truth increment has terms of ("CL" of "CL.alpha[1]").
+  auto coefficient_of = [](const std::string& name) { return name.substr(0, name.find('.')); };
+  std::vector<std::string> truth_coefficients;
+  for (const std::string& n : truth_model.parameter_names())
+    truth_coefficients.push_back(coefficient_of(n));
   std::vector<GradedEstimate> out;
   for (size_t j = 0; j < model.estimate_names.size(); ++j) {
     if (std::find(model.not_excited.begin(), model.not_excited.end(), static_cast<int>(j)) !=
@@ -80,11 +86,23 @@ std::vector<GradedEstimate> GradeModelAgainstTruth(const std::string& model_arti
       continue;
     GradedEstimate g;
     g.name = model.estimate_names[j];
+    g.tau_sensitive = std::find(model.tau_sensitive.begin(), model.tau_sensitive.end(),
+                                static_cast<int>(j)) != model.tau_sensitive.end();
+    const bool increment =
+        std::find(model.parameter_names.begin(), model.parameter_names.end(), g.name) !=
+        model.parameter_names.end();
     if (g.name == "K_e")
       g.truth = truth["engine_scale"].value<double>().value_or(1.0);
     else if (auto p = truth_model.FindParameter(g.name))
       g.truth = truth_model.parameter_values()[*p];
-    else if (g.name.rfind("bias.", 0) == 0) {
+    else if (increment) {
+      if (std::find(truth_coefficients.begin(), truth_coefficients.end(), coefficient_of(g.name)) !=
+          truth_coefficients.end()) {
+        if (no_truth) no_truth->push_back(g.name);
+        continue;
+      }
+      g.truth = 0.0;  // the truth has no increment of this coefficient
+    } else if (g.name.rfind("bias.", 0) == 0) {
       const std::string channel = g.name.substr(5);
       g.truth = (truth["bias"][channel].value<double>().value_or(0.0) - calibrated("b_", channel)) /
                 (1.0 + calibrated("k_", channel));
@@ -122,18 +140,21 @@ std::vector<GradedEstimate> GradeCalibrationAgainstTruth(const std::string& cali
   return out;
 }
 
-std::string GradingReport(const std::string& title, const std::vector<GradedEstimate>& graded) {
+std::string GradingReport(const std::string& title, const std::vector<GradedEstimate>& graded,
+                          const std::vector<std::string>& no_truth) {
   std::string s = fmt::format("{} against the archive's truth:\n  {:<24} {:>12} {:>13}   {:<10} {:>8}\n",
                               title, "estimate", "truth", "identified", "bound", "off by");
-  int within2 = 0, within3 = 0, flagged = 0;
+  int within2 = 0, within3 = 0, flagged = 0, sensitive = 0;
   for (const GradedEstimate& g : graded) {
     const double off = g.off_by();
     within2 += off <= 2.0;
     within3 += off <= 3.0;
     flagged += g.flagged;
-    s += fmt::format("  {:<24} {:>12.6g} {:>13.6g} +- {:<10.3g} {:>7.1f}{}{}\n", g.name, g.truth,
-                     g.value, g.bound(), off, off > 3.0 ? "  <-- outside 3 bounds" : "",
-                     g.flagged ? " (flagged BIASED by the stage)" : "");
+    sensitive += g.tau_sensitive;
+    s += fmt::format("  {:<24} {:>12.6g} {:>13.6g} +- {:<10.3g} {:>7.1f}{}{}{}\n", g.name,
+                     g.truth, g.value, g.bound(), off, off > 3.0 ? "  <-- outside 3 bounds" : "",
+                     g.flagged ? " (flagged BIASED by the stage)" : "",
+                     g.tau_sensitive ? " (tau-sensitive)" : "");
   }
   s += fmt::format("  {} of {} within 2 bounds, {} of {} within 3 ({} bounds)\n", within2,
                    graded.size(), within3, graded.size(),
@@ -142,6 +163,20 @@ std::string GradingReport(const std::string& title, const std::vector<GradedEsti
   if (flagged > 0)
     s += fmt::format("  {} of them flagged by the stage as biased (their bounds do not hold)\n",
                      flagged);
+  if (sensitive > 0)
+    s += fmt::format(
+        "  {} of them tau-sensitive: the stage saw them move by more than their bound between "
+        "its last two tau cases (their bounds may be too small)\n",
+        sensitive);
+  if (!no_truth.empty()) {
+    s += fmt::format(
+        "  {} not graded: the truth increment has terms of their coefficients, but not these "
+        "(a model structure of another basis):",
+        no_truth.size());
+    for (size_t i = 0; i < no_truth.size() && i < 8; ++i) s += (i ? ", " : " ") + no_truth[i];
+    if (no_truth.size() > 8) s += fmt::format(" and {} more", no_truth.size() - 8);
+    s += "\n";
+  }
   return s;
 }
 

@@ -17,6 +17,9 @@ struct GradedEstimate {
   double bound_white = 0.0;    // the white-residual Cramer-Rao bound the artifact reports
   double bound_colored = 0.0;  // the coloured-residual one, 0 where the artifact has none
   bool flagged = false;        // the stage flagged it as biased: its bound does not hold
+  // The estimate stage found it tau-sensitive (moved by more than its bound
+  // between the schedule's last two cases): its bound may be too small.
+  bool tau_sensitive = false;
   // The bound a user compares with: the coloured one when there is one.
   double bound() const { return bound_colored > 0.0 ? bound_colored : bound_white; }
   double off_by() const;  // |value - truth| / bound
@@ -29,15 +32,22 @@ struct GradedEstimate {
 // (b_true - b_cal) / (1 + k_cal), so `calibration_artifact` should be that
 // calibration (empty = none was applied: the true bias). InputError for
 // unreadable files.
+// An increment parameter has a truth only if the truth increment has it by
+// name, or has no term at all for its coefficient (then the truth is 0). A
+// parameter of another basis (a model structure that is not the truth's:
+// CL.alpha_mach[0,2] against a truth in CL.alpha) has no truth to compare
+// with; it is left out and its name goes to `no_truth`, if given.
 std::vector<GradedEstimate> GradeModelAgainstTruth(const std::string& model_artifact,
                                                    const std::string& truth_dir,
-                                                   const std::string& calibration_artifact = "");
+                                                   const std::string& calibration_artifact = "",
+                                                   std::vector<std::string>* no_truth = nullptr);
 // The calibration's free instrument parameters (biases, scale factors, delays).
 std::vector<GradedEstimate> GradeCalibrationAgainstTruth(const std::string& calibration_artifact,
                                                          const std::string& truth_dir);
 
 // A table: estimate, truth, value +- bound, off by; then how many lie within
-// 2 and 3 bounds.
-std::string GradingReport(const std::string& title, const std::vector<GradedEstimate>& graded);
+// 2 and 3 bounds, and the names of those without a truth (`no_truth`).
+std::string GradingReport(const std::string& title, const std::vector<GradedEstimate>& graded,
+                          const std::vector<std::string>& no_truth = {});
 
 }  // namespace aeroid

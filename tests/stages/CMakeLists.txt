@@ -34,3 +34,6 @@ aeroid_add_test(aeroid_ablation_test
 aeroid_add_test(aeroid_truth_recovery_test
   SOURCES truth_recovery_test.cc
   LIBS aeroid_stages aeroid_test_simulate)
+aeroid_add_test(aeroid_truth_grading_test
+  SOURCES truth_grading_test.cc
+  LIBS aeroid_stages aeroid_test_simulate)
