@@ -192,7 +192,7 @@ KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
       layout.global[FindKinematicGlobal(names[c])] = d[c].value;
       std::erase(free_names, std::string(names[c]));
       s.held_delays.push_back({names[c], d[c].value, d[c].estimated, d[c].crlb_white,
-                               d[c].crlb_colored});
+                               d[c].crlb_colored, d[c].tau_sensitive});
     }
   }
   layout.free_global = Indices(free_names, FindKinematicGlobal);

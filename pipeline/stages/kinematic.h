@@ -173,6 +173,7 @@ struct KinematicHeldDelay {
   double value = 0.0;
   bool estimated = false;  // by the model (else the model held it too)
   double crlb_white = 0.0, crlb_colored = 0.0;
+  bool tau_sensitive = false;  // ModelAirDataDelay::tau_sensitive
 };
 
 struct KinematicEstimateLine {

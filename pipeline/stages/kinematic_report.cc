@@ -103,10 +103,18 @@ std::string KinematicSummary::Report(bool console) const {
   if (!held_delays.empty()) {
     s += "air-data delays held at the aerodynamic mode's (" +
          std::filesystem::path(delays_model).filename().string() + "):";
-    for (const KinematicHeldDelay& h : held_delays)
+    std::string sensitive;
+    for (const KinematicHeldDelay& h : held_delays) {
       s += h.estimated ? fmt::format(" {} {:.4g} +- {:.2g} s", h.name, h.value, h.crlb_colored)
                        : fmt::format(" {} {:.4g} s (held there too)", h.name, h.value);
+      if (h.tau_sensitive) sensitive += (sensitive.empty() ? "" : ", ") + h.name;
+    }
     s += "\n";
+    if (!sensitive.empty())
+      s += "  WARNING: " + sensitive +
+           " tau-sensitive in that model (moved by more than the bound between its last two "
+           "tau cases): the held value may be off by more than its bound, and the instrument "
+           "parameters fitted with it (k_alpha, k_beta) with it\n";
   }
   s += "innovation rms per channel, before -> after:\n";
   for (int j = 0; j < kKinOutputs; ++j) {

@@ -2,6 +2,7 @@
 // air-data delays it used (see model_delays.h).
 #include "stages/model_delays.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -51,6 +52,8 @@ std::array<ModelAirDataDelay, 3> ModelAirDataDelays(const std::string& path) {
       d.value = a.estimate_values[k];
       d.crlb_white = a.crlb_white.size() > static_cast<int>(k) ? a.crlb_white[k] : 0.0;
       d.crlb_colored = a.crlb_colored.size() > static_cast<int>(k) ? a.crlb_colored[k] : 0.0;
+      d.tau_sensitive = std::find(a.tau_sensitive.begin(), a.tau_sensitive.end(),
+                                  static_cast<int>(k)) != a.tau_sensitive.end();
     }
     if (!std::isfinite(d.value) || d.value < 0.0)
       throw InputError(ArtifactWhere(path, "/estimates"),

@@ -29,6 +29,9 @@ struct ModelAirDataDelay {
   double value = 0.0;   // s, as the model's estimation used it
   bool estimated = false;  // "delay.<channel>" among the model's estimates
   double crlb_white = 0.0, crlb_colored = 0.0;  // s; 0 where held
+  // The estimate stage found it tau-sensitive (ModelArtifact::tau_sensitive):
+  // its bound does not cover the filter's time constant.
+  bool tau_sensitive = false;
 };
 
 // The airspeed, alpha and beta delays the model was fitted with: each

@@ -179,6 +179,7 @@ std::string Estimates(const ModelArtifact& a) {
             .Add("bound", JsonNumber(j < a.crlb_colored.size() ? a.crlb_colored[j] : NAN))
             .Add("bound_white", JsonNumber(j < a.crlb_white.size() ? a.crlb_white[j] : NAN))
             .Add("flagged", has(a.flagged, j) ? "true" : "false")
+            .Add("tau_sensitive", has(a.tau_sensitive, j) ? "true" : "false")
             .Add("not_excited", has(a.not_excited, j) ? "true" : "false")
             .Add("unidentifiable", has(a.unidentifiable, j) ? "true" : "false")
             .str());

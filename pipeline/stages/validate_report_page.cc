@@ -282,10 +282,10 @@ add(el('h2', {}, 'The tau schedule: cost and parameters across the cases'));
 
 // ---- estimates ----------------------------------------------------------------
 add(el('h2', {}, 'Estimates'));
-add(el('div', { class: 'note' }, 'Bound: Cramer-Rao standard error scaled by the fit. Flagged: bound larger than the value. K_e = ' + fmt(D.estimates.engine_scale) + (D.estimates.engine_scale_estimated ? ' (estimated)' : ' (held)') + '.'));
+add(el('div', { class: 'note' }, 'Bound: Cramer-Rao standard error scaled by the fit. Flagged: bound larger than the value; tau-sensitive: moved by more than its bound between the schedule\'s last two tau cases (the bound does not cover the filter\'s time constant). K_e = ' + fmt(D.estimates.engine_scale) + (D.estimates.engine_scale_estimated ? ' (estimated)' : ' (held)') + '.'));
 add(table(['parameter', 'value', 'bound', 'bound / |value|', 'flags'],
   D.estimates.parameters.map(p => [p.name, fmt(p.value, 6), fmt(p.bound, 3), p.value ? pct(Math.abs(p.bound / p.value)) : '-',
-    { v: [p.flagged ? 'bound > value' : '', p.not_excited ? 'not excited (held)' : '', p.unidentifiable ? 'unidentifiable' : ''].filter(Boolean).join(', '), cls: (p.flagged || p.unidentifiable) ? 'bad l' : 'l' }]), 1));
+    { v: [p.flagged ? 'bound > value' : '', p.tau_sensitive ? 'tau-sensitive' : '', p.not_excited ? 'not excited (held)' : '', p.unidentifiable ? 'unidentifiable' : ''].filter(Boolean).join(', '), cls: (p.flagged || p.tau_sensitive || p.unidentifiable) ? 'bad l' : 'l' }]), 1));
 add(el('h3', {}, 'Correlations over 0.9'));
 add(D.estimates.correlations.length ? table(['parameter', 'parameter', 'r'], D.estimates.correlations.map(c => [c.a, c.b, fmt(c.r, 3)]), 2)
   : el('div', { class: 'note' }, 'None.'));

@@ -5,6 +5,7 @@
 // any work, naming the file.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
 
 #include "core/error.h"
@@ -120,6 +121,34 @@ TEST_F(DelaysFromModel, KinematicStageHoldsTheModelsDelaysWithItsBoundsAndNamesI
   for (const GradedEstimate& g : GradeCalibrationAgainstTruth(o.output, archive_->truth_dir))
     EXPECT_LE(g.off_by(), 3.0) << g.name << " " << g.value << " +- " << g.bound() << ", truth "
                                << g.truth;
+}
+
+// A delay the estimate stage found tau-sensitive is read as such, and the
+// calibration that holds it warns that its bound may not hold.
+TEST_F(DelaysFromModel, WarnsWhenAHeldDelayWasTauSensitiveInTheModel) {
+  ModelArtifact a;
+  a.aircraft_name = "twin-jet";
+  a.estimate_names = {"delay.alpha", "delay.beta"};
+  a.estimate_values = Eigen::Vector2d(0.0339, 0.0424);
+  a.crlb_white = Eigen::Vector2d(0.0002, 0.0001);
+  a.crlb_colored = Eigen::Vector2d(0.0007, 0.0002);
+  a.tau_sensitive = {1};
+  EstimateOptions eo;
+  eo.instrument_delays = {"alpha", "beta"};
+  const std::string path = *dir_ + "/model_sensitive.h5";
+  WriteModelArtifact(path, a, Provenance{"estimate", {}, ResultOptions(OptionFields(eo))});
+  const std::array<ModelAirDataDelay, 3> d = ModelAirDataDelays(path);
+  EXPECT_FALSE(d[0].tau_sensitive);
+  EXPECT_FALSE(d[1].tau_sensitive);
+  EXPECT_TRUE(d[2].tau_sensitive);
+
+  KinematicSummary s;
+  s.delays_model = path;
+  s.held_delays.push_back({"tau_alpha", 0.0339, true, 0.0002, 0.0007, false});
+  s.held_delays.push_back({"tau_beta", 0.0424, true, 0.0001, 0.0002, true});
+  const std::string report = s.Report(false);
+  EXPECT_NE(report.find("WARNING: tau_beta tau-sensitive"), std::string::npos) << report;
+  EXPECT_EQ(report.find("tau_alpha tau-sensitive"), std::string::npos) << report;
 }
 
 TEST_F(DelaysFromModel, AModelFittedWithTheSensorsAtTheCgIsRefusedSayingWhy) {
