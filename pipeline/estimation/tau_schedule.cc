@@ -57,8 +57,9 @@ TauScheduleResult RunTauSchedule(AeroProblem* problem, const TauScheduleOptions&
     throw InputError("tau schedule", "cost_jump_ratio must be > 1", "Fix the value");
   if (options.ml_noise && !(options.ml.tolerance > 0.0 && options.ml.tolerance < 1.0))
     throw InputError("tau schedule", "the ML tolerance must be in (0, 1)", "Fix the value");
-  if (!(options.tau_sensitivity_limit > 0.0))
-    throw InputError("tau schedule", "the tau-sensitivity limit must be > 0", "Fix the value");
+  if (!(options.tau_sensitivity_limit > 0.0 && options.tau_sensitivity_max_ratio > 1.0))
+    throw InputError("tau schedule",
+                     "the tau-sensitivity limit must be > 0 and its tau ratio > 1", "Fix the value");
   if (!(options.continuation_tolerance > 0.0 && options.continuation_tolerance < 1.0))
     throw InputError("tau schedule", "the continuation tolerance must be in (0, 1)",
                      "Fix the value");
@@ -153,7 +154,9 @@ TauScheduleResult RunTauSchedule(AeroProblem* problem, const TauScheduleOptions&
   for (int i = result.final_case - 1; i >= 0 && !previous; --i)
     if (result.cases[i].outcome != TauCaseOutcome::kDiverged) previous = &result.cases[i];
   result.tau_shift.assign(problem->num_global(), std::numeric_limits<double>::quiet_NaN());
-  if (previous) {
+  const double final_tau = result.cases[result.final_case].tau_s;
+  if (previous && std::isfinite(final_tau) &&
+      previous->tau_s * options.tau_sensitivity_max_ratio >= final_tau) {
     result.tau_previous_s = previous->tau_s;
     for (int j = 0; j < problem->num_global(); ++j) {
       const bool fixed = !estimate->global_fixed.empty() && estimate->global_fixed[j];

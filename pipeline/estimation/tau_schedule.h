@@ -51,6 +51,11 @@ struct TauScheduleOptions {
   // An estimate that moved by more than this many of its coloured bounds
   // between the last two cases is reported tau-sensitive. > 0.
   double tau_sensitivity_limit = 1.0;
+  // The move is measured only when the last-but-one case's tau is within
+  // this factor of the last's (1 and 3 s: yes; an equation-error start of
+  // 0.05 s before 0.5 s, or anything before output error: no, those are
+  // other estimators, not another choice of the filter's time constant). > 1.
+  double tau_sensitivity_max_ratio = 5.0;
 };
 
 // How one case ended, as a user reads it.
@@ -84,14 +89,15 @@ struct TauScheduleResult {
   std::vector<int> flagged;        // globals with crlb_colored > |value|
   // |final - previous case| / crlb_colored per global, the previous case
   // being the last one before final_case that did not diverge; NaN for a
-  // held global, a zero bound, or when there is no such case.
+  // held global, a zero bound, or when there is no such case or its tau is
+  // not within tau_sensitivity_max_ratio of the final case's.
   std::vector<double> tau_shift;
   // Tau-sensitive globals: tau_shift > options.tau_sensitivity_limit. Their
   // estimate depends on the filter's time constant by more than the bound
   // says (e.g. the aerodynamic mode's air-data delays over a large archive:
   // BENCHMARKS.md, "air-data delays").
   std::vector<int> tau_sensitive;
-  double tau_previous_s = 0.0;  // the previous case's tau, when there is one
+  double tau_previous_s = 0.0;  // the case tau_shift compares with, 0 when none
   // Every case converged. An iteration limit, no progress, a divergence or a
   // cost jump makes it false, and `message` says which cases.
   bool converged = false;

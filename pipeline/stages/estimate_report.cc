@@ -1,4 +1,5 @@
 // EstimateSummary::BriefReport.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -68,7 +69,7 @@ std::string EstimateSummary::Report(bool console) const {
   s += fmt::format("    {:<24} {:>13} {:>13} {:>13}{}\n", "", "value", "colored", "white",
                    shifts ? fmt::format(" {:>9}", "tau move") : "");
   int held = 0;
-  std::vector<std::string> sensitive;
+  std::vector<const EstimateParameter*> sensitive;
   for (const EstimateParameter& p : parameters) {
     if (p.not_excited) {
       ++held;
@@ -81,16 +82,23 @@ std::string EstimateSummary::Report(bool console) const {
     std::string marks = std::string(p.flagged ? " *" : "") + (p.tau_sensitive ? " ~" : "");
     s += fmt::format("    {:<24} {:>13.6g} {:>13.3g} {:>13.3g}{}{}\n", p.name, p.value,
                      p.crlb_colored, p.crlb_white, move, marks);
-    if (p.tau_sensitive) sensitive.push_back(fmt::format("{} {:.1f}", p.name, p.tau_shift));
+    if (p.tau_sensitive) sensitive.push_back(&p);
   }
   if (!sensitive.empty()) {
+    // The largest moves first, a few of them: the table has every one.
+    std::stable_sort(sensitive.begin(), sensitive.end(),
+                     [](const EstimateParameter* a, const EstimateParameter* b) {
+                       return a->tau_shift > b->tau_shift;
+                     });
+    constexpr size_t kShown = 8;
     s += fmt::format(
         "  tau-sensitive: {} of {} estimates moved by more than their colored bound from the tau = "
         "{:g} s case to the last; their bounds do not cover the filter's time constant, and the "
         "error may be larger than they say:",
         sensitive.size(), parameters.size() - held, tau_previous_s);
-    for (size_t i = 0; i < sensitive.size(); ++i)
-      s += (i ? ", " : " ") + sensitive[i];
+    for (size_t i = 0; i < sensitive.size() && i < kShown; ++i)
+      s += fmt::format("{}{} {:.1f}", i ? ", " : " ", sensitive[i]->name, sensitive[i]->tau_shift);
+    if (sensitive.size() > kShown) s += fmt::format(" and {} more (~ above)", sensitive.size() - kShown);
     s += "\n";
   }
   if (held > 0) {

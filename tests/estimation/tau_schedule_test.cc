@@ -129,15 +129,16 @@ TEST(TauSchedule, WarmStartsEachCaseFromThePrevious) {
 }
 
 // Each estimate's move between the last two cases, in its coloured bounds:
-// equation error (tau = 0.05 s) and filter error (0.5 s) differ by more than
-// the bounds here, so some estimates are tau-sensitive, and exactly those
-// whose move exceeds the limit. One case alone has nothing to compare with.
+// the cases at tau = 0.05 and 0.2 s differ by more than the bounds here, so
+// some estimates are tau-sensitive, and exactly those whose move exceeds
+// the limit. One case alone has nothing to compare with, nor a case whose
+// tau is more than tau_sensitivity_max_ratio below the last's.
 TEST(TauSchedule, ReportsTheEstimatesThatMoveByMoreThanTheirBoundBetweenTheLastTwoCases) {
   Archive archive;
   auto problem = archive.Problem();
   MultiManeuverEstimate estimate = problem->InitialEstimate();
   TauScheduleOptions options;
-  options.taus_s = {0.05, 0.5};
+  options.taus_s = {0.05, 0.2};
   options.lm.num_threads = 2;
   const TauScheduleResult result = RunTauSchedule(problem.get(), options, &estimate);
   ASSERT_EQ(result.final_case, 1);
@@ -170,6 +171,14 @@ TEST(TauSchedule, ReportsTheEstimatesThatMoveByMoreThanTheirBoundBetweenTheLastT
   EXPECT_TRUE(one.tau_sensitive.empty());
   EXPECT_EQ(one.tau_previous_s, 0.0);
   for (double m : one.tau_shift) EXPECT_TRUE(std::isnan(m));
+
+  auto far = archive.Problem();
+  MultiManeuverEstimate e4 = far->InitialEstimate();
+  options.taus_s = {0.05, 0.5};  // ten times: an equation-error start
+  const TauScheduleResult apart = RunTauSchedule(far.get(), options, &e4);
+  EXPECT_TRUE(apart.tau_sensitive.empty());
+  EXPECT_EQ(apart.tau_previous_s, 0.0);
+  for (double m : apart.tau_shift) EXPECT_TRUE(std::isnan(m));
 
   options.tau_sensitivity_limit = 0.0;
   EXPECT_THROW(RunTauSchedule(single.get(), options, &e3), InputError);

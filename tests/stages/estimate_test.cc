@@ -35,7 +35,7 @@ TEST(Estimate, WritesAModelArtifactThatFollowsItsSchemaAndReadsBack) {
   EstimateOptions options;
   options.structure = structure;
   options.output = dir + "/model.h5";
-  options.taus_s = {0.05, 0.5};
+  options.taus_s = {0.05, 0.2};
   options.initial_states = {"u", "w", "q", "theta"};
   options.output_biases = {"alpha"};
   options.num_threads = 2;
@@ -64,7 +64,7 @@ TEST(Estimate, WritesAModelArtifactThatFollowsItsSchemaAndReadsBack) {
   EXPECT_NEAR(a.engine_scale, s.parameters.back().value, 0.0);
   // Each estimate's move between the two cases, in coloured bounds, in the
   // summary; the tau-sensitive ones (more than one bound) in the artifact.
-  EXPECT_NE(s.BriefReport().find("tau move = change from the tau = 0.05 s case to the tau = 0.5 s "
+  EXPECT_NE(s.BriefReport().find("tau move = change from the tau = 0.05 s case to the tau = 0.2 s "
                                  "case"),
             std::string::npos)
       << s.BriefReport();
