@@ -113,8 +113,8 @@ std::string KinematicSummary::Report(bool console) const {
     if (!sensitive.empty())
       s += "  WARNING: " + sensitive +
            " tau-sensitive in that model (moved by more than the bound between its last two "
-           "tau cases): the held value may be off by more than its bound, and the instrument "
-           "parameters fitted with it (k_alpha, k_beta) with it\n";
+           "tau cases): the held value may be off by more than its bound, and so may the vanes' "
+           "scale factors and biases fitted with it held (k_alpha, k_beta, b_alpha, b_beta)\n";
   }
   s += "innovation rms per channel, before -> after:\n";
   for (int j = 0; j < kKinOutputs; ++j) {
