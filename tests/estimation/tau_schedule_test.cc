@@ -156,32 +156,32 @@ TEST(TauSchedule, ReportsTheEstimatesThatMoveByMoreThanTheirBoundBetweenTheLastT
   EXPECT_EQ(result.tau_sensitive, expected);
   EXPECT_FALSE(expected.empty()) << "largest move " << largest << " bounds";
 
+  // The same schedule on a fresh problem with other options.
+  auto rerun = [&archive](const TauScheduleOptions& o) {
+    auto p = archive.Problem();
+    MultiManeuverEstimate e = p->InitialEstimate();
+    return RunTauSchedule(p.get(), o, &e);
+  };
+  auto expect_nothing_compared = [](const TauScheduleResult& r) {
+    EXPECT_TRUE(r.tau_sensitive.empty());
+    EXPECT_EQ(r.tau_previous_s, 0.0);
+    for (double m : r.tau_shift) EXPECT_TRUE(std::isnan(m));
+  };
+
   // A limit above the largest move flags none; the same numbers otherwise.
-  auto again = archive.Problem();
-  MultiManeuverEstimate e2 = again->InitialEstimate();
   options.tau_sensitivity_limit = 1.01 * largest;
-  const TauScheduleResult relaxed = RunTauSchedule(again.get(), options, &e2);
+  const TauScheduleResult relaxed = rerun(options);
   EXPECT_TRUE(relaxed.tau_sensitive.empty());
   EXPECT_EQ(relaxed.tau_shift, result.tau_shift);
 
-  auto single = archive.Problem();
-  MultiManeuverEstimate e3 = single->InitialEstimate();
   options.taus_s = {0.05};
-  const TauScheduleResult one = RunTauSchedule(single.get(), options, &e3);
-  EXPECT_TRUE(one.tau_sensitive.empty());
-  EXPECT_EQ(one.tau_previous_s, 0.0);
-  for (double m : one.tau_shift) EXPECT_TRUE(std::isnan(m));
-
-  auto far = archive.Problem();
-  MultiManeuverEstimate e4 = far->InitialEstimate();
+  expect_nothing_compared(rerun(options));
   options.taus_s = {0.05, 0.5};  // ten times: an equation-error start
-  const TauScheduleResult apart = RunTauSchedule(far.get(), options, &e4);
-  EXPECT_TRUE(apart.tau_sensitive.empty());
-  EXPECT_EQ(apart.tau_previous_s, 0.0);
-  for (double m : apart.tau_shift) EXPECT_TRUE(std::isnan(m));
+  expect_nothing_compared(rerun(options));
 
+  options.taus_s = {0.05};
   options.tau_sensitivity_limit = 0.0;
-  EXPECT_THROW(RunTauSchedule(single.get(), options, &e3), InputError);
+  EXPECT_THROW(rerun(options), InputError);
 }
 
 TEST(TauSchedule, ReportsAnIterationLimitAsNotConverged) {
