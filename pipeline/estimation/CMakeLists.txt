@@ -31,6 +31,7 @@ add_library(aeroid_estimation
   evaluation_memo.cc
   maneuver_fit.cc
   ml_noise.cc
+  noise_bias.cc
   tau_schedule.cc
   model_artifact.cc
   structure_artifact.cc

@@ -222,6 +222,23 @@ AeroProblem::AeroProblem(Aircraft aircraft, IncrementModel model, std::vector<Fi
     std::nth_element(levels.begin(), levels.begin() + levels.size() / 2, levels.end());
     input_noise_rms_[u] = levels[levels.size() / 2];
   }
+  // Each measured channel's noise, likewise (over its finite samples; 0 for
+  // a channel no maneuver has).
+  output_noise_rms_.assign(kAeroOutputCount, 0.0);
+  for (int o = 0; o < kAeroOutputCount; ++o) {
+    std::vector<double> levels;
+    for (const FilterData& d : data_) {
+      std::vector<double> finite;
+      for (int i = 0; i < d.num_samples(); ++i)
+        if (std::isfinite(d.measured(o, i))) finite.push_back(d.measured(o, i));
+      if (finite.size() >= 5)
+        levels.push_back(EstimateNoiseRms(
+            Eigen::Map<const Eigen::VectorXd>(finite.data(), static_cast<Eigen::Index>(finite.size()))));
+    }
+    if (levels.empty()) continue;
+    std::nth_element(levels.begin(), levels.begin() + levels.size() / 2, levels.end());
+    output_noise_rms_[o] = levels[levels.size() / 2];
+  }
   settings_.prediction =
       config.prediction == "heun"  ? FilterPrediction::kHeun
       : config.prediction == "rk4" ? FilterPrediction::kRk4
@@ -399,6 +416,28 @@ bool AeroProblem::EvaluateWithInputNoise(int k, int draw, const Eigen::VectorXd&
     }
   }
   if (!RunFilter(d, global, local, false, out, nullptr)) return false;
+  ApplyChannelWeights(d, out);
+  return true;
+}
+
+bool AeroProblem::EvaluateWithAddedNoise(int k, int draw, double sign, bool want_jacobians,
+                                         const Eigen::VectorXd& global,
+                                         const Eigen::VectorXd& local,
+                                         ManeuverResiduals* out) const {
+  FilterData d = data_[k];
+  // Seeded apart from the bounds' input-noise draws (EvaluateWithInputNoise).
+  std::mt19937_64 rng(0xd1b54a32d192ed03ULL * (static_cast<uint64_t>(draw) + 1) +
+                      static_cast<uint64_t>(k));
+  std::normal_distribution<double> normal(0.0, 1.0);
+  // Every value is drawn whatever the levels, so a draw does not depend on them.
+  for (int u = 0; u < d.inputs.rows(); ++u)
+    for (int i = 0; i < d.inputs.cols(); ++i) d.inputs(u, i) += sign * input_noise_rms_[u] * normal(rng);
+  for (int o = 0; o < kAeroOutputCount; ++o)
+    for (int i = 0; i < d.measured.cols(); ++i) {
+      const double e = normal(rng);
+      if (std::isfinite(d.measured(o, i))) d.measured(o, i) += sign * output_noise_rms_[o] * e;
+    }
+  if (!RunFilter(d, global, local, want_jacobians, out, nullptr)) return false;
   ApplyChannelWeights(d, out);
   return true;
 }

@@ -149,6 +149,12 @@ class AeroProblem final : public MultiManeuverProblem {
   bool EvaluateWithInputNoise(int k, int draw, const Eigen::VectorXd& global,
                               const Eigen::VectorXd& local,
                               ManeuverResiduals* out) const override;
+  // Input noise of input_noise_rms() and output noise of output_noise_rms()
+  // added (the noise bias, noise_bias.h); a draw of its own seeds.
+  bool has_added_noise() const override { return true; }
+  bool EvaluateWithAddedNoise(int k, int draw, double sign, bool want_jacobians,
+                              const Eigen::VectorXd& global, const Eigen::VectorXd& local,
+                              ManeuverResiduals* out) const override;
   int num_data_perturbations() const override {
     return static_cast<int>(calibration_perturbations_.size());
   }
@@ -159,6 +165,9 @@ class AeroProblem final : public MultiManeuverProblem {
   // Noise rms per aircraft input (SI), estimated from the data; 0 for an
   // input no channel gives.
   const std::vector<double>& input_noise_rms() const { return input_noise_rms_; }
+  // Noise rms per measured channel (AeroOutput order, SI), estimated from the
+  // data (EstimateNoiseRms, median over maneuvers); 0 where none is measured.
+  const std::vector<double>& output_noise_rms() const { return output_noise_rms_; }
 
   // The case's tau (s, > 0, +inf = output error) for every state, the
   // velocity states at most the config's velocity_tau_s (not in output
@@ -212,6 +221,7 @@ class AeroProblem final : public MultiManeuverProblem {
   std::array<double, 3> air_data_delay_start_s_{};  // start values of estimated delays
   int input_noise_draws_ = 0;
   std::vector<double> input_noise_rms_;
+  std::vector<double> output_noise_rms_;
   std::vector<DataPerturbation> calibration_perturbations_;
   bool keeps_jacobians_ = false;
   std::vector<std::unique_ptr<EvaluationMemo>> memo_;  // per maneuver

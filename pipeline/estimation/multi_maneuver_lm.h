@@ -85,6 +85,17 @@ class MultiManeuverProblem {
                                             ManeuverResiduals* /*out*/) const {
     return false;
   }
+  // Noise of the data's own level added once more, to the measured inputs
+  // and outputs: draw `draw` times `sign` (+1 or -1, an antithetic pair),
+  // with Jacobians if asked. A problem that can gives true from
+  // has_added_noise(); the estimates' noise bias (noise_bias.h) needs it.
+  virtual bool has_added_noise() const { return false; }
+  virtual bool EvaluateWithAddedNoise(int /*k*/, int /*draw*/, double /*sign*/,
+                                      bool /*want_jacobians*/, const Eigen::VectorXd& /*global*/,
+                                      const Eigen::VectorXd& /*local*/,
+                                      ManeuverResiduals* /*out*/) const {
+    return false;
+  }
 };
 
 struct MultiManeuverEstimate {

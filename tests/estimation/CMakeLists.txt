@@ -1,7 +1,7 @@
 aeroid_add_test(aeroid_estimation_test
   SOURCES multi_maneuver_lm_test.cc noise_level_test.cc colored_residuals_test.cc
           bounds_artifact_version_test.cc calibration_uncertainty_test.cc
-          maneuver_normal_equations_test.cc brent_minimise_test.cc
+          maneuver_normal_equations_test.cc brent_minimise_test.cc noise_bias_test.cc
   LIBS aeroid_estimation Ceres::ceres)
 aeroid_add_test(aeroid_residual_mask_test
   SOURCES residual_mask_test.cc
