@@ -39,6 +39,8 @@ void WriteModelArtifact(const std::string& path, const ModelArtifact& a,
   w.WriteMatrix("/estimates/correlation", a.correlation, "1");
   w.WriteIntVector("/estimates/flagged", a.flagged, "1");
   w.WriteIntVector("/estimates/tau_sensitive", a.tau_sensitive, "1");
+  w.WriteVector("/estimates/noise_bias", a.noise_bias, "1");
+  w.SetAttribute("/estimates", "noise_bias_pairs", a.noise_bias_pairs);
   w.WriteIntVector("/estimates/unidentifiable", a.unidentifiable, "1");
   w.WriteIntVector("/estimates/not_excited", a.not_excited, "1");
   w.WriteIntVector("/estimates/exciting_samples", a.exciting_samples, "1");
@@ -105,6 +107,12 @@ ModelArtifact ReadModelArtifact(const ArtifactReader& r) {
   a.flagged = r.ReadIntVector("/estimates/flagged", "1");
   if (r.Has("/estimates/tau_sensitive"))  // absent in artifacts written before
     a.tau_sensitive = r.ReadIntVector("/estimates/tau_sensitive", "1");
+  if (r.Has("/estimates/noise_bias")) {  // absent in artifacts written before
+    a.noise_bias = r.ReadVector("/estimates/noise_bias", "1");
+    a.noise_bias_pairs = r.ReadIntAttribute("/estimates", "noise_bias_pairs");
+  } else {
+    a.noise_bias = Eigen::VectorXd::Zero(a.estimate_values.size());
+  }
   a.unidentifiable = r.ReadIntVector("/estimates/unidentifiable", "1");
   if (r.Has("/estimates/not_excited")) {  // absent in artifacts written before
     a.not_excited = r.ReadIntVector("/estimates/not_excited", "1");

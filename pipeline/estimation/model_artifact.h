@@ -60,6 +60,11 @@ struct ModelArtifact {
   // artifacts written before it). The moves themselves follow from the
   // cases' values (schedule) and crlb_colored.
   std::vector<int> tau_sensitive;
+  // The noise bias removed from each estimate (TauScheduleResult::noise_bias,
+  // estimation/noise_bias.h; zeros when none was), and the antithetic pairs
+  // of added noise it came from (0 = none).
+  Eigen::VectorXd noise_bias;
+  int noise_bias_pairs = 0;
   std::vector<int> unidentifiable;  // in a near-null direction of the information
   // Estimates the data do not excite (estimation/aero_problem.h,
   // CountExcitingSamples): held at their start value, not estimated.

@@ -143,7 +143,33 @@ TauScheduleResult RunTauSchedule(AeroProblem* problem, const TauScheduleOptions&
                                     last.tau_s, last.message);
     }
   }
+  if (options.noise_bias_pairs > 0) {
+    if (std::isinf(last.tau_s)) {
+      result.noise_bias.message = "output error: the filter feeds back no noise";
+    } else {
+      result.noise_bias =
+          EstimateNoiseBias(*problem, *estimate, options.noise_bias_pairs, options.lm.num_threads);
+      const NoiseBias& b = result.noise_bias;
+      if (b.pairs > 0) {
+        for (int j = 0; j < problem->num_global(); ++j) {
+          double v = estimate->global[j] - b.global[j];
+          if (estimate->global_lower.size() > 0) v = std::max(v, estimate->global_lower[j]);
+          if (estimate->global_upper.size() > 0) v = std::min(v, estimate->global_upper[j]);
+          estimate->global[j] = v;
+        }
+        for (int k = 0; k < problem->num_maneuvers(); ++k) estimate->local[k] -= b.local[k];
+      }
+    }
+  }
   result.statistics = ComputeParameterStatistics(*problem, *estimate, options.lm);
+  if (result.noise_bias.pairs > 1) {
+    // The bias estimate's own scatter, in the coloured bounds.
+    ParameterStatistics& st = result.statistics;
+    st.covariance_colored += result.noise_bias.covariance;
+    for (int j = 0; j < problem->num_global(); ++j)
+      if (std::isfinite(st.crlb_colored[j]) && st.crlb_colored[j] > 0.0)
+        st.crlb_colored[j] = std::sqrt(std::max(st.covariance_colored(j, j), 0.0));
+  }
   for (int j = 0; j < problem->num_global(); ++j) {
     const bool fixed = !estimate->global_fixed.empty() && estimate->global_fixed[j];
     // The coloured bound: the one reported and compared with (schemas/model.md).
@@ -162,7 +188,7 @@ TauScheduleResult RunTauSchedule(AeroProblem* problem, const TauScheduleOptions&
       const bool fixed = !estimate->global_fixed.empty() && estimate->global_fixed[j];
       const double bound = result.statistics.crlb_colored[j];
       if (fixed || !(bound > 0.0) || !std::isfinite(bound)) continue;
-      result.tau_shift[j] = std::abs(estimate->global[j] - previous->global[j]) / bound;
+      result.tau_shift[j] = std::abs(last.global[j] - previous->global[j]) / bound;
       if (result.tau_shift[j] > options.tau_sensitivity_limit) result.tau_sensitive.push_back(j);
     }
   }

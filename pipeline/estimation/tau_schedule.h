@@ -21,6 +21,7 @@
 #include <Eigen/Core>
 
 #include "estimation/aero_problem.h"
+#include "estimation/noise_bias.h"
 #include "estimation/ml_noise.h"
 #include "estimation/multi_maneuver_lm.h"
 
@@ -56,6 +57,11 @@ struct TauScheduleOptions {
   // 0.05 s before 0.5 s, or anything before output error: no, those are
   // other estimators, not another choice of the filter's time constant). > 1.
   double tau_sensitivity_max_ratio = 5.0;
+  // Antithetic pairs of added noise that estimate the final estimates' bias
+  // from the data's noise fed back by the filter's updates, removed from
+  // them (noise_bias.h); 0 = none, >= 0. Only after a case with updates (a
+  // finite tau): output error feeds back nothing.
+  int noise_bias_pairs = 0;
 };
 
 // How one case ended, as a user reads it.
@@ -98,6 +104,11 @@ struct TauScheduleResult {
   // BENCHMARKS.md, "air-data delays").
   std::vector<int> tau_sensitive;
   double tau_previous_s = 0.0;  // the case tau_shift compares with, 0 when none
+  // The noise bias removed from the final case's estimates (pairs = 0: none,
+  // and message says why when pairs were asked for); its covariance is
+  // counted in the coloured bounds. cases[final_case].global keeps the
+  // values before the correction (tau_shift compares those).
+  NoiseBias noise_bias;
   // Every case converged. An iteration limit, no progress, a divergence or a
   // cost jump makes it false, and `message` says which cases.
   bool converged = false;

@@ -89,6 +89,8 @@ bool EstimateOptions::IsValid(std::string* error) const {
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
   if (input_noise_draws < 0 || input_noise_draws > 1000)
     return fail("input_noise_draws must be in [0, 1000]");
+  if (noise_bias_pairs < 0 || noise_bias_pairs > 100)
+    return fail("noise_bias_pairs must be in [0, 100]");
   for (const std::string& c : instrument_delays)
     if (c != "airspeed" && c != "alpha" && c != "beta")
       return fail("instrument_delays: '" + c + "' has no modelled delay (airspeed, alpha, beta)");
@@ -288,6 +290,22 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
   schedule.lm.num_threads = options.num_threads;
   schedule.ml_noise = options.weights == "ml";
   schedule.ml.tolerance = options.ml_tolerance;
+  schedule.noise_bias_pairs = options.noise_bias_pairs;
+  // In turbulence the velocity states follow the gusts (their tau from the
+  // calibration's gust estimate, below the case's): the data's noise levels
+  // then hold gust content, and the white noise added does not reproduce
+  // what biases the fit. Over 20 turbulent demo seeds the correction moved
+  // the vanes' delays and K_e further off (BENCHMARKS.md, "The aerodynamic
+  // mode's noise bias"), so it is made only when every state takes the
+  // case's tau.
+  std::string noise_bias_skipped;
+  if (schedule.noise_bias_pairs > 0 && config.velocity_tau_s < options.taus_s.back()) {
+    schedule.noise_bias_pairs = 0;
+    noise_bias_skipped = fmt::format(
+        "turbulence: the velocity states follow the gusts (tau {:.3g} s), and white noise added "
+        "does not reproduce that fit's bias",
+        config.velocity_tau_s);
+  }
   // Progress: a line as each tau case starts and after each LM iteration.
   const auto schedule_start = std::chrono::steady_clock::now();
   auto elapsed = [&] {
@@ -304,6 +322,13 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
   };
   const TauScheduleResult result = RunTauSchedule(&problem, schedule, &estimate);
   s.input_noise_draws = options.input_noise_draws;
+  s.noise_bias_pairs = result.noise_bias.pairs;
+  s.noise_bias_message =
+      noise_bias_skipped.empty() ? result.noise_bias.message : noise_bias_skipped;
+  if (result.noise_bias.pairs > 0)
+    for (const EstimateWeight& w : s.weights)  // the fitted channels
+      if (const auto o = FindAeroOutput(w.channel))
+        s.output_noise.emplace_back(w.channel, problem.output_noise_rms()[static_cast<int>(*o)]);
   s.calibration_directions = static_cast<int>(config.calibration_perturbations.size());
   s.velocity_tau_s = config.velocity_tau_s;
   for (int u = 0; u < problem.aircraft().num_inputs(); ++u)
@@ -345,7 +370,8 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
     const bool sensitive = std::find(result.tau_sensitive.begin(), result.tau_sensitive.end(),
                                      j) != result.tau_sensitive.end();
     s.parameters.push_back({names[j], estimate.global[j], st.crlb_white[j], st.crlb_colored[j],
-                            flagged, held, exciting[j], result.tau_shift[j], sensitive});
+                            flagged, held, exciting[j], result.tau_shift[j], sensitive,
+                            result.noise_bias.pairs > 0 ? result.noise_bias.global[j] : 0.0});
   }
   s.tau_previous_s = result.tau_previous_s;
   s.tau_final_s = result.cases[result.final_case].tau_s;
@@ -380,6 +406,9 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
   a.correlation = st.correlation;
   a.flagged = result.flagged;
   a.tau_sensitive = result.tau_sensitive;
+  a.noise_bias = result.noise_bias.pairs > 0 ? result.noise_bias.global
+                                             : Eigen::VectorXd::Zero(problem.num_global());
+  a.noise_bias_pairs = result.noise_bias.pairs;
   a.unidentifiable = st.unidentifiable;
   a.not_excited = not_excited;
   for (long c : exciting) a.exciting_samples.push_back(static_cast<int>(c));

@@ -50,6 +50,11 @@ struct EstimateOptions : AeroStageOptions {
   std::vector<double> initial_values;
   std::vector<std::string> instrument_delays;  // archive-wide air-data delays, estimated
   int input_noise_draws = 16;  // draws of the inputs' noise counted in the bounds, 0 = exact inputs
+  // Antithetic pairs of added noise that estimate the bias the data's noise
+  // causes through the filter's updates, removed from the estimates
+  // (estimation/noise_bias.h); 0 = none. Each pair costs two Jacobian
+  // evaluations of the archive. Not after an output-error last case.
+  int noise_bias_pairs = 2;
   std::vector<std::string> free_parameters;  // increment parameters to estimate, [] = structure's
   std::string structure_selection;           // structure artifact: its selection is the free set
   double engine_scale_start = 1.0;           // K_e start, (0, 1]
@@ -85,6 +90,11 @@ struct EstimateOptions : AeroStageOptions {
       "draws of the measured inputs' noise (level estimated from the data) whose scatter of "
       "the estimates the coloured bounds count; 0 = inputs taken as exact",
       "");
+    v("noise_bias_pairs", noise_bias_pairs,
+      "antithetic pairs of added input and output noise (levels from the data) that estimate "
+      "the estimates' bias from the noise the filter feeds back, removed from them (SIMEX); "
+      "0 = none, in [0, 100]",
+      "");
     v("instrument_delays", instrument_delays,
       "air-data delays (airspeed, alpha, beta) estimated beside the aerodynamic parameters, "
       "from the calibration's values; the kinematic mode takes them late in turbulence",
@@ -119,6 +129,7 @@ struct EstimateParameter {
   // held, or one case), and whether that exceeds the limit (TauScheduleResult).
   double tau_shift = std::numeric_limits<double>::quiet_NaN();
   bool tau_sensitive = false;
+  double noise_bias = 0.0;  // removed from the value (SI; 0 when none was)
 };
 
 // The weight W_j of one fitted channel and where it came from: "given"
@@ -152,6 +163,12 @@ struct EstimateSummary {
   // draws of it the coloured bounds count (0 = inputs taken as exact).
   std::vector<std::pair<std::string, double>> input_noise;
   int input_noise_draws = 0;
+  // The noise bias removed (estimation/noise_bias.h): antithetic pairs used
+  // (0 = none), why none was when some were asked for, and the measured
+  // channels' noise rms the added noise had (SI, from the data).
+  int noise_bias_pairs = 0;
+  std::string noise_bias_message;
+  std::vector<std::pair<std::string, double>> output_noise;
   // Directions of the calibration's covariance the coloured bounds count
   // (0 = the calibration taken as exact, or none given).
   int calibration_directions = 0;

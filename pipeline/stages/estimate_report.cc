@@ -45,6 +45,17 @@ std::string EstimateSummary::Report(bool console) const {
   } else {
     s += "\n  inputs taken as exact (input_noise_draws = 0): the bounds leave out their noise";
   }
+  if (noise_bias_pairs > 0) {
+    s += fmt::format(
+        "\n  noise bias removed: the filter feeds the data's noise back into its states, which "
+        "biases the fit; estimated by adding that noise once more ({} antithetic pairs: the inputs' "
+        "levels above, the outputs' rms (SI, from the data)",
+        noise_bias_pairs);
+    for (const auto& [name, rms] : output_noise) s += fmt::format(" {} {:.3g}", name, rms);
+    s += ") and subtracted: the noise bias column, in colored bounds";
+  } else if (!noise_bias_message.empty()) {
+    s += "\n  noise bias not removed: " + noise_bias_message;
+  }
   s += std::isinf(velocity_tau_s)
            ? std::string("\n  velocity states: the case's tau (no turbulence estimated)")
            : fmt::format("\n  velocity states: tau {:.3g} s (from the calibration's gust estimate "
@@ -66,8 +77,10 @@ std::string EstimateSummary::Report(bool console) const {
                      "colored bounds; ~ = more than one bound",
                      tau_previous_s, tau_final_s);
   s += ":\n";
-  s += fmt::format("    {:<24} {:>13} {:>13} {:>13}{}\n", "", "value", "colored", "white",
-                   shifts ? fmt::format(" {:>9}", "tau move") : "");
+  const bool biases = noise_bias_pairs > 0;
+  s += fmt::format("    {:<24} {:>13} {:>13} {:>13}{}{}\n", "", "value", "colored", "white",
+                   shifts ? fmt::format(" {:>9}", "tau move") : "",
+                   biases ? fmt::format(" {:>10}", "noise bias") : "");
   int held = 0;
   std::vector<const EstimateParameter*> sensitive;
   for (const EstimateParameter& p : parameters) {
@@ -79,6 +92,10 @@ std::string EstimateSummary::Report(bool console) const {
     if (shifts)
       move = std::isfinite(p.tau_shift) ? fmt::format(" {:>9.2f}", p.tau_shift)
                                         : fmt::format(" {:>9}", "-");
+    if (biases)
+      move += p.crlb_colored > 0.0 && std::isfinite(p.crlb_colored)
+                  ? fmt::format(" {:>+10.2f}", p.noise_bias / p.crlb_colored)
+                  : fmt::format(" {:>10}", "-");
     std::string marks = std::string(p.flagged ? " *" : "") + (p.tau_sensitive ? " ~" : "");
     s += fmt::format("    {:<24} {:>13.6g} {:>13.3g} {:>13.3g}{}{}\n", p.name, p.value,
                      p.crlb_colored, p.crlb_white, move, marks);

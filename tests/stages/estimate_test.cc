@@ -68,14 +68,79 @@ TEST(Estimate, WritesAModelArtifactThatFollowsItsSchemaAndReadsBack) {
                                  "case"),
             std::string::npos)
       << s.BriefReport();
+  // The move is the last case's own values' (before the noise bias is
+  // removed from them).
   std::vector<int> sensitive;
   for (size_t j = 0; j < s.parameters.size(); ++j) {
-    const double move = std::abs(a.estimate_values[j] - a.schedule[0].values[j]) /
+    const double move = std::abs(a.schedule[1].values[j] - a.schedule[0].values[j]) /
                         a.crlb_colored[j];
     EXPECT_NEAR(s.parameters[j].tau_shift, move, 1e-12 * (1.0 + move)) << a.estimate_names[j];
     if (move > 1.0) sensitive.push_back(static_cast<int>(j));
   }
   EXPECT_EQ(a.tau_sensitive, sensitive);
+  // The noise bias (two antithetic pairs by default) is removed from the
+  // last case's values, stored, and shown in bounds.
+  EXPECT_EQ(a.noise_bias_pairs, 2);
+  ASSERT_EQ(a.noise_bias.size(), a.estimate_values.size());
+  EXPECT_GT(a.noise_bias.cwiseAbs().maxCoeff(), 0.0);
+  for (size_t j = 0; j + 1 < s.parameters.size(); ++j) {  // K_e last, clamped at 1 maybe
+    EXPECT_NEAR(a.estimate_values[j], a.schedule[1].values[j] - a.noise_bias[j],
+                1e-14 * (1.0 + std::abs(a.estimate_values[j])))
+        << a.estimate_names[j];
+    EXPECT_EQ(s.parameters[j].noise_bias, a.noise_bias[j]);
+  }
+  EXPECT_NE(s.BriefReport().find("noise bias removed"), std::string::npos) << s.BriefReport();
+  EXPECT_NE(s.BriefReport().find("noise bias\n"), std::string::npos);  // the column
+
+  // Without pairs the estimates are the last case's values.
+  options.noise_bias_pairs = 0;
+  options.output = dir + "/model0.h5";
+  const EstimateSummary s0 = RunEstimateOnManeuvers(options, testing_aero::Baseline(),
+                                                    testing_aero::SyntheticArchive(2, 10.0));
+  const ModelArtifact a0 = ReadModelArtifact(options.output);
+  EXPECT_EQ(a0.noise_bias_pairs, 0);
+  EXPECT_EQ(a0.noise_bias.cwiseAbs().maxCoeff(), 0.0);
+  for (Eigen::Index j = 0; j < a0.estimate_values.size(); ++j)
+    EXPECT_EQ(a0.estimate_values[j], a0.schedule[1].values[j]) << a0.estimate_names[j];
+  EXPECT_EQ(s0.BriefReport().find("noise bias"), std::string::npos);
+}
+
+TEST(Estimate, RemovesNoNoiseBiasAfterAnOutputErrorCaseOrInTurbulence) {
+  const std::string dir = testing::ScratchDir();
+  const std::string structure = dir + "/structure.toml";
+  std::ofstream(structure) << testing_aero::kStructureToml;
+  EstimateOptions options;
+  options.structure = structure;
+  options.taus_s = {0.05, std::numeric_limits<double>::infinity()};
+  options.initial_states = {"u", "w", "q", "theta"};
+  options.num_threads = 2;
+  const EstimateSummary s = RunEstimateOnManeuvers(options, testing_aero::Baseline(),
+                                                   testing_aero::SyntheticArchive(2, 10.0));
+  EXPECT_NE(s.BriefReport().find("noise bias not removed: output error"), std::string::npos)
+      << s.BriefReport();
+  for (const EstimateParameter& p : s.parameters) EXPECT_EQ(p.noise_bias, 0.0) << p.name;
+
+  // The velocity states following the gusts (their tau below the case's).
+  options.taus_s = {0.05, 0.2};
+  options.velocity_tau_s = 0.05;
+  const EstimateSummary t = RunEstimateOnManeuvers(options, testing_aero::Baseline(),
+                                                   testing_aero::SyntheticArchive(2, 10.0));
+  EXPECT_NE(t.BriefReport().find("noise bias not removed: turbulence"), std::string::npos)
+      << t.BriefReport();
+  for (const EstimateParameter& p : t.parameters) EXPECT_EQ(p.noise_bias, 0.0) << p.name;
+}
+
+TEST(Estimate, RejectsANoiseBiasPairCountOutsideZeroToAHundred) {
+  EstimateOptions options;
+  options.structure = "x.toml";
+  std::string error;
+  for (int bad : {-1, 101}) {
+    options.noise_bias_pairs = bad;
+    EXPECT_FALSE(options.IsValid(&error)) << bad;
+    EXPECT_NE(error.find("noise_bias_pairs"), std::string::npos) << error;
+  }
+  options.noise_bias_pairs = 0;
+  EXPECT_TRUE(options.IsValid(&error)) << error;
 }
 
 TEST(Estimate, RejectsANonPositiveTauAndAnUnknownChannel) {
