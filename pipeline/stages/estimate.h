@@ -54,7 +54,7 @@ struct EstimateOptions : AeroStageOptions {
   // causes through the filter's updates, removed from the estimates
   // (estimation/noise_bias.h); 0 = none. Each pair costs two Jacobian
   // evaluations of the archive. Not after an output-error last case.
-  int noise_bias_pairs = 2;
+  int noise_bias_pairs = 4;
   std::vector<std::string> free_parameters;  // increment parameters to estimate, [] = structure's
   std::string structure_selection;           // structure artifact: its selection is the free set
   double engine_scale_start = 1.0;           // K_e start, (0, 1]

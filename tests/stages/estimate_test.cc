@@ -78,9 +78,9 @@ TEST(Estimate, WritesAModelArtifactThatFollowsItsSchemaAndReadsBack) {
     if (move > 1.0) sensitive.push_back(static_cast<int>(j));
   }
   EXPECT_EQ(a.tau_sensitive, sensitive);
-  // The noise bias (two antithetic pairs by default) is removed from the
+  // The noise bias (four antithetic pairs by default) is removed from the
   // last case's values, stored, and shown in bounds.
-  EXPECT_EQ(a.noise_bias_pairs, 2);
+  EXPECT_EQ(a.noise_bias_pairs, EstimateOptions{}.noise_bias_pairs);
   ASSERT_EQ(a.noise_bias.size(), a.estimate_values.size());
   EXPECT_GT(a.noise_bias.cwiseAbs().maxCoeff(), 0.0);
   for (size_t j = 0; j + 1 < s.parameters.size(); ++j) {  // K_e last, clamped at 1 maybe
