@@ -69,7 +69,9 @@ std::string EstimateSummary::Report(bool console) const {
            : std::string("\n  calibration taken as exact (none given, calibration_uncertainty = "
                          "false or sensor_model = cg): the bounds leave out its uncertainty");
   s += "\n  estimates +- Cramer-Rao bounds: colored = corrected for coloured residuals "
-       "(Morelli-Klein), for input noise and for the calibration's uncertainty, white = assuming white residuals and exact inputs, "
+       "(Morelli-Klein), for input noise and for the calibration's uncertainty";
+  if (noise_bias_pairs > 1) s += ", with the noise bias's own scatter";
+  s += ", white = assuming white residuals and exact inputs, "
        "scaled by the fit's residual variance; * = colored bound larger than the value";
   const bool shifts = tau_previous_s > 0.0;
   if (shifts)
