@@ -401,20 +401,39 @@ bool AeroProblem::Evaluate(int k, const Eigen::VectorXd& global, const Eigen::Ve
   return true;
 }
 
+namespace {
+// Maneuver k's data with draw `draw` of white noise added, times `sign`:
+// rms input_rms[u] on each input, then (output_rms given) rms
+// (*output_rms)[o] on each measured output. Seeded by (seed, k, draw);
+// every value is drawn whatever the levels, so a draw does not depend on
+// them.
+FilterData WithWhiteNoise(const FilterData& data, int k, int draw, uint64_t seed, double sign,
+                          const std::vector<double>& input_rms,
+                          const std::vector<double>* output_rms) {
+  FilterData d = data;
+  std::mt19937_64 rng(seed * (static_cast<uint64_t>(draw) + 1) + static_cast<uint64_t>(k));
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (int u = 0; u < d.inputs.rows(); ++u)
+    for (int i = 0; i < d.inputs.cols(); ++i) {
+      const double e = normal(rng);
+      if (input_rms[u] > 0.0) d.inputs(u, i) += sign * input_rms[u] * e;
+    }
+  if (output_rms)
+    for (int o = 0; o < kAeroOutputCount; ++o)
+      for (int i = 0; i < d.measured.cols(); ++i) {
+        const double e = normal(rng);
+        if ((*output_rms)[o] > 0.0 && std::isfinite(d.measured(o, i)))
+          d.measured(o, i) += sign * (*output_rms)[o] * e;
+      }
+  return d;
+}
+}  // namespace
+
 bool AeroProblem::EvaluateWithInputNoise(int k, int draw, const Eigen::VectorXd& global,
                                          const Eigen::VectorXd& local,
                                          ManeuverResiduals* out) const {
-  FilterData d = data_[k];
-  std::mt19937_64 rng(0x9e3779b97f4a7c15ULL * (static_cast<uint64_t>(draw) + 1) +
-                      static_cast<uint64_t>(k));
-  std::normal_distribution<double> normal(0.0, 1.0);
-  for (int u = 0; u < d.inputs.rows(); ++u) {
-    const double rms = input_noise_rms_[u];
-    for (int i = 0; i < d.inputs.cols(); ++i) {
-      const double e = normal(rng);  // drawn for every input, so draws do not depend on levels
-      if (rms > 0.0) d.inputs(u, i) += rms * e;
-    }
-  }
+  const FilterData d =
+      WithWhiteNoise(data_[k], k, draw, 0x9e3779b97f4a7c15ULL, 1.0, input_noise_rms_, nullptr);
   if (!RunFilter(d, global, local, false, out, nullptr)) return false;
   ApplyChannelWeights(d, out);
   return true;
@@ -424,19 +443,9 @@ bool AeroProblem::EvaluateWithAddedNoise(int k, int draw, double sign, bool want
                                          const Eigen::VectorXd& global,
                                          const Eigen::VectorXd& local,
                                          ManeuverResiduals* out) const {
-  FilterData d = data_[k];
   // Seeded apart from the bounds' input-noise draws (EvaluateWithInputNoise).
-  std::mt19937_64 rng(0xd1b54a32d192ed03ULL * (static_cast<uint64_t>(draw) + 1) +
-                      static_cast<uint64_t>(k));
-  std::normal_distribution<double> normal(0.0, 1.0);
-  // Every value is drawn whatever the levels, so a draw does not depend on them.
-  for (int u = 0; u < d.inputs.rows(); ++u)
-    for (int i = 0; i < d.inputs.cols(); ++i) d.inputs(u, i) += sign * input_noise_rms_[u] * normal(rng);
-  for (int o = 0; o < kAeroOutputCount; ++o)
-    for (int i = 0; i < d.measured.cols(); ++i) {
-      const double e = normal(rng);
-      if (std::isfinite(d.measured(o, i))) d.measured(o, i) += sign * output_noise_rms_[o] * e;
-    }
+  const FilterData d = WithWhiteNoise(data_[k], k, draw, 0xd1b54a32d192ed03ULL, sign,
+                                      input_noise_rms_, &output_noise_rms_);
   if (!RunFilter(d, global, local, want_jacobians, out, nullptr)) return false;
   ApplyChannelWeights(d, out);
   return true;

@@ -28,17 +28,24 @@
 namespace aeroid {
 namespace {
 
-TEST(Estimate, WritesAModelArtifactThatFollowsItsSchemaAndReadsBack) {
-  const std::string dir = testing::ScratchDir();
+// The synthetic case's structure written to `dir`, the initial states
+// free, two threads.
+EstimateOptions SyntheticCaseOptions(const std::string& dir) {
   const std::string structure = dir + "/structure.toml";
   std::ofstream(structure) << testing_aero::kStructureToml;
   EstimateOptions options;
   options.structure = structure;
+  options.initial_states = {"u", "w", "q", "theta"};
+  options.num_threads = 2;
+  return options;
+}
+
+TEST(Estimate, WritesAModelArtifactThatFollowsItsSchemaAndReadsBack) {
+  const std::string dir = testing::ScratchDir();
+  EstimateOptions options = SyntheticCaseOptions(dir);
   options.output = dir + "/model.h5";
   options.taus_s = {0.05, 0.2};
-  options.initial_states = {"u", "w", "q", "theta"};
   options.output_biases = {"alpha"};
-  options.num_threads = 2;
   std::string error;
   ASSERT_TRUE(options.IsValid(&error)) << error;
   std::vector<Maneuver> archive =
@@ -106,14 +113,8 @@ TEST(Estimate, WritesAModelArtifactThatFollowsItsSchemaAndReadsBack) {
 }
 
 TEST(Estimate, RemovesNoNoiseBiasAfterAnOutputErrorCaseOrInTurbulence) {
-  const std::string dir = testing::ScratchDir();
-  const std::string structure = dir + "/structure.toml";
-  std::ofstream(structure) << testing_aero::kStructureToml;
-  EstimateOptions options;
-  options.structure = structure;
+  EstimateOptions options = SyntheticCaseOptions(testing::ScratchDir());
   options.taus_s = {0.05, std::numeric_limits<double>::infinity()};
-  options.initial_states = {"u", "w", "q", "theta"};
-  options.num_threads = 2;
   const EstimateSummary s = RunEstimateOnManeuvers(options, testing_aero::Baseline(),
                                                    testing_aero::SyntheticArchive(2, 10.0));
   EXPECT_NE(s.BriefReport().find("noise bias not removed: output error"), std::string::npos)
