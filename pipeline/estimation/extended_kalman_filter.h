@@ -17,7 +17,8 @@
 // corrected inputs of samples i-1 and i, each moved by
 // (-u_{i-2} + u_{i-1} + u_i - u_{i+1}) / 24 so that the step integrates the
 // inputs as the cubic through the four samples, not the straight line
-// between two; and of the gust decay; transition
+// between two; or, with KinematicPrediction::kRk4, an RK4 step whose half
+// step takes that cubic's value; and of the gust decay; transition
 // I + A dt + (A dt)^2 / 2; process noise dt^2 G diag(input_rms^2) G' on the
 // kinematic states and rms^2 (1 - phi^2) on each gust state, phi its own
 // transition, so the gusts keep their rms; all on the non-zero structure of A
@@ -50,7 +51,17 @@
 
 namespace aeroid {
 
-// Noise levels of the filter (units of the channels).
+// How the prediction integrates the kinematics over a sample step (the
+// inputs are samples; between them, the cubic through the four around the
+// step):
+//   kHeun: Euler predictor, trapezoidal corrector, each end's inputs moved
+//          so that the step integrates the inputs' cubic (2nd order in the
+//          states);
+//   kRk4:  classical Runge-Kutta, the inputs at the half step the cubic's
+//          value there (4th order in the states).
+enum class KinematicPrediction { kHeun, kRk4 };
+
+// Noise levels of the filter (units of the channels), and its settings.
 struct KinematicNoise {
   std::array<double, kKinOutputs> output_rms{};    // measurement noise per output, > 0
   std::array<double, kKinInputs> input_rms{};      // noise per input channel, >= 0
@@ -67,6 +78,7 @@ struct KinematicNoise {
   // gust (what the delays need) and leaves the slow part to the vanes and
   // the kinematics (what the scale factors and biases need).
   std::array<double, 2> force_walk{};
+  KinematicPrediction prediction = KinematicPrediction::kHeun;
   bool gusts() const { return gust_length > 0.0; }
   bool forces() const { return gusts() && (force_rms[0] > 0.0 || force_rms[1] > 0.0); }
 };
@@ -222,23 +234,45 @@ bool RunKinematicFilter(const KinematicData& d, const T* g, const T* l, const Ki
       Eigen::Matrix<T, 7, 7> a;
       Eigen::Matrix<T, 7, 6> gm;
       const KinState<T> xk = x.template head<kKinStates>();
-      // The straight line between two samples integrates a signal of
-      // frequency w to 1 - (w dt)^2 / 12 of its amplitude, and the flow
-      // angles' scale factors took that up (k_beta +1.2 to +1.6 bounds on
-      // calm demo seeds at 20 Hz); the cubic through four samples to
-      // 1 - O((w dt)^4). Not at the first and last step.
-      KinInputs<T> ua = u_prev, ub = u;
-      if (i >= 2 && i + 1 < n) {
-        const Vec3<T> df = (u_prev.force_cg + u.force_cg - u_before.force_cg - u_next.force_cg) / T(24.0);
-        const Vec3<T> dw = (u_prev.omega + u.omega - u_before.omega - u_next.omega) / T(24.0);
-        ua.force_cg += df, ub.force_cg += df;
-        ua.omega += dw, ub.omega += dw;
+      if (noise.prediction == KinematicPrediction::kRk4) {
+        // The half step's inputs: the cubic through the four samples around
+        // the step (their mean at the first and last step).
+        KinInputs<T> um = u_prev;
+        if (i >= 2 && i + 1 < n) {
+          um.force_cg = (T(9.0) * (u_prev.force_cg + u.force_cg) - u_before.force_cg -
+                         u_next.force_cg) / T(16.0);
+          um.omega = (T(9.0) * (u_prev.omega + u.omega) - u_before.omega - u_next.omega) / T(16.0);
+        } else {
+          um.force_cg = T(0.5) * (u_prev.force_cg + u.force_cg);
+          um.omega = T(0.5) * (u_prev.omega + u.omega);
+        }
+        const T h2 = T(0.5) * dt;
+        const KinState<T> k1 = KinematicDerivative(xk, u_prev, &a, &gm);
+        const KinState<T> k2 = KinematicDerivative<T>(xk + h2 * k1, um, nullptr, nullptr);
+        const KinState<T> k3 = KinematicDerivative<T>(xk + h2 * k2, um, nullptr, nullptr);
+        const KinState<T> k4 = KinematicDerivative<T>(xk + dt * k3, u, nullptr, nullptr);
+        if (any_delay)
+          ydot_after_prev = output_rate(c7_prev, cg_prev, cw_prev, k1, gust_prev, omega_dot_prev);
+        x.template head<kKinStates>() += dt / T(6.0) * (k1 + T(2.0) * (k2 + k3) + k4);
+      } else {
+        // The straight line between two samples integrates a signal of
+        // frequency w to 1 - (w dt)^2 / 12 of its amplitude, and the flow
+        // angles' scale factors took that up (k_beta +1.2 to +1.6 bounds on
+        // calm demo seeds at 20 Hz); the cubic through four samples to
+        // 1 - O((w dt)^4). Not at the first and last step.
+        KinInputs<T> ua = u_prev, ub = u;
+        if (i >= 2 && i + 1 < n) {
+          const Vec3<T> df = (u_prev.force_cg + u.force_cg - u_before.force_cg - u_next.force_cg) / T(24.0);
+          const Vec3<T> dw = (u_prev.omega + u.omega - u_before.omega - u_next.omega) / T(24.0);
+          ua.force_cg += df, ub.force_cg += df;
+          ua.omega += dw, ub.omega += dw;
+        }
+        const KinState<T> k1 = KinematicDerivative(xk, ua, &a, &gm);
+        const KinState<T> k2 = KinematicDerivative<T>(xk + dt * k1, ub, nullptr, nullptr);
+        if (any_delay)
+          ydot_after_prev = output_rate(c7_prev, cg_prev, cw_prev, k1, gust_prev, omega_dot_prev);
+        x.template head<kKinStates>() += T(0.5) * dt * (k1 + k2);
       }
-      const KinState<T> k1 = KinematicDerivative(xk, ua, &a, &gm);
-      const KinState<T> k2 = KinematicDerivative<T>(xk + dt * k1, ub, nullptr, nullptr);
-      if (any_delay)
-        ydot_after_prev = output_rate(c7_prev, cg_prev, cw_prev, k1, gust_prev, omega_dot_prev);
-      x.template head<kKinStates>() += T(0.5) * dt * (k1 + k2);
       internal::PropagateCovariance<T, N>((a * dt).eval(), gm, input_sigma, dt, &p, ns);
       if (gusts) {
         for (int ga = 0; ga < kKinGusts; ++ga) x[kKinStates + ga] *= decay[ga];

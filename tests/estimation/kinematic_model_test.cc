@@ -3,6 +3,10 @@
 // flight from `aeroid simulate` (independent of the model's own integration).
 #include "estimation/kinematic_model.h"
 
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include "core/numeric_diff.h"
@@ -278,6 +282,70 @@ TEST(KinematicFilter, GustCovariancePropagationEqualsTheDenseFormula) {
   internal::PropagateGustCovariance(phi, q, &p);
   EXPECT_LT((p - expected).cwiseAbs().maxCoeff(), 1e-13 * expected.cwiseAbs().maxCoeff());
   EXPECT_EQ(p, p.transpose());
+}
+
+// The filter's prediction alone (no channel measured) over `seconds` of a
+// coning flight (constant body rates and specific force, so the inputs'
+// cubic is exact), against RK4 on 100 substeps per sample: the largest
+// error of the Euler angles [rad].
+double ConingAttitudeError(KinematicPrediction prediction, double dt, double seconds) {
+  KinematicData d = SomeData();
+  d.dt = dt;
+  d.n = static_cast<int>(std::lround(seconds / dt)) + 1;
+  const Eigen::Matrix<double, 1, kKinInputs> u{0.4, -0.3, -9.2, 0.35, 0.12, -0.08};
+  d.inputs = u.replicate(d.n, 1);
+  d.omega_dot_raw.setZero(d.n, 3);
+  d.outputs.setConstant(d.n, kKinOutputs, std::numeric_limits<double>::quiet_NaN());
+  d.has_output.fill(false);
+  d.r_acc.setZero();
+  d.controls.setZero(d.n, 2);
+  d.force_scale.setConstant(d.n, 2, std::numeric_limits<double>::quiet_NaN());
+  const Eigen::VectorXd g = Eigen::VectorXd::Zero(kin::kNumGlobal);
+  Eigen::VectorXd l = Eigen::VectorXd::Zero(kin::kNumLocal);
+  l.head<kKinStates>() << 150.0, 2.0, 10.0, 0.1, 0.05, 0.3, 3000.0;
+  KinematicNoise noise;
+  noise.output_rms.fill(1.0);
+  noise.input_rms.fill(0.0);
+  noise.initial_sigma.fill(1.0);
+  noise.prediction = prediction;
+  KinematicFilterOutput<double> out;
+  EXPECT_TRUE(RunKinematicFilter(d, g.data(), l.data(), noise, true, &out));
+  KinInputs<double> in;
+  in.force_cg = u.head<3>().transpose();
+  in.omega = u.tail<3>().transpose();
+  KinState<double> x = l.head<kKinStates>();
+  const int m = 100;
+  const double h = dt / m;
+  double worst = 0.0;
+  for (int i = 1; i < d.n; ++i) {
+    for (int s = 0; s < m; ++s) {
+      auto f = [&](const KinState<double>& y) {
+        return KinematicDerivative<double>(y, in, nullptr, nullptr);
+      };
+      const KinState<double> k1 = f(x), k2 = f(x + 0.5 * h * k1), k3 = f(x + 0.5 * h * k2),
+                             k4 = f(x + h * k3);
+      x += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+    worst = std::max(worst, (out.state.row(i).segment<3>(3).transpose() - x.segment<3>(3))
+                                .cwiseAbs()
+                                .maxCoeff());
+  }
+  return worst;
+}
+
+TEST(KinematicFilter, Rk4PredictionIsFourthOrderAndHeunSecond) {
+  // Heun's error in the attitude of a coning flight (0.38 rad/s) falls by
+  // about 4 per halving of the step, RK4's by about 16, against RK4 on a
+  // 100 times finer grid; at the data's 20 Hz RK4 is far closer.
+  const double heun_20 = ConingAttitudeError(KinematicPrediction::kHeun, 0.05, 20.0);
+  const double heun_40 = ConingAttitudeError(KinematicPrediction::kHeun, 0.025, 20.0);
+  const double rk4_20 = ConingAttitudeError(KinematicPrediction::kRk4, 0.05, 20.0);
+  const double rk4_40 = ConingAttitudeError(KinematicPrediction::kRk4, 0.025, 20.0);
+  std::printf("attitude error: Heun %.3g (20 Hz) %.3g (40 Hz), RK4 %.3g %.3g rad\n", heun_20,
+              heun_40, rk4_20, rk4_40);
+  EXPECT_NEAR(heun_20 / heun_40, 4.0, 0.6);
+  EXPECT_NEAR(rk4_20 / rk4_40, 16.0, 3.0);
+  EXPECT_LT(rk4_20, 0.01 * heun_20);
 }
 
 TEST(KinematicFilter, GustStatesKeepTheirStationaryRmsAndDrydenTimeConstants) {

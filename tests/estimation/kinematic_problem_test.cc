@@ -97,6 +97,14 @@ TEST(KinematicProblem, JetJacobiansMatchCentralDifferencesWithGustStates) {
   ExpectJetJacobiansMatchCentralDifferences(noise);
 }
 
+TEST(KinematicProblem, JetJacobiansMatchCentralDifferencesWithTheRk4StepAndGustStates) {
+  KinematicNoise noise = TestNoise();
+  noise.prediction = KinematicPrediction::kRk4;
+  noise.gust_length = 533.4;
+  noise.gust_rms = {0.8, 1.2, 0.6};
+  ExpectJetJacobiansMatchCentralDifferences(noise);
+}
+
 TEST(KinematicProblem, JetJacobiansMatchCentralDifferencesWithForceStates) {
   // The force pseudo-measurements (kinematic_force_model.h) on: their
   // innovations are residuals too, and the coefficient states' updates go
