@@ -89,6 +89,12 @@ struct KinematicOptions {
   // within 3 coloured bounds, 11 of 11 within 2 with them). The textbook
   // posings (SIDPAC's HARV, FVSysID's ATTAS) have none and say so.
   bool gust_states = true;
+  // The filter's step from sample to sample: "rk4" or "heun"
+  // (estimation/extended_kalman_filter.h, KinematicPrediction). RK4 by
+  // default: Heun's second-order error in the attitude does not average out
+  // over an archive (1,000 demo maneuvers: b_q 3.6 bounds off with Heun in
+  // both calibrations, 0.2 with RK4), for 3 % more instructions per Jacobian.
+  std::string prediction = "rk4";
   double gust_scale_length = 533.4;  // m, Dryden L (1750 ft, MIL-F-8785C above 2000 ft), > 0
   double gust_rms = 0.5;             // m/s, start of the gust rms of each axis, > 0
   // With gust states: the accelerometers' normal and side force as
@@ -147,6 +153,8 @@ struct KinematicOptions {
     v("initial_angle_sigma", initial_angle_sigma, "initial std of phi theta psi, > 0", "rad");
     v("initial_altitude_sigma", initial_altitude_sigma, "initial std of h, > 0", "m");
     v("gust_states", gust_states, "turbulence (gust) states in the filter, rms estimated", "");
+    v("prediction", prediction,
+      "the filter's step between samples: rk4 (the inputs' cubic at the half step) or heun", "");
     v("gust_scale_length", gust_scale_length, "gust scale length L, > 0", "m");
     v("gust_rms", gust_rms, "start value of the gust rms per body axis, > 0", "m/s");
     v("force_states", force_states,

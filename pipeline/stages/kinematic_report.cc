@@ -57,6 +57,8 @@ bool KinematicOptions::IsValid(std::string* error) const {
   if (!(gust_scale_length > 0) || !std::isfinite(gust_scale_length))
     return fail("gust_scale_length must be > 0 (m)");
   if (!(gust_rms > 0) || !std::isfinite(gust_rms)) return fail("gust_rms must be > 0 (m/s)");
+  if (prediction != "heun" && prediction != "rk4")
+    return fail("prediction must be \"heun\" or \"rk4\", not \"" + prediction + "\"");
   if (!(force_walk > 0) || !std::isfinite(force_walk))
     return fail("force_walk must be > 0 (m/s^2 per sqrt(s))");
   if (force_states && !gust_states)

@@ -382,6 +382,32 @@ TEST_F(KinematicStage, RefusesAtOnceNamingAnOutputChannelNoManeuverHas) {
   EXPECT_EQ(RunKinematicOnManeuvers(o, ms).maneuvers_used, 2);
 }
 
+TEST_F(KinematicStage, StepsByTheNamedPredictionAndRefusesAnUnknownOne) {
+  const std::vector<Maneuver> ms = Archive(43, 2, 10.0);
+  KinematicOptions o = FastOptions();
+  o.noise_cycles = 0;
+  o.prediction = "euler";
+  try {
+    RunKinematicOnManeuvers(o, ms);
+    FAIL() << "prediction = euler was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("prediction must be \"heun\" or \"rk4\", not \"euler\""),
+              std::string::npos)
+        << e.what();
+  }
+  // The default is RK4; Heun (the filter's step before) gives other numbers.
+  EXPECT_EQ(KinematicOptions{}.prediction, "rk4");
+  o.prediction = "rk4";
+  const KinematicSummary rk4 = RunKinematicOnManeuvers(o, ms);
+  o.prediction = "heun";
+  const KinematicSummary heun = RunKinematicOnManeuvers(o, ms);
+  ASSERT_EQ(rk4.estimates.size(), heun.estimates.size());
+  bool differ = false;
+  for (size_t j = 0; j < rk4.estimates.size(); ++j)
+    differ |= rk4.estimates[j].value != heun.estimates[j].value;
+  EXPECT_TRUE(differ);
+}
+
 // The demo's truth (workflows/simulate/f16_demo.toml), SI.
 const std::vector<std::pair<std::string, double>> kDemoTruth = {{"b_alpha", 0.4 * M_PI / 180.0},
                                                                 {"k_alpha", 0.04},
