@@ -78,7 +78,7 @@ struct KinematicNoise {
   // gust (what the delays need) and leaves the slow part to the vanes and
   // the kinematics (what the scale factors and biases need).
   std::array<double, 2> force_walk{};
-  KinematicPrediction prediction = KinematicPrediction::kHeun;
+  KinematicPrediction prediction = KinematicPrediction::kRk4;  // the stage's default too
   bool gusts() const { return gust_length > 0.0; }
   bool forces() const { return gusts() && (force_rms[0] > 0.0 || force_rms[1] > 0.0); }
 };

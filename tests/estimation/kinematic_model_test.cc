@@ -137,20 +137,29 @@ TEST(KinematicModel, FilterReproducesASimulatedFlightWithTrueSensorErrors) {
   noise.output_rms = {0.1, 0.001, 0.001, 0.001, 0.001, 0.001, 0.5};
   noise.input_rms = {0.02, 0.02, 0.02, 0.0005, 0.0005, 0.0005};
   noise.initial_sigma = {0.1, 0.1, 0.1, 1e-3, 1e-3, 1e-3, 0.1};
-  KinematicFilterOutput<double> out;
-  ASSERT_TRUE(RunKinematicFilter(d, errors.data(), l.data(), noise, true, &out));
   // Innovations well below the noise levels the filter assumes: the model,
-  // its Heun discretisation at 20 Hz, the delay line and the sensor
-  // equations agree with the simulated flight. (The angular accelerations
-  // come from differentiated rates: 2nd order.) Measured at seed 1: 0.0032
-  // m/s, 3.7e-4 rad (alpha), 1.9e-4 rad (beta), 0.010 m; theta within
-  // 1.4e-4 rad of the truth.
-  const auto inn = out.innovation;
-  EXPECT_LT(inn.col(0).cwiseAbs().maxCoeff(), 0.02);  // m/s (filter: 0.1)
-  EXPECT_LT(inn.col(1).cwiseAbs().maxCoeff(), 5e-4);  // rad (filter: 1e-3)
-  EXPECT_LT(inn.col(2).cwiseAbs().maxCoeff(), 5e-4);  // rad
-  EXPECT_LT(inn.col(6).cwiseAbs().maxCoeff(), 0.05);  // m (filter: 0.5)
-  EXPECT_LT((out.state - truth).cwiseAbs().col(4).maxCoeff(), 2e-4);
+  // its discretisation at 20 Hz (either step), the delay line and the
+  // sensor equations agree with the simulated flight. (The angular
+  // accelerations come from differentiated rates: 2nd order.) Largest
+  // innovations measured at seed 1: Heun 0.0014 m/s, 9.2e-5 rad (alpha),
+  // 2.5e-5 rad (beta), 0.0056 m; RK4 0.00061 m/s, 8.6e-5, 2.3e-5 rad,
+  // 0.0025 m; theta within 1.6e-5 rad of the truth with both.
+  for (KinematicPrediction step : {KinematicPrediction::kHeun, KinematicPrediction::kRk4}) {
+    noise.prediction = step;
+    KinematicFilterOutput<double> out;
+    ASSERT_TRUE(RunKinematicFilter(d, errors.data(), l.data(), noise, true, &out));
+    const auto inn = out.innovation;
+    const double theta = (out.state - truth).cwiseAbs().col(4).maxCoeff();
+    std::printf("%s: max |innovation| %.2g m/s, %.2g rad, %.2g rad, %.2g m; theta %.2g rad\n",
+                step == KinematicPrediction::kHeun ? "Heun" : "RK4", inn.col(0).cwiseAbs().maxCoeff(),
+                inn.col(1).cwiseAbs().maxCoeff(), inn.col(2).cwiseAbs().maxCoeff(),
+                inn.col(6).cwiseAbs().maxCoeff(), theta);
+    EXPECT_LT(inn.col(0).cwiseAbs().maxCoeff(), 0.02);  // m/s (filter: 0.1)
+    EXPECT_LT(inn.col(1).cwiseAbs().maxCoeff(), 5e-4);  // rad (filter: 1e-3)
+    EXPECT_LT(inn.col(2).cwiseAbs().maxCoeff(), 5e-4);  // rad
+    EXPECT_LT(inn.col(6).cwiseAbs().maxCoeff(), 0.05);  // m (filter: 0.5)
+    EXPECT_LT(theta, 2e-4);
+  }
 }
 
 // Least-squares scale error of the innovations of output j of a noise-free
@@ -174,7 +183,7 @@ double InnovationScaleError(const KinematicData& d, const KinematicFilterOutput<
 
 // The scale errors of alpha and beta (rad/rad) on a noise-free calm flight
 // whose air data lag `delay_s`, the filter given the true delays.
-std::array<double, 2> FlowAngleScaleErrors(double delay_s) {
+std::array<double, 2> FlowAngleScaleErrors(double delay_s, KinematicPrediction step) {
   toml::table c = testing_kin::Config(1);
   testing::ClearConfig(&c, "noise");
   testing::SetConfig(&c, "turbulence", "enabled", toml::value<bool>(false));
@@ -193,6 +202,7 @@ std::array<double, 2> FlowAngleScaleErrors(double delay_s) {
   noise.output_rms = {0.1, 0.001, 0.001, 0.001, 0.001, 0.001, 0.5};
   noise.input_rms = {0.02, 0.02, 0.02, 0.0005, 0.0005, 0.0005};
   noise.initial_sigma = {0.1, 0.1, 0.1, 1e-3, 1e-3, 1e-3, 0.1};
+  noise.prediction = step;
   KinematicFilterOutput<double> out;
   EXPECT_TRUE(RunKinematicFilter(d, errors.data(), l.data(), noise, false, &out));
   EXPECT_NEAR(d.dt, 0.05, 1e-9);
@@ -218,11 +228,17 @@ TEST(KinematicFilter, NeitherItsStepNorItsDelayLineScalesTheFlowAngles) {
   // 1.5e-3, -2.7e-3, -4.0e-4 at 0.0125, 0.025, 0.04 s (beta 4.7e-4 .. -2.0e-3);
   // with the Hermite alone 6.5e-4 .. 7.5e-4; with both cubics all within
   // 4e-5 (the demo's k_beta bound: 4e-4).
-  for (double delay : {0.0, 0.0125, 0.025, 0.04, 0.05}) {
-    const std::array<double, 2> e = FlowAngleScaleErrors(delay);
-    for (int a = 0; a < 2; ++a) {
-      std::printf("delay %.4f s, %s: scale error %.3g\n", delay, a == 0 ? "alpha" : "beta", e[a]);
-      EXPECT_LT(std::abs(e[a]), 1e-4) << "delay " << delay << (a == 0 ? " alpha" : " beta");
+  // The same holds for the RK4 step, whose half step takes the inputs' cubic.
+  for (KinematicPrediction step : {KinematicPrediction::kHeun, KinematicPrediction::kRk4}) {
+    const char* name = step == KinematicPrediction::kHeun ? "Heun" : "RK4";
+    for (double delay : {0.0, 0.0125, 0.025, 0.04, 0.05}) {
+      const std::array<double, 2> e = FlowAngleScaleErrors(delay, step);
+      for (int a = 0; a < 2; ++a) {
+        std::printf("%s, delay %.4f s, %s: scale error %.3g\n", name, delay,
+                    a == 0 ? "alpha" : "beta", e[a]);
+        EXPECT_LT(std::abs(e[a]), 1e-4)
+            << name << " delay " << delay << (a == 0 ? " alpha" : " beta");
+      }
     }
   }
 }
