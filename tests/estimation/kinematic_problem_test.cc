@@ -97,9 +97,9 @@ TEST(KinematicProblem, JetJacobiansMatchCentralDifferencesWithGustStates) {
   ExpectJetJacobiansMatchCentralDifferences(noise);
 }
 
-TEST(KinematicProblem, JetJacobiansMatchCentralDifferencesWithTheRk4StepAndGustStates) {
-  KinematicNoise noise = TestNoise();
-  noise.prediction = KinematicPrediction::kRk4;
+TEST(KinematicProblem, JetJacobiansMatchCentralDifferencesWithTheHeunStepAndGustStates) {
+  KinematicNoise noise = TestNoise();  // the others take the default step, RK4
+  noise.prediction = KinematicPrediction::kHeun;
   noise.gust_length = 533.4;
   noise.gust_rms = {0.8, 1.2, 0.6};
   ExpectJetJacobiansMatchCentralDifferences(noise);
