@@ -122,8 +122,7 @@ static int Run(int argc, char** argv) {
     layout.local.push_back(l);
   }
   KinematicNoise noise = InitialKinematicNoise(data, {1, 1, 1, 0.01, 0.01, 0.01, 5});
-  noise.prediction =
-      options.prediction == "rk4" ? KinematicPrediction::kRk4 : KinematicPrediction::kHeun;
+  noise.prediction = options.Prediction();
   if (gusts) {
     noise.gust_length = options.gust_scale_length;
     noise.gust_rms.fill(options.gust_rms);

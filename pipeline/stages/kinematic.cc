@@ -216,8 +216,7 @@ KinematicSummary RunKinematicOnManeuvers(const KinematicOptions& options,
   const double sv = options.initial_velocity_sigma, sa = options.initial_angle_sigma;
   KinematicNoise noise0 =
       InitialKinematicNoise(all, {sv, sv, sv, sa, sa, sa, options.initial_altitude_sigma});
-  noise0.prediction =
-      options.prediction == "rk4" ? KinematicPrediction::kRk4 : KinematicPrediction::kHeun;
+  noise0.prediction = options.Prediction();
   if (options.gust_states) {
     noise0.gust_length = options.gust_scale_length;
     noise0.gust_rms.fill(options.gust_rms);

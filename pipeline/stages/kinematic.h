@@ -18,6 +18,8 @@
 
 namespace aeroid {
 
+enum class KinematicPrediction;  // estimation/extended_kalman_filter.h
+
 struct KinematicOptions {
   // Maneuver artifacts (schema aeroid.maneuver) to process together.
   std::vector<std::string> inputs;
@@ -173,6 +175,8 @@ struct KinematicOptions {
     v("num_threads", num_threads, "worker threads, 0 = all cores", "");
   }
   bool IsValid(std::string* error) const;
+  // `prediction` as the filter takes it (valid options only).
+  KinematicPrediction Prediction() const;
 };
 
 // An air-data delay held at a model artifact's value (delays_from_model).

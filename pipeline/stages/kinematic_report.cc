@@ -7,6 +7,7 @@
 #include <fmt/ranges.h>
 
 #include "estimation/calibration.h"
+#include "estimation/extended_kalman_filter.h"
 #include "estimation/kinematic_model.h"
 #include "stages/kinematic.h"
 
@@ -64,6 +65,10 @@ bool KinematicOptions::IsValid(std::string* error) const {
   if (force_states && !gust_states)
     return fail("force_states needs gust_states = true (the force informs the gust states)");
   return true;
+}
+
+KinematicPrediction KinematicOptions::Prediction() const {
+  return prediction == "rk4" ? KinematicPrediction::kRk4 : KinematicPrediction::kHeun;
 }
 
 std::string KinematicSummary::Report(bool console) const {
