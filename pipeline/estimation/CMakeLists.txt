@@ -36,6 +36,7 @@ add_library(aeroid_estimation
   model_artifact.cc
   structure_artifact.cc
   validation_metrics.cc
+  unmodelled_controls.cc
 )
 target_link_libraries(aeroid_estimation PUBLIC aeroid_model aeroid_io aeroid_core)
 target_link_libraries(aeroid_estimation PRIVATE Ceres::ceres)  # Jet autodiff in the aerodynamic-mode outputs

@@ -255,6 +255,7 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
   if (data.empty())
     throw InputError("estimate", "no usable maneuver", "See the failures: " + s.outcome.Report());
   s.maneuvers = static_cast<int>(data.size());
+  s.unmodelled_controls = FindUnmodelledControls(model, apriori_aircraft, maneuvers);
 
   Aircraft start_aircraft = aircraft;
   start_aircraft.engine_scale = options.engine_scale_start;

@@ -20,6 +20,7 @@
 #include "estimation/maneuver_fit.h"
 #include "estimation/calibration.h"
 #include "estimation/tau_schedule.h"
+#include "estimation/unmodelled_controls.h"
 #include "io/provenance.h"
 #include "model/aircraft.h"
 #include "stages/aero_stage_options.h"
@@ -189,6 +190,8 @@ struct EstimateSummary {
   bool converged = false;        // every case converged, no cost jump
   std::string schedule_message;  // the cases that did not, and why
   BatchOutcome outcome;          // per maneuver
+  // Controls that move in the maneuvers but that no term of the structure uses.
+  std::vector<UnmodelledControl> unmodelled_controls;
   double seconds = 0.0;
   std::string artifact;
   // Per case: tau, iterations, cost, per-channel rms; then the estimates with

@@ -127,6 +127,7 @@ std::string EstimateSummary::Report(bool console) const {
         s += fmt::format("    {:<24} {:>13.6g} ({} samples in its support)\n", p.name, p.value,
                          p.exciting_samples);
   }
+  s += UnmodelledControlsNote(unmodelled_controls, "  ");
   auto oe = [&](double cost, int diverged) {
     if (diverged == 0) return fmt::format("{:.6g}", cost);
     if (diverged >= maneuvers) return fmt::format("diverged in all {} maneuvers", maneuvers);

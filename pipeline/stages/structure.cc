@@ -245,6 +245,7 @@ StructureSummary RunStructureOnManeuvers(const StructureOptions& options,
   if (data.empty())
     throw InputError("structure", "no usable maneuver", "See the failures: " + s.outcome.Report());
 
+  s.unmodelled_controls = FindUnmodelledControls(model, apriori_aircraft, maneuvers);
   AeroProblem problem(aircraft, std::move(model), std::move(data), config);
   problem.SetTau(options.tau_s);
   MultiManeuverEstimate at = problem.InitialEstimate();

@@ -29,6 +29,7 @@
 #include "estimation/aero_problem.h"
 #include "estimation/calibration.h"
 #include "estimation/subset_selection.h"
+#include "estimation/unmodelled_controls.h"
 #include "stages/aero_stage_options.h"
 #include "io/provenance.h"
 #include "model/aircraft.h"
@@ -155,6 +156,8 @@ struct StructureSummary {
   std::string linearisation_point;
   SubsetSelectionSummary selection;   // per equation; "all" last if searched
   std::vector<std::string> selected;  // the free-parameter set, model order
+  // Controls that move in the maneuvers but that no candidate term uses.
+  std::vector<UnmodelledControl> unmodelled_controls;
   BatchOutcome outcome;               // per maneuver
   double seconds = 0.0;
   std::string artifact;

@@ -22,6 +22,7 @@ std::string StructureSummary::Report(bool console) const {
   s += fmt::format("  {} parameters selected:", selected.size());
   for (const std::string& n : selected) s += " " + n;
   s += "\n";
+  s += UnmodelledControlsNote(unmodelled_controls, "  ");
   if (!selection.all_proven)
     s += "  some sizes are only the best found within the time budget (see the tables)\n";
   if (!outcome.ok()) s += "  " + (console ? outcome.Counts() : outcome.Report()) + "\n";

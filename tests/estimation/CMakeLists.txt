@@ -25,6 +25,9 @@ aeroid_add_test(aeroid_aero_test
 aeroid_add_test(aeroid_aero_initial_estimate_test
   SOURCES aero_initial_estimate_test.cc
   LIBS aeroid_estimation aeroid_test_simulate)
+aeroid_add_test(aeroid_unmodelled_controls_test
+  SOURCES unmodelled_controls_test.cc
+  LIBS aeroid_estimation)
 aeroid_add_test(aeroid_validation_metrics_test
   SOURCES validation_metrics_test.cc
   LIBS aeroid_estimation)
