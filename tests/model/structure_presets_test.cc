@@ -117,7 +117,21 @@ TEST(SubsonicGeneralPreset, LoadsAsASingleRegimeModelWithoutSweep) {
     for (int f = 0; f < m.term(t).multiplier.factor_count(); ++f)
       EXPECT_NE(m.term(t).multiplier.factor(f).variable, V::kDeltaSweep);
   }
-  EXPECT_EQ(m.ParameterCount(C::kCL), 30 + 3 + 1 + 3);
+  EXPECT_EQ(m.ParameterCount(C::kCL), 30 + 3 + 1 + 3 + 1);
+}
+
+// The speed brake's lift, drag and pitch are candidates: left out, a
+// 1,000-maneuver F-16 archive put the brake's drag into K_e (0.970 for 0.92).
+TEST(SubsonicGeneralPreset, HasSpeedBrakeLiftDragAndPitchTerms) {
+  const IncrementModel m = Preset("subsonic_general.toml");
+  for (const char* name : {"CL.dsb", "CD.dsb", "Cm.dsb"}) {
+    const auto j = m.FindParameter(name);
+    ASSERT_TRUE(j.has_value()) << name;
+    const IncrementTermSpec& term = m.term(m.parameter_term(*j));
+    ASSERT_EQ(term.multiplier.factor_count(), 1) << name;
+    EXPECT_EQ(term.multiplier.factor(0).variable, V::kDeltaSb) << name;
+    EXPECT_TRUE(term.inputs.empty()) << name;
+  }
 }
 
 TEST(SubsonicGeneralPreset, GivesTheLateralStaticAndControlTermsMachDependence) {
