@@ -10,8 +10,9 @@
 // Each stage runs in a child process of its own (as the stage executables
 // do), so its wall time, CPU time (getrusage of the child) and peak resident
 // memory are its own. Prints a table per stage, the total, the peak memory and
-// hours of flight data per hour of compute, and grades the calibration
-// against the archive's truth; exit 1 if a stage failed.
+// hours of flight data per hour of compute, and grades the calibration and
+// the model against the archive's truth (the preset's knots at the truth
+// increment's value there, stages/truth_at_knot.h); exit 1 if a stage failed.
 //   bench_pipeline --maneuvers 100
 //   bench_pipeline --maneuvers 1000 --work /tmp/aeroid-bench-pipeline --keep
 //   bench_pipeline --maneuvers 30 --set structure.time_budget_s=60
@@ -372,13 +373,18 @@ int main(int argc, char** argv) {
       std::printf("validate / estimate: %.3f of the wall time, %.3f of the CPU time (issue 14: "
                   "< 0.1)\n",
                   v->wall_s / e->wall_s, (v->user_s + v->sys_s) / (e->user_s + e->sys_s));
-    // The calibration against the archive's truth (the model's terms are not
-    // the truth increment's, so only the instrument parameters are graded).
+    // The calibration and the model against the archive's truth; the
+    // preset's knots against the truth increment's value at each.
+    const std::string truth = (w / "archive" / "truth").string();
     if (find(recalibrate ? "recalibrate" : "kinematic"))
-      std::printf("\n%s", GradingReport("calibration",
-                                        GradeCalibrationAgainstTruth(calibration,
-                                                                     (w / "archive" / "truth").string()))
-                              .c_str());
+      std::printf("\n%s",
+                  GradingReport("calibration", GradeCalibrationAgainstTruth(calibration, truth))
+                      .c_str());
+    if (find(recalibrate ? "reestimate" : "estimate")) {
+      std::vector<std::string> no_truth;
+      const std::vector<GradedEstimate> g = GradeModelAgainstTruth(model, truth, calibration, &no_truth);
+      std::printf("\n%s", GradingReport("model", g, no_truth).c_str());
+    }
     if (!ok) std::printf("a stage FAILED: see its log in %s\n", w.c_str());
     if (!keep) fs::remove_all(w);
     return ok ? 0 : 1;

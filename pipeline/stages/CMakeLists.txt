@@ -19,6 +19,7 @@ add_library(aeroid_stages
   structure_linearise.cc
   structure_report.cc
   truth_grading.cc
+  truth_at_knot.cc
   validate.cc
   validate_artifact.cc
   validate_assemble.cc

@@ -14,6 +14,7 @@
 #include "estimation/model_artifact.h"
 #include "io/options_toml.h"
 #include "model/model_structure.h"
+#include "stages/truth_at_knot.h"
 
 namespace aeroid {
 namespace {
@@ -65,6 +66,7 @@ std::vector<GradedEstimate> GradeModelAgainstTruth(const std::string& model_arti
   const IncrementModel truth_model =
       LoadModelStructure((fs::path(truth_dir) / "increment.toml").string());
   const ModelArtifact model = ReadModelArtifact(model_artifact);
+  std::optional<IncrementModel> identified;  // read when a knot needs it
   std::optional<Calibration> cal;
   if (!calibration_artifact.empty()) cal = ReadCalibrationArtifact(calibration_artifact);
   // The calibration's name of a channel's bias and scale factor (b_V, k_alpha).
@@ -96,12 +98,21 @@ std::vector<GradedEstimate> GradeModelAgainstTruth(const std::string& model_arti
     else if (auto p = truth_model.FindParameter(g.name))
       g.truth = truth_model.parameter_values()[*p];
     else if (increment) {
-      if (std::find(truth_coefficients.begin(), truth_coefficients.end(), coefficient_of(g.name)) !=
+      if (std::find(truth_coefficients.begin(), truth_coefficients.end(), coefficient_of(g.name)) ==
           truth_coefficients.end()) {
-        if (no_truth) no_truth->push_back(g.name);
-        continue;
+        g.truth = 0.0;  // the truth has no increment of this coefficient
+      } else {
+        if (!identified) identified = LoadModelStructureString(model.structure_toml, model_artifact);
+        const auto j_id = identified->FindParameter(g.name);
+        const std::optional<double> t =
+            j_id ? TruthAtKnot(*identified, *j_id, truth_model, nullptr) : std::nullopt;
+        if (!t) {
+          if (no_truth) no_truth->push_back(g.name);
+          continue;
+        }
+        g.truth = *t;
+        g.at_knot = true;
       }
-      g.truth = 0.0;  // the truth has no increment of this coefficient
     } else if (g.name.rfind("bias.", 0) == 0) {
       const std::string channel = g.name.substr(5);
       g.truth = (truth["bias"][channel].value<double>().value_or(0.0) - calibrated("b_", channel)) /
@@ -144,13 +155,14 @@ std::string GradingReport(const std::string& title, const std::vector<GradedEsti
                           const std::vector<std::string>& no_truth) {
   std::string s = fmt::format("{} against the archive's truth:\n  {:<24} {:>12} {:>13}   {:<10} {:>8}\n",
                               title, "estimate", "truth", "identified", "bound", "off by");
-  int within2 = 0, within3 = 0, flagged = 0, sensitive = 0;
+  int within2 = 0, within3 = 0, flagged = 0, sensitive = 0, at_knot = 0;
   for (const GradedEstimate& g : graded) {
     const double off = g.off_by();
     within2 += off <= 2.0;
     within3 += off <= 3.0;
     flagged += g.flagged;
     sensitive += g.tau_sensitive;
+    at_knot += g.at_knot;
     s += fmt::format("  {:<24} {:>12.6g} {:>13.6g} +- {:<10.3g} {:>7.1f}{}{}{}\n", g.name,
                      g.truth, g.value, g.bound(), off, off > 3.0 ? "  <-- outside 3 bounds" : "",
                      g.flagged ? " (flagged BIASED by the stage)" : "",
@@ -168,10 +180,15 @@ std::string GradingReport(const std::string& title, const std::vector<GradedEsti
         "  {} of them tau-sensitive: the stage saw them move by more than their bound between "
         "its last two tau cases (their bounds may be too small)\n",
         sensitive);
+  if (at_knot > 0)
+    s += fmt::format(
+        "  {} of them of another basis than the truth increment's, graded against its value at "
+        "their knot (the truth's terms of the same coefficient and multiplier there)\n",
+        at_knot);
   if (!no_truth.empty()) {
     s += fmt::format(
-        "  {} not graded: the truth increment has terms of their coefficients, but not these "
-        "(a model structure of another basis):",
+        "  {} not graded: of another basis than the truth increment's, and not comparable at "
+        "their knot (truth_at_knot.h says when):",
         no_truth.size());
     for (size_t i = 0; i < no_truth.size() && i < 8; ++i) s += (i ? ", " : " ") + no_truth[i];
     if (no_truth.size() > 8) s += fmt::format(" and {} more", no_truth.size() - 8);

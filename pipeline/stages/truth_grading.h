@@ -20,6 +20,9 @@ struct GradedEstimate {
   // The estimate stage found it tau-sensitive (moved by more than its bound
   // between the schedule's last two cases): its bound may be too small.
   bool tau_sensitive = false;
+  // Its truth is the truth increment's value at its knot (truth_at_knot.h): a
+  // parameter of another basis than the truth's.
+  bool at_knot = false;
   // The bound a user compares with: the coloured one when there is one.
   double bound() const { return bound_colored > 0.0 ? bound_colored : bound_white; }
   double off_by() const;  // |value - truth| / bound
@@ -32,11 +35,12 @@ struct GradedEstimate {
 // (b_true - b_cal) / (1 + k_cal), so `calibration_artifact` should be that
 // calibration (empty = none was applied: the true bias). InputError for
 // unreadable files.
-// An increment parameter has a truth only if the truth increment has it by
-// name, or has no term at all for its coefficient (then the truth is 0). A
-// parameter of another basis (a model structure that is not the truth's:
-// CL.alpha_mach[0,2] against a truth in CL.alpha) has no truth to compare
-// with; it is left out and its name goes to `no_truth`, if given.
+// An increment parameter's truth is the truth increment's parameter of its
+// name, or 0 when the truth has no term of its coefficient, or else the truth
+// increment's value at its knot (truth_at_knot.h: CL.alpha_mach[2,3] against
+// the truth's CL.alpha spline at that knot's alpha). One that has none of
+// these (truth_at_knot.h says when) is left out, its name going to
+// `no_truth`, if given.
 std::vector<GradedEstimate> GradeModelAgainstTruth(const std::string& model_artifact,
                                                    const std::string& truth_dir,
                                                    const std::string& calibration_artifact = "",
