@@ -36,6 +36,7 @@ class NullCoefficientModel final : public CoefficientModel {
   void EvaluateWithJacobian(const double*, double* out, double*) const override {
     std::fill(out, out + 6, 0.0);
   }
+  bool IsIdenticallyZero() const override { return true; }
 };
 
 struct Reader {

@@ -37,6 +37,10 @@ class CoefficientModel {
   // forms the whole Jacobian and picks; a model can do less work.
   virtual void EvaluateWithJacobianOf(const double* inputs, double* outputs, const int* wanted,
                                       int num_wanted, double* jacobian_row_major) const;
+  // True only for a model whose every output is 0 at every input (the null
+  // baseline): the equations of motion then skip evaluating it, which gives
+  // the same sums (adding +0 to a sum that starts at +0 changes no bit).
+  virtual bool IsIdenticallyZero() const { return false; }
 };
 
 }  // namespace aeroid

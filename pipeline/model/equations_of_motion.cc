@@ -97,8 +97,12 @@ void Derivative(const Aircraft& ac, const T* x, const T* u, const T& ke, const T
   const Eigen::Matrix<T, 3, 3> body_from_stab =
       stability ? Eigen::Matrix<T, 3, 3>(StabilityFromBody(alpha).transpose())
                 : Eigen::Matrix<T, 3, 3>::Identity();
-  EvaluateBound(ac.baseline, fc, u, cb.data());
-  ToBodyAxes(ac.baseline_axes, body_from_stab, cb.data());
+  if (ac.baseline.bound() && ac.baseline.model->IsIdenticallyZero()) {
+    cb.fill(T(0.0));  // a null baseline: nothing to evaluate or turn
+  } else {
+    EvaluateBound(ac.baseline, fc, u, cb.data());
+    ToBodyAxes(ac.baseline_axes, body_from_stab, cb.data());
+  }
   if (ac.increment.bound()) {
     std::array<T, 6> ci;
     EvaluateBound(ac.increment, fc, u, ci.data());

@@ -297,7 +297,10 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
     if (axes == CoefficientAxes::kStability) StabilityToBody(alpha, c.data(), d);
     add(c);
   };
-  if (ac.baseline.bound()) add_model(ac.baseline, ac.baseline_axes);
+  // A null baseline adds nothing (and +0 to the sums, so skipping it keeps
+  // every bit).
+  if (ac.baseline.bound() && !ac.baseline.model->IsIdenticallyZero())
+    add_model(ac.baseline, ac.baseline_axes);
   if (increment) {
     Eigen::Matrix<double, 6, 1> ci;
     increment->Evaluate(fc, u, &ci, first ? &dcb_dfc : &part);

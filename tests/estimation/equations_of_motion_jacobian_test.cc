@@ -10,8 +10,11 @@
 // temperature, the atmosphere's density, an inclined thrust line and a
 // moment reference away from the CG; the increment bound into the aircraft
 // and evaluated by the filter's IncrementAtPoint.
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fstream>
+#include <memory>
 #include <random>
 #include <string>
 
@@ -214,6 +217,72 @@ TEST(ClosedFormStateJacobian, MatchesCentralDifferencesOfTheStateDerivative) {
       }
     }
   }
+}
+
+// A zero baseline that does not say so (CoefficientModel::IsIdenticallyZero
+// false): the equations evaluate it as any model.
+class UnflaggedZeroModel final : public CoefficientModel {
+ public:
+  int num_inputs() const override { return 0; }
+  int num_outputs() const override { return 6; }
+  int InputIndex(const std::string&) const override { return -1; }
+  int OutputIndex(const std::string& name) const override {
+    static const char* kNames[6] = {"CX", "CY", "CZ", "Cl", "Cm", "Cn"};
+    for (int i = 0; i < 6; ++i)
+      if (name == kNames[i]) return i;
+    return -1;
+  }
+  std::vector<std::string> input_names() const override { return {}; }
+  std::string source() const override { return "unflagged zero baseline"; }
+  void Evaluate(const double*, double* out) const override { std::fill(out, out + 6, 0.0); }
+  void EvaluateWithJacobian(const double*, double* out, double*) const override {
+    std::fill(out, out + 6, 0.0);
+  }
+};
+
+template <typename M>
+bool SameBits(const M& a, const M& b) {
+  return std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+}
+
+TEST(ClosedFormStateJacobian, SkipsTheNullBaselineWithTheBitsOfEvaluatingIt) {
+  std::mt19937 rng(5);
+  int points = 0;
+  for (const Variant& v : {kVariants[0], kVariants[5]}) {
+    AircraftCase s;
+    MakeSetup("hfb320.toml", "hfb320_linear_textbook_start.toml", 106.0, v, &rng, &s);
+    ASSERT_TRUE(s.aircraft.baseline.model->IsIdenticallyZero());
+    Aircraft evaluated = s.aircraft;
+    evaluated.baseline = BindModel(std::make_shared<UnflaggedZeroModel>(), {},
+                                   {"CX", "CY", "CZ", "Cl", "Cm", "Cn"}, "test", &evaluated);
+    ASSERT_FALSE(evaluated.baseline.model->IsIdenticallyZero());
+    IncrementAtPoint skipped_point(s.aircraft, s.model, s.theta);
+    IncrementAtPoint evaluated_point(evaluated, s.model, s.theta);
+    for (int trial = 0; trial < 50; ++trial, ++points) {
+      StateVector x;
+      InputVector u;
+      RandomPoint(s, &rng, &x, &u);
+      const std::string where = v.name + ", trial " + std::to_string(trial);
+      EXPECT_TRUE(SameBits(StateDerivative(s.aircraft, x, u), StateDerivative(evaluated, x, u)))
+          << where;
+      for (bool hook : {false, true}) {
+        StateJacobian a, b;
+        DynamicsOutputs oa, ob;
+        const StateVector xa = StateDerivativeWithStateJacobian(
+            s.aircraft, x, u, &a, &oa, hook ? &skipped_point : nullptr);
+        const StateVector xb = StateDerivativeWithStateJacobian(
+            evaluated, x, u, &b, &ob, hook ? &evaluated_point : nullptr);
+        const std::string w = where + (hook ? " (IncrementAtPoint)" : " (bound increment)");
+        EXPECT_TRUE(SameBits(xa, xb)) << w;
+        EXPECT_TRUE(SameBits(a.d_state, b.d_state)) << w;
+        EXPECT_TRUE(SameBits(a.d_specific_force, b.d_specific_force)) << w;
+        EXPECT_TRUE(SameBits(a.d_engine_scale, b.d_engine_scale)) << w;
+        EXPECT_TRUE(SameBits(a.d_increment, b.d_increment)) << w;
+        EXPECT_TRUE(SameBits(oa.aero_coefficients_body, ob.aero_coefficients_body)) << w;
+      }
+    }
+  }
+  EXPECT_EQ(points, 100);
 }
 
 }  // namespace
