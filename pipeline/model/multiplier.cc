@@ -108,8 +108,8 @@ Multiplier Multiplier::Parse(std::string_view text, const ReferenceGeometry& geo
   return m;
 }
 
-double Multiplier::Evaluate(const IncrementVariables& v,
-                            std::array<double, kMaxFactors>* d_dfactor) const {
+double Multiplier::EvaluateProduct(const IncrementVariables& v,
+                                   std::array<double, kMaxFactors>* d_dfactor) const {
   std::array<double, kMaxFactors> term{};
   double value = scale_;
   for (int f = 0; f < count_; ++f) {

@@ -41,8 +41,18 @@ class Multiplier {
                           const std::string& where);
 
   // The multiplier's value; d_dfactor[f] = d value / d variable of factor f.
+  // A constant and a single variable to the first power (the linear
+  // derivatives' "alpha", "q*cbar/V0") are answered inline, with the bits
+  // of the general product: scale * x, and d = scale * 1 * 1.
   double Evaluate(const IncrementVariables& v,
-                  std::array<double, kMaxFactors>* d_dfactor = nullptr) const;
+                  std::array<double, kMaxFactors>* d_dfactor = nullptr) const {
+    if (count_ == 0) return scale_;
+    if (count_ == 1 && factors_[0].power == 1) {
+      if (d_dfactor) (*d_dfactor)[0] = scale_;
+      return scale_ * v[factors_[0].variable];
+    }
+    return EvaluateProduct(v, d_dfactor);
+  }
 
   double scale() const { return scale_; }
   int factor_count() const { return count_; }
@@ -52,6 +62,10 @@ class Multiplier {
   const std::string& text() const { return text_; }
 
  private:
+  // Evaluate's general form: any number of factors and powers.
+  double EvaluateProduct(const IncrementVariables& v,
+                         std::array<double, kMaxFactors>* d_dfactor) const;
+
   double scale_ = 1.0;
   int count_ = 0;
   std::array<MultiplierFactor, kMaxFactors> factors_{};

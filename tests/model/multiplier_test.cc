@@ -61,7 +61,8 @@ TEST(Multiplier, RejectsUnknownNamesBadPowersAndMissingConstantsNamingWhere) {
 TEST(Multiplier, DerivativesMatchCentralDifferences) {
   ReferenceGeometry g;
   g.span = 19.5;
-  for (const char* text : {"beta^2", "qbar*delta_a/1e4", "alpha^3*b*mach^-2", "gear*beta"}) {
+  for (const char* text :
+       {"beta^2", "qbar*delta_a/1e4", "alpha^3*b*mach^-2", "gear*beta", "alpha", "q*b/2"}) {
     const Multiplier m = Multiplier::Parse(text, g, "t");
     const IncrementVariables v0 = SomeVariables();
     std::array<double, Multiplier::kMaxFactors> d;
@@ -78,6 +79,32 @@ TEST(Multiplier, DerivativesMatchCentralDifferences) {
       exact(0, static_cast<int>(m.factor(i).variable)) = d[i];
     EXPECT_LT(MaxRelativeError(exact, numeric), 1e-8) << text;
   }
+}
+
+// Evaluate answers a constant and a single first-power variable inline:
+// the bits of the general product (here "alpha*q" at q = cbar / V0, whose
+// value is (1 alpha) q and derivative 1 * 1 * 1 q).
+TEST(Multiplier, SingleFirstPowerFormHasTheBitsOfTheGeneralProduct) {
+  ReferenceGeometry g;
+  g.chord = 1.215;
+  g.reference_speed = 104.67;
+  const Multiplier one = Multiplier::Parse("alpha*cbar/V0", g, "t");
+  const Multiplier product = Multiplier::Parse("alpha*q", g, "t");
+  ASSERT_EQ(one.factor_count(), 1);
+  ASSERT_EQ(product.factor_count(), 2);
+  ASSERT_EQ(product.factor(0).variable, V::kAlpha);
+  IncrementVariables v = SomeVariables();
+  v[V::kQ] = one.scale();
+  std::array<double, Multiplier::kMaxFactors> d_one, d_product;
+  for (double alpha : {0.111685, -0.3, 0.0, 1e-300}) {
+    v[V::kAlpha] = alpha;
+    EXPECT_EQ(one.Evaluate(v, &d_one), product.Evaluate(v, &d_product)) << alpha;
+    EXPECT_EQ(one.Evaluate(v), product.Evaluate(v)) << alpha;
+    EXPECT_EQ(d_one[0], d_product[0]) << alpha;  // d / d alpha
+  }
+  const Multiplier constant = Multiplier::Parse("cbar/V0", g, "t");
+  EXPECT_EQ(constant.factor_count(), 0);
+  EXPECT_EQ(constant.Evaluate(v, &d_one), constant.scale());
 }
 
 TEST(Multiplier, DerivativeIsRightAtAZeroVariable) {
