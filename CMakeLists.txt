@@ -115,6 +115,7 @@ find_package(tomlplusplus REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 find_package(pugixml REQUIRED)
 include(cmake/static_link.cmake)
+include(cmake/string_ops.cmake)
 
 # Version string: project version plus the git commit, baked in at configure time.
 execute_process(COMMAND git describe --always --dirty --tags

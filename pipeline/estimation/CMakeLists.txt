@@ -38,4 +38,5 @@ add_library(aeroid_estimation
   validation_metrics.cc
 )
 target_link_libraries(aeroid_estimation PUBLIC aeroid_model aeroid_io aeroid_core)
+aeroid_inline_string_ops(aeroid_estimation)  # cmake/string_ops.cmake
 target_link_libraries(aeroid_estimation PRIVATE Ceres::ceres)  # Jet autodiff in the aerodynamic-mode outputs

@@ -32,4 +32,5 @@ add_library(aeroid_model
   natural_cubic_spline.cc
 )
 target_link_libraries(aeroid_model PUBLIC aeroid_core aeroid_io PRIVATE pugixml::pugixml)
+aeroid_inline_string_ops(aeroid_model)  # cmake/string_ops.cmake
 target_link_libraries(aeroid_model PRIVATE Ceres::ceres)  # Jet autodiff of the 6-DOF equations
