@@ -283,6 +283,11 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
         static_cast<int>(model.parameter_coefficient(columns.increment_parameters[c]));
     coefficient_used[column_coefficient[c]] = true;
   }
+  // The increment columns in runs of one coefficient each (slot = the
+  // Coefficient), and their parameter gradients at the current point.
+  const std::vector<Rk4Transition::ColumnRun> coefficient_runs =
+      Rk4Transition::RunsOf(column_coefficient);
+  std::vector<double> column_gradient(ninc);
   // RK4 with many columns propagates its sensitivities by the step's
   // transition (rk4_transition.h): the stages on |L| + 4 nd columns, then
   // one product with S, instead of four products with S of nc columns. Its
@@ -368,17 +373,29 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
     } else {
       SparseTimes(jac.d_state, s, sdot);
     }
+    // The increment columns, g_c d_stab(:, coefficient of c), row by row
+    // over the runs of columns of one coefficient (contiguous in the
+    // row-major rates), skipping the rows where d_stab is zero: the rates
+    // come from SparseTimes, whose zeros are +0, so a skipped +-0 would
+    // have changed no bit (nor would the columns with g_c = 0 skipped
+    // before). Down the strided columns this was a third of the lambda.
     const bool rates_only = stage >= 0;
-    for (int c = 0; c < ninc; ++c) {
-      const double g = eval.d_coefficient_d_parameter[columns.increment_parameters[c]];
-      if (g == 0.0) continue;
-      const int coef = column_coefficient[c];
-      if (!rates_only)
-        sdot->col(c) += g * d_stab.block<kStateSize, 1>(0, coef);
-      else if (accel && rate_rows)
-        sdot->col(c).segment<3>(kStateP) += g * d_stab.block<3, 1>(kStateP, coef);
-      if (accel) dy_accel.col(c) += g * d_stab.block<3, 1>(kStateSize, coef);
+    double* __restrict gc = column_gradient.data();
+    for (int c = 0; c < ninc; ++c)
+      gc[c] = eval.d_coefficient_d_parameter[columns.increment_parameters[c]];
+    auto add_increment_columns = [&](int stab_row, double* __restrict o) {
+      for (const Rk4Transition::ColumnRun& run : coefficient_runs) {
+        const double d = d_stab(stab_row, run.slot);
+        if (d == 0.0) continue;
+        for (int c = run.first; c < run.end; ++c) o[c] += gc[c] * d;
+      }
+    };
+    if (!rates_only || (accel && rate_rows)) {
+      const int first = rates_only ? kStateP : 0, end = rates_only ? kStateP + 3 : kStateSize;
+      for (int r = first; r < end; ++r) add_increment_columns(r, sdot->row(r).data());
     }
+    if (accel)
+      for (int r = 0; r < 3; ++r) add_increment_columns(kStateSize + r, dy_accel.row(r).data());
     if (columns.engine_scale) {
       if (!rates_only)
         sdot->col(col_ke) += jac.d_engine_scale.head<kStateSize>();
