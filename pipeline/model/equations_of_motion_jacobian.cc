@@ -218,14 +218,8 @@ void StabilityToBody(double alpha, double* c, Eigen::Matrix<double, 6, kFlightVa
 Eigen::Matrix<double, 6, kStateSize> ChainToState(
     const Eigen::Matrix<double, 6, kFlightVariableCount>& d_flight, const FlightJacobian& dfc) {
   Eigen::Matrix<double, 6, kStateSize> out = Eigen::Matrix<double, 6, kStateSize>::Zero();
-  constexpr double kZero = Eigen::NumTraits<double>::dummy_precision();  // isZero()'s bound
   for (int j = 0; j < kFlightVariableCount; ++j) {
-    // d_flight.col(j).isZero() (every |entry| <= kZero) without a branch
-    // per entry: a dozen of the 15 columns are zero, each tested in full.
-    const double* dj = d_flight.col(j).data();
-    bool zero = true;
-    for (int i = 0; i < 6; ++i) zero &= std::abs(dj[i]) <= kZero;
-    if (zero) continue;
+    if (d_flight.col(j).isZero()) continue;
     for (int k = 0; k < kStateSize; ++k)
       if (dfc(j, k) != 0.0) out.col(k) += d_flight.col(j) * dfc(j, k);
   }
