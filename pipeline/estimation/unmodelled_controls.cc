@@ -61,7 +61,7 @@ std::string UnmodelledControlsNote(const std::vector<UnmodelledControl>& control
   for (const UnmodelledControl& c : controls) {
     const bool angle = c.channel != "gear";
     const std::string moves = fmt::format(
-        "moves in {} of {} maneuvers (by up to {:.3g}{})", c.maneuvers_moving,
+        "moves in {} of {} maneuvers, by up to {:.3g}{}", c.maneuvers_moving,
         c.maneuvers_with_channel, angle ? c.largest_span * 180.0 / M_PI : c.largest_span,
         angle ? " deg" : "");
     if (c.in_apriori) {
@@ -69,7 +69,7 @@ std::string UnmodelledControlsNote(const std::vector<UnmodelledControl>& control
       continue;
     }
     s += fmt::format(
-        "{}UNMODELLED: {} {}, and neither the a priori model nor any increment term uses it: "
+        "{}UNMODELLED: {} {}; neither the a priori model nor any increment term uses it: "
         "what it does to the aircraft goes into the other estimates, and their bounds do not "
         "cover that. Add a term with multiplier = \"{}\" (e.g. on CD, CL and Cm) to the "
         "structure\n",

@@ -72,12 +72,12 @@ TEST(UnmodelledControls, NamesAMovingControlThatNoTermUsesAndSaysWhetherTheAprio
   EXPECT_NEAR(found[1].largest_span, 60.0 * M_PI / 180.0, 1e-12);
 
   const std::string note = UnmodelledControlsNote(found, "  ");
-  EXPECT_NE(note.find("  UNMODELLED: delta_sb moves in 1 of 2 maneuvers (by up to 60 deg)"),
+  EXPECT_NE(note.find("  UNMODELLED: delta_sb moves in 1 of 2 maneuvers, by up to 60 deg;"),
             std::string::npos)
       << note;
   EXPECT_NE(note.find("multiplier = \"delta_sb\""), std::string::npos) << note;
   EXPECT_NE(note.find("taken as exact from the a priori model (no increment term): delta_a "
-                      "(moves in 2 of 2 maneuvers (by up to 10 deg))"),
+                      "(moves in 2 of 2 maneuvers, by up to 10 deg)"),
             std::string::npos)
       << note;
   EXPECT_EQ(note.find("UNMODELLED: delta_a"), std::string::npos) << note;
