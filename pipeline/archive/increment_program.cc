@@ -100,16 +100,7 @@ class Builder {
     return "sum_" + std::string(CoefficientName(static_cast<Coefficient>(c)));
   }
 
-  bool Uses(V derived) const {
-    for (int t = 0; t < model_.term_count(); ++t) {
-      const IncrementTermSpec& term = model_.term(t);
-      for (const SplineInput& in : term.inputs)
-        if (in.variable == derived) return true;
-      for (int f = 0; f < term.multiplier.factor_count(); ++f)
-        if (term.multiplier.factor(f).variable == derived) return true;
-    }
-    return false;
-  }
+  bool Uses(V derived) const { return model_.UsesVariable(derived); }
 
   // The name a term reads a variable by: mach is the frozen one under a switch.
   std::string Ref(V v) const {

@@ -7,20 +7,6 @@
 #include <fmt/format.h>
 
 namespace aeroid {
-namespace {
-
-bool UsesVariable(const IncrementModel& model, IncrementVariable v) {
-  for (int t = 0; t < model.term_count(); ++t) {
-    const IncrementTermSpec& term = model.term(t);
-    for (const SplineInput& in : term.inputs)
-      if (in.variable == v) return true;
-    for (int f = 0; f < term.multiplier.factor_count(); ++f)
-      if (term.multiplier.factor(f).variable == v) return true;
-  }
-  return false;
-}
-
-}  // namespace
 
 std::vector<UnmodelledControl> FindUnmodelledControls(const IncrementModel& model,
                                                       const Aircraft& apriori,
@@ -30,7 +16,7 @@ std::vector<UnmodelledControl> FindUnmodelledControls(const IncrementModel& mode
     // The controls: bound to the channel of their name (increment_binding.cc).
     if (info.derived || static_cast<int>(info.id) <= static_cast<int>(IncrementVariable::kR))
       continue;
-    if (UsesVariable(model, info.id)) continue;
+    if (model.UsesVariable(info.id)) continue;
     const std::string name(info.name);
     UnmodelledControl c;
     c.channel = name;

@@ -138,6 +138,16 @@ bool IncrementModel::Active(Regime r, bool low) const {
   return r == Regime::kAll || (r == Regime::kLow) == low;
 }
 
+bool IncrementModel::UsesVariable(IncrementVariable v) const {
+  for (const IncrementTermSpec& term : spec_.terms) {
+    for (const SplineInput& in : term.inputs)
+      if (in.variable == v) return true;
+    for (int f = 0; f < term.multiplier.factor_count(); ++f)
+      if (term.multiplier.factor(f).variable == v) return true;
+  }
+  return false;
+}
+
 int IncrementModel::ParameterCount(Coefficient c, Regime regime) const {
   int n = 0;
   for (int t = 0; t < term_count(); ++t) {

@@ -121,6 +121,8 @@ class IncrementModel {
   // kAll counts every term, kHigh those of the high-Mach form, kLow those of
   // the low-Mach form).
   int ParameterCount(Coefficient c, Regime regime = Regime::kAll) const;
+  // Whether some term reads `v`, as a spline input or a multiplier factor.
+  bool UsesVariable(IncrementVariable v) const;
 
   // Current values (initially the spec's `initial`); the estimator passes
   // its own trial vectors to Evaluate and stores results here.
