@@ -39,12 +39,21 @@ int StateOrThrow(const std::string& name, const std::string& where) {
   return *s;
 }
 
-// 0, 1, 2 for the delayed air-data channels airspeed, alpha, beta; else -1.
+// 0, 1, 2 for the delayed air-data channels airspeed, alpha, beta,
+// kTiedAirDataDelay for "air_data" (one delay of all three); else -1.
 int AirDataDelayChannel(const std::string& name) {
   if (name == "airspeed") return 0;
   if (name == "alpha") return 1;
   if (name == "beta") return 2;
+  if (name == "air_data") return kTiedAirDataDelay;
   return -1;
+}
+
+// The name of a delay column's estimate: "delay.alpha", "delay.air_data".
+std::string DelayEstimateName(int column_channel) {
+  return column_channel == kTiedAirDataDelay
+             ? std::string("delay.air_data")
+             : "delay." + std::string(AeroOutputChannel(static_cast<AeroOutput>(column_channel)));
 }
 
 // The residual layout for the statistics: `fitted` channels per sample, and
@@ -69,7 +78,13 @@ void ValidateAeroProblemConfig(const AeroProblemConfig& config, const std::strin
   for (const auto& o : config.instrument_delays)
     if (AirDataDelayChannel(o) < 0)
       throw InputError(where + ": instrument_delays", "'" + o + "' has no modelled delay",
-                       "Give airspeed, alpha or beta");
+                       "Give airspeed, alpha or beta, or air_data alone (one delay of all three)");
+  if (config.instrument_delays.size() > 1 &&
+      std::find(config.instrument_delays.begin(), config.instrument_delays.end(), "air_data") !=
+          config.instrument_delays.end())
+    throw InputError(where + ": instrument_delays",
+                     "air_data is one delay of airspeed, alpha and beta together",
+                     "Give air_data alone, or the channels' delays one by one");
   for (const auto& s : config.initial_states) StateOrThrow(s, where + ": initial_states");
   for (const auto& s : config.clamped_states) StateOrThrow(s, where + ": clamped_states");
   if (!(config.velocity_tau_s > 0.0))
@@ -312,17 +327,22 @@ bool AeroProblem::RunFilter(const FilterData& d_in, const Eigen::VectorXd& globa
     delayed = d_in;
     const int first = columns_.first_global_delay();
     for (size_t c = 0; c < columns_.global_air_data_delays.size(); ++c)
-      delayed.sensors.air_data_delay_s[columns_.global_air_data_delays[c]] =
-          std::max(0.0, global[first + c]);
+      for (int channel = 0; channel < 3; ++channel)
+        if (DelayColumnCovers(columns_.global_air_data_delays[c], channel))
+          delayed.sensors.air_data_delay_s[channel] = std::max(0.0, global[first + c]);
     delayed.to_cg = MeasurementToCgCorrection(delayed.measured, delayed.dt, delayed.sensors);
     delayed.to_cg_delay_rate.clear();
     if (want_jacobians) {
       constexpr double kStep = 1e-7;  // s
-      for (int channel : columns_.global_air_data_delays) {
+      for (int column_channel : columns_.global_air_data_delays) {
         AeroSensors up = delayed.sensors, down = delayed.sensors;
-        up.air_data_delay_s[channel] += kStep;
-        down.air_data_delay_s[channel] = std::max(0.0, down.air_data_delay_s[channel] - kStep);
-        const double h = up.air_data_delay_s[channel] - down.air_data_delay_s[channel];
+        double h = 0.0;  // the same for every channel a tied delay covers
+        for (int channel = 0; channel < 3; ++channel) {
+          if (!DelayColumnCovers(column_channel, channel)) continue;
+          up.air_data_delay_s[channel] += kStep;
+          down.air_data_delay_s[channel] = std::max(0.0, down.air_data_delay_s[channel] - kStep);
+          h = up.air_data_delay_s[channel] - down.air_data_delay_s[channel];
+        }
         delayed.to_cg_delay_rate.push_back(
             (MeasurementToCgCorrection(delayed.measured, delayed.dt, up) -
              MeasurementToCgCorrection(delayed.measured, delayed.dt, down)) /
@@ -532,8 +552,12 @@ MultiManeuverEstimate AeroProblem::InitialEstimate() const {
     reach = std::min(reach, (AirDataDelayLine::kMaxSamples - 1) * d.dt);
   for (size_t c = 0; c < columns_.global_air_data_delays.size(); ++c) {
     const int j = columns_.first_global_delay() + static_cast<int>(c);
-    e.global[j] = std::clamp(air_data_delay_start_s_[columns_.global_air_data_delays[c]], 0.0,
-                             reach);
+    // A tied delay starts from the largest of its channels' starts.
+    double start = 0.0;
+    for (int channel = 0; channel < 3; ++channel)
+      if (DelayColumnCovers(columns_.global_air_data_delays[c], channel))
+        start = std::max(start, air_data_delay_start_s_[channel]);
+    e.global[j] = std::clamp(start, 0.0, reach);
     e.global_lower[j] = 0.0;
     e.global_upper[j] = reach;
   }
@@ -547,8 +571,7 @@ std::vector<std::string> AeroProblem::GlobalNames() const {
   if (columns_.engine_scale) names.push_back("K_e");
   for (AeroOutput o : columns_.global_output_biases)
     names.push_back("bias." + std::string(AeroOutputChannel(o)));
-  for (int c : columns_.global_air_data_delays)
-    names.push_back("delay." + std::string(AeroOutputChannel(static_cast<AeroOutput>(c))));
+  for (int c : columns_.global_air_data_delays) names.push_back(DelayEstimateName(c));
   return names;
 }
 
@@ -683,11 +706,14 @@ std::vector<long> CountExcitingSamples(const AeroProblem& problem, int num_threa
         if (std::isfinite(d.measured(o, i))) ++count[cols.first_global_bias() + b];
     }
     // A delay, likewise by its channel's samples.
-    for (size_t c = 0; c < cols.global_air_data_delays.size(); ++c) {
-      const int o = cols.global_air_data_delays[c];
-      for (int i = 0; i < d.num_samples(); ++i)
-        if (std::isfinite(d.measured(o, i))) ++count[cols.first_global_delay() + c];
-    }
+    for (size_t c = 0; c < cols.global_air_data_delays.size(); ++c)
+      for (int i = 0; i < d.num_samples(); ++i) {
+        bool measured = false;
+        for (int o = 0; o < 3; ++o)
+          measured |= DelayColumnCovers(cols.global_air_data_delays[c], o) &&
+                      std::isfinite(d.measured(o, i));
+        if (measured) ++count[cols.first_global_delay() + c];
+      }
   });
   std::vector<long> total(ng, 0);
   for (const std::vector<long>& c : per)

@@ -437,10 +437,10 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
       const bool rates = want_jacobians && num_delays > 0;
       delay.Read(&h_value, &dy_state, rates ? &delay_rate : nullptr);
       if (rates)
-        for (size_t c = 0; c < num_delays; ++c) {
-          const int channel = columns.global_air_data_delays[c];
-          dy_state(channel, first_delay + c) += delay_rate[channel];
-        }
+        for (size_t c = 0; c < num_delays; ++c)
+          for (int channel = 0; channel < 3; ++channel)
+            if (DelayColumnCovers(columns.global_air_data_delays[c], channel))
+              dy_state(channel, first_delay + c) += delay_rate[channel];
     }
     yhat.head<kStateOutputCount>() = h_value + bias.head<kStateOutputCount>();
     // Update towards the measured state (none in pure output error).

@@ -114,12 +114,20 @@ struct FilterSettings {
 // its channel (the caller sets it): yhat = h(x(t - tau)) read from the
 // filter's history, x_meas advanced by tau (data.to_cg, its derivative
 // data.to_cg_delay_rate).
+// A delay column of all three air-data channels: one latency of the air-data
+// system (FilterColumns::global_air_data_delays).
+inline constexpr int kTiedAirDataDelay = 3;
+inline bool DelayColumnCovers(int column_channel, int channel) {
+  return column_channel == channel || column_channel == kTiedAirDataDelay;
+}
+
 struct FilterColumns {
   std::vector<int> increment_parameters;  // indices into the model's parameters
   bool engine_scale = false;
   std::vector<AeroOutput> global_output_biases;  // per global column, after K_e
-  // Air-data delays estimated (0 airspeed, 1 alpha, 2 beta), per global
-  // column after the biases.
+  // Air-data delays estimated (0 airspeed, 1 alpha, 2 beta, or
+  // kTiedAirDataDelay: one delay of all three), per global column after the
+  // biases.
   std::vector<int> global_air_data_delays;
   std::vector<int> initial_states;        // StateIndex per column
   std::vector<AeroOutput> output_biases;  // per column

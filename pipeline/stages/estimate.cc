@@ -92,8 +92,13 @@ bool EstimateOptions::IsValid(std::string* error) const {
   if (noise_bias_pairs < 0 || noise_bias_pairs > 100)
     return fail("noise_bias_pairs must be in [0, 100]");
   for (const std::string& c : instrument_delays)
-    if (c != "airspeed" && c != "alpha" && c != "beta")
-      return fail("instrument_delays: '" + c + "' has no modelled delay (airspeed, alpha, beta)");
+    if (c != "airspeed" && c != "alpha" && c != "beta" && c != "air_data")
+      return fail("instrument_delays: '" + c +
+                  "' has no modelled delay (airspeed, alpha, beta, or air_data: one of all three)");
+  if (instrument_delays.size() > 1 && std::find(instrument_delays.begin(), instrument_delays.end(),
+                                                "air_data") != instrument_delays.end())
+    return fail("instrument_delays: air_data is one delay of all three air-data channels; give it "
+                "alone");
   if (!instrument_delays.empty() && sensor_model != "instruments")
     return fail("instrument_delays: the delays are modelled only with sensor_model = instruments");
   if (min_exciting_samples < 0) return fail("min_exciting_samples must be >= 0");

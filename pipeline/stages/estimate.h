@@ -98,7 +98,8 @@ struct EstimateOptions : AeroStageOptions {
       "");
     v("instrument_delays", instrument_delays,
       "air-data delays (airspeed, alpha, beta) estimated beside the aerodynamic parameters, "
-      "from the calibration's values; the kinematic mode takes them late in turbulence",
+      "from the calibration's values, or air_data alone: one delay of all three (one air-data "
+      "system's latency); the kinematic mode takes them late in turbulence",
       "");
     v("free", free_parameters, "increment parameters to estimate, [] = structure's", "");
     v("structure_selection", structure_selection,

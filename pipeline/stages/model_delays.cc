@@ -47,7 +47,8 @@ std::array<ModelAirDataDelay, 3> ModelAirDataDelays(const std::string& path) {
     d.channel = channels[c];
     if (o.air_data_delays_s.size() == 3) d.value = o.air_data_delays_s[c];
     for (size_t k = 0; k < a.estimate_names.size(); ++k) {
-      if (a.estimate_names[k] != "delay." + d.channel) continue;
+      if (a.estimate_names[k] != "delay." + d.channel && a.estimate_names[k] != "delay.air_data")
+        continue;
       d.estimated = true;
       d.value = a.estimate_values[k];
       d.crlb_white = a.crlb_white.size() > static_cast<int>(k) ? a.crlb_white[k] : 0.0;
