@@ -140,9 +140,9 @@ std::string KinematicSummary::Report(bool console) const {
          "rates) is correlated with the gust the vanes see, which the kinematic mode's gust "
          "states cannot model, so it takes the air data for late (demo's light turbulence: "
          "0.052 s for a true 0.04 s, 5 bounds); estimate them in the aerodynamic mode: "
-         "aeroid-estimate instrument_delays = [\"alpha\", \"beta\"], then calibrate again with "
-         "that model's delays held: aeroid-kinematic --delays_from_model MODEL (a workflow: "
-         "recalibrate = true)\n";
+         "aeroid-estimate instrument_delays = [\"alpha\", \"beta\"] (or [\"air_data\"]: one "
+         "delay of airspeed, alpha and beta), then calibrate again with that model's delays "
+         "held: aeroid-kinematic --delays_from_model MODEL (a workflow: recalibrate = true)\n";
   if (flagged.empty()) s += "flagged maneuvers: none\n";
   for (const auto& f : flagged) s += "flagged: " + f.item + ": " + f.reason + "\n";
   if (console && !outcome.ok())
