@@ -74,6 +74,26 @@ TEST_F(DelaysFromModel, ModelArtifactGivesTheDelaysItEstimatedAndThoseItHeld) {
   EXPECT_EQ(d[2].value, 0.0387);
 }
 
+TEST_F(DelaysFromModel, ATiedAirDataDelayIsEveryChannelsEstimateWithItsBounds) {
+  ModelArtifact a;
+  a.aircraft_name = "twin-jet";
+  a.estimate_names = {"delay.air_data"};
+  a.estimate_values = Eigen::VectorXd::Constant(1, 0.0417);
+  a.crlb_white = Eigen::VectorXd::Constant(1, 0.00015);
+  a.crlb_colored = Eigen::VectorXd::Constant(1, 0.0012);
+  EstimateOptions eo;
+  eo.instrument_delays = {"air_data"};
+  const std::string path = *dir_ + "/model_tied.h5";
+  WriteModelArtifact(path, a, Provenance{"estimate", {}, ResultOptions(OptionFields(eo))});
+  const std::array<ModelAirDataDelay, 3> d = ModelAirDataDelays(path);
+  for (const ModelAirDataDelay& x : d) {
+    EXPECT_TRUE(x.estimated) << x.channel;
+    EXPECT_EQ(x.value, 0.0417) << x.channel;
+    EXPECT_EQ(x.crlb_colored, 0.0012) << x.channel;
+    EXPECT_EQ(x.crlb_white, 0.00015) << x.channel;
+  }
+}
+
 TEST_F(DelaysFromModel, KinematicStageHoldsTheModelsDelaysWithItsBoundsAndNamesItAsAnInput) {
   const ProgressSink old = SetProgressSink({});
   KinematicOptions o;
