@@ -11,6 +11,7 @@
 #include <set>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "core/error.h"
 #include "core/progress.h"
@@ -165,10 +166,27 @@ EstimateSummary RunEstimate(const EstimateOptions& options, const Aircraft& airc
                                              in.calibration ? &*in.calibration : nullptr);
   for (EstimateWeight& w : s.weights)
     if (from_calibration.count(w.channel)) w.source = "calibration";
-  if (delays_from_zero)
+  if (delays_from_zero) {
     s.delay_start =
         "the calibration's were made in turbulence and are late: not used; those estimated "
         "start from 0, the others are held at 0";
+    // A held airspeed delay: neither mode identifies it in turbulence, and a
+    // real one biases the lift and drag (BENCHMARKS.md, "The lift and drag
+    // bias at scale: the airspeed delay").
+    const auto& d = run.instrument_delays;
+    const bool tied = std::find(d.begin(), d.end(), "air_data") != d.end();
+    std::vector<std::string> held;
+    for (const char* c : {"airspeed", "alpha", "beta"})
+      if (!tied && std::find(d.begin(), d.end(), c) == d.end()) held.push_back(c);
+    if (!held.empty())
+      s.delay_start += fmt::format(
+          "\n  HELD AT 0: the {} delay{}, which the data do not give here; a real one biases "
+          "the estimates beyond their bounds (0.04 s of airspeed delay put lift and drag 3 % low "
+          "at 15-25 deg on the demo's F-16): where the air data share one latency, estimate "
+          "instrument_delays = [\"air_data\"]; else give air_data_delays_s from a calm-air "
+          "calibration",
+          fmt::join(held, ", "), held.size() > 1 ? "s" : "");
+  }
   else if (in.calibration && !in.calibration->delays_model.empty())
     s.delay_start = "the calibration's, held there at the aerodynamic mode's of " +
                     std::filesystem::path(in.calibration->delays_model).filename().string() +

@@ -252,6 +252,46 @@ TEST(Estimate, WeighsChannelsByTheCalibrationsNoiseLevelsUnlessGiven) {
 
 // The a priori output-error cost printed 0 on a run whose a priori model
 // departed in every maneuver: the departed maneuvers were silently left out.
+// After a turbulent calibration whose delays the stage cannot use, a delay
+// it neither estimates nor ties is held at 0: the summary says which, and
+// what a real one does.
+TEST(Estimate, SaysWhichAirDataDelaysItHoldsAtZeroAfterATurbulentCalibration) {
+  const std::string dir = testing::ScratchDir();
+  const std::string structure = dir + "/structure.toml";
+  std::ofstream(structure) << testing_aero::kStructureToml;
+  EstimateOptions options;
+  options.structure = structure;
+  options.taus_s = {0.05};
+  options.max_iterations = 1;
+  options.num_threads = 2;
+  for (const Maneuver& m : testing_aero::SyntheticArchive(1, 6.0)) {
+    const std::string path = dir + "/" + m.info.id + ".h5";
+    WriteManeuverArtifact(path, m, Provenance{"test", {}, {}});
+    options.maneuvers.push_back(path);
+  }
+  Calibration cal;  // turbulent, its delays estimated: late, not used
+  cal.gust_rms = {0.8, 0.8, 0.8};
+  cal.gust_scale_length = 533.4;
+  for (const char* name : {"tau_V", "tau_alpha", "tau_beta"}) {
+    cal.free[FindKinematicGlobal(name)] = 1;
+    cal.value[FindKinematicGlobal(name)] = 0.06;
+  }
+  options.calibration = dir + "/calibration.h5";
+  WriteCalibrationArtifact(options.calibration, cal, Provenance{"test", {}, {}});
+  ASSERT_FALSE(AirDataDelaysTrusted(ReadCalibrationArtifact(options.calibration)));
+  options.instrument_delays = {"alpha", "beta"};
+  const std::string apart = RunEstimate(options, testing_aero::Baseline()).BriefReport();
+  EXPECT_NE(apart.find("HELD AT 0: the airspeed delay, which the data do not give here"),
+            std::string::npos)
+      << apart;
+  options.instrument_delays = {"air_data"};
+  const std::string tied = RunEstimate(options, testing_aero::Baseline()).BriefReport();
+  EXPECT_EQ(tied.find("HELD AT 0"), std::string::npos) << tied;
+  options.instrument_delays = {};
+  const std::string none = RunEstimate(options, testing_aero::Baseline()).BriefReport();
+  EXPECT_NE(none.find("HELD AT 0: the airspeed, alpha, beta delays"), std::string::npos) << none;
+}
+
 TEST(Estimate, ReportsAnAprioriModelThatDivergesInsteadOfACostOfZero) {
   const std::string dir = testing::ScratchDir();
   const std::string structure = dir + "/structure.toml";
