@@ -10,6 +10,7 @@
 #include "estimation/increment_binding.h"
 #include "estimation/increment_point.h"
 #include "estimation/rk4_transition.h"
+#include "estimation/sensitivity_product.h"
 #include "model/equations_of_motion.h"
 #include "model/frames.h"
 #include "model/increment_forces.h"
@@ -22,93 +23,7 @@ namespace {
 // Jacobians (nothing depends on north and east; a rate or attitude output
 // reads one state).
 using Sens = Sensitivities;
-
-// The products run on 4 doubles at a time where the processor has AVX2 (a
-// clone per instruction set, picked at load time); the arithmetic per
-// element is the same in every clone (no FMA, no reassociation).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define AEROID_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define AEROID_VECTOR_CLONES
-#endif
-
-// out = m * s over the non-zero entries of m and of s's rows (a
-// longitudinal case's lateral sensitivities stay zero), on the raw rows:
-// Eigen's dynamic-size row expressions cost more than the arithmetic of a
-// row of a dozen columns. Up to 16 columns the row length is a constant the
-// compiler unrolls, and each output row is summed in registers over the
-// row's non-zero entries in ascending order: the same sums, in the same
-// order, as adding into the stored row one entry at a time, which loaded
-// and stored the row again for every entry.
-// o = sum over t < np of as[t] * row ks[t] of s, kWidth columns.
-template <int kWidth>
-[[gnu::always_inline]] inline void SumRow(const std::array<int, kStateSize>& ks,
-                                          const std::array<double, kStateSize>& as, int np,
-                                          const Sens& s, double* __restrict o) {
-  double acc[kWidth];
-  for (int j = 0; j < kWidth; ++j) acc[j] = 0.0;
-  for (int t = 0; t < np; ++t) {
-    const double a = as[t];
-    const double* __restrict sk = s.row(ks[t]).data();
-    for (int j = 0; j < kWidth; ++j) acc[j] += a * sk[j];
-  }
-  for (int j = 0; j < kWidth; ++j) o[j] = acc[j];
-}
-
-template <int kCols, typename M, typename Out>
-AEROID_VECTOR_CLONES void SparseTimesOf(const M& m, const Sens& s, int nc, Out* out) {
-  const int n = kCols > 0 ? kCols : nc;
-  std::array<int, kStateSize> live;  // the rows of s with a non-zero
-  int num_live = 0;
-  for (int k = 0; k < kStateSize; ++k) {
-    const double* sk = s.row(k).data();
-    for (int c = 0; c < n; ++c)
-      if (sk[c] != 0.0) {
-        live[num_live++] = k;
-        break;
-      }
-  }
-  if constexpr (kCols == 0) {  // a long row: into the stored row, entry by entry
-    for (int r = 0; r < m.rows(); ++r) {
-      double* __restrict o = out->row(r).data();
-      for (int c = 0; c < n; ++c) o[c] = 0.0;
-      for (int t = 0; t < num_live; ++t) {
-        const int k = live[t];
-        const double a = m(r, k);
-        if (a == 0.0) continue;
-        const double* __restrict sk = s.row(k).data();
-        for (int c = 0; c < n; ++c) o[c] += a * sk[c];
-      }
-    }
-  } else {
-    std::array<int, kStateSize> ks;
-    std::array<double, kStateSize> as;
-    for (int r = 0; r < m.rows(); ++r) {
-      int np = 0;  // the row's non-zero entries on live rows of s
-      for (int t = 0; t < num_live; ++t) {
-        const double a = m(r, live[t]);
-        if (a == 0.0) continue;
-        ks[np] = live[t];
-        as[np++] = a;
-      }
-      SumRow<kCols>(ks, as, np, s, out->row(r).data());
-    }
-  }
-}
-
-// The kernels for 0 (any length) to 16 columns.
-template <typename M, typename Out, int... kN>
-constexpr auto SparseTimesKernels(std::integer_sequence<int, kN...>) {
-  return std::array{&SparseTimesOf<kN, M, Out>...};
-}
-
-template <typename M, typename Out>
-void SparseTimes(const M& m, const Sens& s, Out* out) {
-  static constexpr auto kKernels =
-      SparseTimesKernels<M, Out>(std::make_integer_sequence<int, 17>());
-  const int nc = static_cast<int>(s.cols());
-  kKernels[nc < static_cast<int>(kKernels.size()) ? nc : 0](m, s, nc, out);
-}
+using internal::SparseTimes;
 
 // RK4's sensitivities go by the step's transition (rk4_transition.h) from
 // this many columns on, for nd directions: per step the stagewise form

@@ -21,6 +21,7 @@ aeroid_add_test(aeroid_aero_test
   SOURCES simple_filter_test.cc tau_schedule_test.cc aero_sensors_test.cc textbook_outputs_test.cc
           textbook_model_test.cc instrument_bias_test.cc instrument_delay_test.cc input_noise_bounds_test.cc
           evaluation_memo_test.cc equations_of_motion_jacobian_test.cc rk4_transition_test.cc
+          sensitivity_product_test.cc
   LIBS aeroid_estimation aeroid_test_simulate)
 aeroid_add_test(aeroid_aero_initial_estimate_test
   SOURCES aero_initial_estimate_test.cc
