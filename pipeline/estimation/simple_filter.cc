@@ -34,6 +34,32 @@ using internal::SparseTimes;
 // (nd = 6) far fewer (BENCHMARKS.md, bench_estimate).
 int TransitionMinColumns(int nd) { return 2 * (Rk4Transition::kMaxLive + 2 * nd); }
 
+// The RK4 sensitivities' sums over the n entries of the row-major
+// matrices, element by element: the very operations of the Eigen
+// expressions they stand for (rk = a; m = s + h a; rk += w b; s += c (rk +
+// 1 b)), fused into one pass per stage and run 4 at a time where there is
+// AVX2.
+AEROID_VECTOR_CLONES void FirstStageSums(const double* __restrict s, const double* __restrict a,
+                                         double h, int n, double* __restrict rk,
+                                         double* __restrict m) {
+  for (int e = 0; e < n; ++e) {
+    rk[e] = a[e];
+    m[e] = s[e] + h * a[e];
+  }
+}
+AEROID_VECTOR_CLONES void MidStageSums(const double* __restrict s, const double* __restrict b,
+                                       double w, double h, int n, double* __restrict rk,
+                                       double* __restrict m) {
+  for (int e = 0; e < n; ++e) {
+    rk[e] = rk[e] + w * b[e];
+    m[e] = s[e] + h * b[e];
+  }
+}
+AEROID_VECTOR_CLONES void LastStageSums(const double* __restrict rk, const double* __restrict b,
+                                        double c, int n, double* __restrict s) {
+  for (int e = 0; e < n; ++e) s[e] = s[e] + c * (rk[e] + 1.0 * b[e]);
+}
+
 constexpr double kMinAirspeed = 1.0;     // m/s
 constexpr double kMaxAbsTheta = 1.5533;  // rad, 89 deg
 
@@ -446,7 +472,6 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
         // Jacobian stays exact for the discrete filter.
         const double h2 = 0.5 * data.dt;
         StateVector k_sum = xdot, k_stage;
-        if (want_jacobians && !use_transition) rk_sum = a_sens;
         if (settings.cubic_inputs && i >= 1 && i + 2 < n)
           u = (9.0 * (data.inputs.col(i) + data.inputs.col(i + 1)) - data.inputs.col(i - 1) -
                data.inputs.col(i + 2)) /
@@ -454,7 +479,6 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
         else
           u = 0.5 * (data.inputs.col(i) + data.inputs.col(i + 1));
         const StateVector* k_prev = &xdot;
-        const Sens* sk_prev = &a_sens;
         if (use_transition) {
           for (int stage = 1; stage <= 3; ++stage) {
             const double step = stage == 3 ? data.dt : h2;
@@ -474,24 +498,32 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
                            &s_next);
           sens.swap(s_next);
         } else {
+          // The sensitivities' sums of each stage in one pass over the
+          // entries: rk_sum = A1 S + B1 and S + h/2 K1 first, then per stage
+          // rk_sum += w K and the next stage's S + step K, and at the last
+          // S += dt/6 rk_sum.
+          const int ns = static_cast<int>(sens.size());
+          if (want_jacobians)
+            FirstStageSums(sens.data(), a_sens.data(), h2, ns, rk_sum.data(), s_mid.data());
           for (int stage = 1; stage <= 3; ++stage) {
             const double step = stage == 3 ? data.dt : h2;
             if (stage == 3) u = data.inputs.col(i + 1);
             x_mid = x + step * *k_prev;
-            // s_mid is formed before the stage overwrites b_sens, so the
-            // previous stage's rate is read in place.
-            if (want_jacobians) s_mid = sens + step * *sk_prev;
             if (StageDiverged(x_mid, wind) || !dynamics(x_mid, s_mid, &k_stage, &b_sens, false, -1))
               return false;
             const double w = stage == 3 ? 1.0 : 2.0;
             k_sum += w * k_stage;
-            if (want_jacobians) rk_sum += w * b_sens;
+            if (want_jacobians) {
+              if (stage < 3)
+                MidStageSums(sens.data(), b_sens.data(), w, stage == 2 ? data.dt : h2, ns,
+                             rk_sum.data(), s_mid.data());
+              else
+                LastStageSums(rk_sum.data(), b_sens.data(), data.dt / 6.0, ns, sens.data());
+            }
             rk_k = k_stage;
             k_prev = &rk_k;
-            sk_prev = &b_sens;
           }
           x += (data.dt / 6.0) * k_sum;
-          if (want_jacobians) sens += (data.dt / 6.0) * rk_sum;
         }
       }
     }
