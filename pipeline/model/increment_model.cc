@@ -125,6 +125,24 @@ IncrementModel IncrementModel::Build(IncrementModelSpec spec) {
     }
     m.plans_.push_back(plan);
   }
+  // Evaluate's short loop, when every term is a scalar one: per term the
+  // general loop's operations on fewer loads (it was most of the
+  // evaluation of the HFB-320 textbook model's eleven terms).
+  bool scalar = !s.mach_switch && !s.terms.empty();
+  for (size_t t = 0; t < s.terms.size() && scalar; ++t) {
+    const Multiplier& mult = s.terms[t].multiplier;
+    scalar = m.plans_[t].dims == 0 &&
+             (mult.factor_count() == 0 || (mult.factor_count() == 1 && mult.factor(0).power == 1));
+    if (!scalar) break;
+    ScalarTerm st;
+    st.row = static_cast<int>(s.terms[t].coefficient);
+    st.constant = mult.factor_count() == 0;
+    if (!st.constant) st.variable = mult.factor(0).variable;
+    st.scale = mult.scale();
+    st.parameter = m.plans_[t].first;
+    m.scalar_terms_.push_back(st);
+  }
+  if (!scalar) m.scalar_terms_.clear();
   return m;
 }
 
@@ -213,6 +231,24 @@ void IncrementModel::Evaluate(const IncrementVariables& v_in, std::span<const do
   AEROID_CHECK(static_cast<int>(theta.size()) == parameter_count());
   AEROID_CHECK(static_cast<int>(out->d_coefficient_d_parameter.size()) == parameter_count() &&
                static_cast<int>(out->weights.size()) == weight_count_);
+  if (!scalar_terms_.empty()) {
+    // The general loop below on scalar terms, operation for operation: the
+    // multiplier scale * x (or scale), its derivative scale, the gradient m,
+    // the coefficient c m and the variable's entry c scale.
+    out->low_regime = false;
+    out->coefficient.fill(0.0);
+    out->d_coefficient_d_variable.setZero();
+    double* grad = out->d_coefficient_d_parameter.data();
+    for (const ScalarTerm& st : scalar_terms_) {
+      const double c = theta[st.parameter];
+      const double m = st.constant ? st.scale : st.scale * v_in[st.variable];
+      grad[st.parameter] = m;
+      out->coefficient[st.row] += c * m;
+      if (!st.constant)
+        out->d_coefficient_d_variable(st.row, static_cast<int>(st.variable)) += c * st.scale;
+    }
+    return;
+  }
   const IncrementVariables v = PrepareBases(v_in, out);
   const bool low = out->low_regime;
   out->coefficient.fill(0.0);

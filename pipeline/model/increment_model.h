@@ -173,8 +173,21 @@ class IncrementModel {
   // and slopes at it in out's scratch. Returns the variables the terms use.
   IncrementVariables PrepareBases(const IncrementVariables& v_in, IncrementEvaluation* out) const;
   bool Active(Regime r, bool low) const;
+  // A term that is one parameter times a constant or one variable to the
+  // first power (the linear derivatives: CD0, CLalpha * alpha, ...), in the
+  // compact form of Evaluate's short loop.
+  struct ScalarTerm {
+    int row = 0;  // Coefficient
+    bool constant = true;
+    IncrementVariable variable = IncrementVariable::kCount;  // unless constant
+    double scale = 1.0;                                      // the multiplier's
+    int parameter = 0;
+  };
 
   IncrementModelSpec spec_;
+  // Every term when each one is scalar and the model has one regime, else
+  // empty (Evaluate then takes its general loop).
+  std::vector<ScalarTerm> scalar_terms_;
   std::vector<Basis> bases_;
   std::vector<TermPlan> plans_;
   std::vector<std::string> names_;

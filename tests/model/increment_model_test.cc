@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <bit>
+#include <cstdint>
 #include <cstdlib>
 #include <new>
 #include <random>
@@ -198,6 +200,52 @@ TEST(IncrementModel, GivesTheSameCoefficientsBitForBitWithoutDerivatives) {
     for (int c = 0; c < kCoefficientCount; ++c)
       ASSERT_EQ(alone.coefficient[c], full.coefficient[c])
           << "coefficient " << c << " alpha " << v[V::kAlpha] << " mach " << v[V::kMach];
+  }
+}
+
+TEST(IncrementModel, GivesTheLinearDerivativesTheGeneralLoopsBitsInItsShortLoop) {
+  // A model of scalar terms only (constants, one variable to the first
+  // power, scaled or not) takes Evaluate's short loop; the same terms with a
+  // Mach switch take the general one (above the switch, where the terms do
+  // not see it): every output bit for bit the same.
+  auto spec = [](bool with_switch) {
+    IncrementModelSpec s;
+    if (with_switch) s.mach_switch = 0.05;
+    s.terms.push_back(Term(Coefficient::kCD, "zero", {}));
+    s.terms.push_back(Term(Coefficient::kCD, "alpha", {}, "alpha"));
+    s.terms.push_back(Term(Coefficient::kCL, "zero", {}));
+    s.terms.push_back(Term(Coefficient::kCL, "alpha", {}, "alpha"));
+    s.terms.push_back(Term(Coefficient::kCL, "q", {}, "q_hat"));
+    s.terms.push_back(Term(Coefficient::kCm, "de", {}, "2.5*delta_f"));
+    s.terms.push_back(Term(Coefficient::kCm, "alpha", {}, "alpha"));
+    s.terms.push_back(Term(Coefficient::kCm, "half", {}, "0.5"));
+    return s;
+  };
+  const IncrementModel shortcut = IncrementModel::Build(spec(false));
+  const IncrementModel general = IncrementModel::Build(spec(true));
+  IncrementEvaluation a = shortcut.MakeEvaluation(), b = general.MakeEvaluation();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> alpha(-15.0, 50.0);
+  for (int k = 0; k < 100; ++k) {
+    const std::vector<double> theta = RandomTheta(shortcut.parameter_count(), 300 + k);
+    const IncrementVariables v = Flight(alpha(rng), 0.6);
+    shortcut.Evaluate(v, theta, &a);
+    general.Evaluate(v, theta, &b);
+    ASSERT_FALSE(b.low_regime);
+    EXPECT_EQ(a.low_regime, b.low_regime);
+    for (int c = 0; c < kCoefficientCount; ++c) {
+      ASSERT_EQ(std::bit_cast<uint64_t>(a.coefficient[c]),
+                std::bit_cast<uint64_t>(b.coefficient[c]))
+          << c;
+      for (int j = 0; j < kIncrementVariableCount; ++j)
+        ASSERT_EQ(std::bit_cast<uint64_t>(a.d_coefficient_d_variable(c, j)),
+                  std::bit_cast<uint64_t>(b.d_coefficient_d_variable(c, j)))
+            << c << " " << j;
+    }
+    for (int j = 0; j < shortcut.parameter_count(); ++j)
+      ASSERT_EQ(std::bit_cast<uint64_t>(a.d_coefficient_d_parameter[j]),
+                std::bit_cast<uint64_t>(b.d_coefficient_d_parameter[j]))
+          << j;
   }
 }
 
