@@ -27,9 +27,20 @@ using Row = Eigen::Matrix<double, 1, kStateSize>;
 using Block3 = Eigen::Matrix<double, 3, kStateSize>;
 constexpr int Fv(FlightVariable v) { return static_cast<int>(v); }
 
+// Small fixed matrices are filled entry by entry: Eigen's comma
+// initializer cost several times the stores at every stage point.
+// Sets the 3 x 3 `m` from its entries, row by row.
+inline void SetRows(Eigen::Matrix3d* m, double a00, double a01, double a02, double a10, double a11,
+                    double a12, double a20, double a21, double a22) {
+  Eigen::Matrix3d& r = *m;
+  r(0, 0) = a00, r(0, 1) = a01, r(0, 2) = a02;
+  r(1, 0) = a10, r(1, 1) = a11, r(1, 2) = a12;
+  r(2, 0) = a20, r(2, 1) = a21, r(2, 2) = a22;
+}
+
 Eigen::Matrix3d Cross(const Eigen::Vector3d& a) {  // [a]x: [a]x b = a x b
   Eigen::Matrix3d m;
-  m << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;
+  SetRows(&m, 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0);
   return m;
 }
 
@@ -81,12 +92,12 @@ Eigen::Matrix3d BodyFromNedOf(const EulerTrig& e) {
 std::array<Eigen::Matrix3d, 3> BodyFromNedRates(const EulerTrig& e) {
   const double cf = e.cf, sf = e.sf, ct = e.ct, st = e.st, cp = e.cp, sp = e.sp;
   std::array<Eigen::Matrix3d, 3> d;
-  d[0] << 0.0, 0.0, 0.0, cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct,
-      -sf * st * cp + cf * sp, -sf * st * sp - cf * cp, -sf * ct;
-  d[1] << -st * cp, -st * sp, -ct, sf * ct * cp, sf * ct * sp, -sf * st, cf * ct * cp, cf * ct * sp,
-      -cf * st;
-  d[2] << -ct * sp, ct * cp, 0.0, -sf * st * sp - cf * cp, sf * st * cp - cf * sp, 0.0,
-      -cf * st * sp + sf * cp, cf * st * cp + sf * sp, 0.0;
+  SetRows(&d[0], 0.0, 0.0, 0.0, cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct,
+          -sf * st * cp + cf * sp, -sf * st * sp - cf * cp, -sf * ct);
+  SetRows(&d[1], -st * cp, -st * sp, -ct, sf * ct * cp, sf * ct * sp, -sf * st, cf * ct * cp,
+          cf * ct * sp, -cf * st);
+  SetRows(&d[2], -ct * sp, ct * cp, 0.0, -sf * st * sp - cf * cp, sf * st * cp - cf * sp, 0.0,
+          -cf * st * sp + sf * cp, cf * st * cp + sf * sp, 0.0);
   return d;
 }
 
@@ -412,7 +423,10 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
   }
 
   StateVector xdot;
-  xdot << vdot, omega_dot, euler_dot, pos_dot;
+  xdot.segment<3>(kStateU) = vdot;
+  xdot.segment<3>(kStateP) = omega_dot;
+  xdot.segment<3>(kStatePhi) = euler_dot;
+  xdot.segment<3>(kStateNorth) = pos_dot;
   if (outputs) {
     outputs->flight_condition = fc;
     outputs->specific_force_body = specific_force;

@@ -20,9 +20,11 @@ namespace aeroid {
 template <typename T>
 Eigen::Matrix<T, 3, 3> BodyFromNedFromTrig(const T& sf, const T& cf, const T& st, const T& ct,
                                            const T& sp, const T& cp) {
+  // Entry by entry: the comma initializer cost several times the stores.
   Eigen::Matrix<T, 3, 3> r;
-  r << ct * cp, ct * sp, -st, sf * st * cp - cf * sp, sf * st * sp + cf * cp, sf * ct,
-      cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct;
+  r(0, 0) = ct * cp, r(0, 1) = ct * sp, r(0, 2) = -st;
+  r(1, 0) = sf * st * cp - cf * sp, r(1, 1) = sf * st * sp + cf * cp, r(1, 2) = sf * ct;
+  r(2, 0) = cf * st * cp + sf * sp, r(2, 1) = cf * st * sp - sf * cp, r(2, 2) = cf * ct;
   return r;
 }
 template <typename T>
