@@ -3,7 +3,9 @@
 #include "estimation/simple_filter.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <utility>
 
 #include "core/error.h"
@@ -58,6 +60,17 @@ AEROID_VECTOR_CLONES void MidStageSums(const double* __restrict s, const double*
 AEROID_VECTOR_CLONES void LastStageSums(const double* __restrict rk, const double* __restrict b,
                                         double c, int n, double* __restrict s) {
   for (int e = 0; e < n; ++e) s[e] = s[e] + c * (rk[e] + 1.0 * b[e]);
+}
+
+// Whether the n doubles at v are all finite, by their bits: adding one to
+// the exponent field of a magnitude sets its top bit exactly for an
+// infinity or a NaN. Integer ORs vectorise; Eigen's allFinite() went
+// element by element at every stage point.
+bool AllFinite(const double* v, int n) {
+  uint64_t top = 0;
+  for (int e = 0; e < n; ++e)
+    top |= (std::bit_cast<uint64_t>(v[e]) & 0x7fffffffffffffffULL) + 0x0010000000000000ULL;
+  return (top & 0x8000000000000000ULL) == 0;
 }
 
 constexpr double kMinAirspeed = 1.0;     // m/s
@@ -282,7 +295,8 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
       yhat.segment<3>(kFirstAngularAccelerationOutput) =
           xdot_out->segment<3>(kStateP) + bias.segment<3>(kFirstAngularAccelerationOutput);
     }
-    if (!xdot_out->allFinite() || !yhat.allFinite()) return false;
+    if (!AllFinite(xdot_out->data(), kStateSize) || !AllFinite(yhat.data(), kAeroOutputCount))
+      return false;
     if (!want_jacobians) return true;
     const IncrementEvaluation& eval = point.evaluation();
     const CoefficientRotation& t = point.rotation();
@@ -332,7 +346,9 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
       }
     };
     if (!rates_only || (accel && rate_rows)) {
-      const int first = rates_only ? kStateP : 0, end = rates_only ? kStateP + 3 : kStateSize;
+      // The rows of the Euler angles and the position are +0 in d_stab
+      // (StateJacobian::d_increment), so they would add nothing.
+      const int first = rates_only ? kStateP : 0, end = kStateP + 3;
       for (int r = first; r < end; ++r) add_increment_columns(r, sdot->row(r).data());
     }
     if (accel)

@@ -94,7 +94,10 @@ struct StateJacobian {
   Eigen::Matrix<double, kStateSize, kStateSize> d_state;             // d xdot / d x
   Eigen::Matrix<double, 3, kStateSize> d_specific_force;             // d specific force / d x
   Eigen::Matrix<double, DynamicsJacobian::kRows, 1> d_engine_scale;  // per unit K_e
-  Eigen::Matrix<double, DynamicsJacobian::kRows, 6> d_increment;     // per unit CX .. Cn (body)
+  // Per unit CX .. Cn (body). The coefficients move force and moment only,
+  // so only the rows of u v w, p q r and the specific force are non-zero
+  // (those of the Euler angles and the position are +0).
+  Eigen::Matrix<double, DynamicsJacobian::kRows, 6> d_increment;
 };
 StateVector StateDerivativeWithStateJacobian(const Aircraft& aircraft, const StateVector& x,
                                              const InputVector& u, StateJacobian* jacobian,

@@ -10,9 +10,9 @@
 #include "core/numeric_diff.h"
 #include "estimation/aero_problem.h"
 #include "estimation/aero_test_case.h"
+#include "estimation/increment_binding.h"
 #include "model/aircraft_config.h"
 #include "model/equations_of_motion.h"
-#include "estimation/increment_binding.h"
 #include "model/integrator.h"
 #include "model/model_structure.h"
 #include "support/test_support.h"
@@ -28,8 +28,7 @@ struct Case {
   FilterData data;
   FilterColumns columns;
   explicit Case(IncrementModel m = StructureWithZeros()) : model(std::move(m)) {
-    const std::vector<Maneuver> ms =
-        testing_aero::SyntheticArchive(1, 4.0);
+    const std::vector<Maneuver> ms = testing_aero::SyntheticArchive(1, 4.0);
     AeroProblemConfig config;
     data = MakeFilterData(ms[0], aircraft, config, ChannelWeights(ms, config, {}));
     columns.increment_parameters = model.FreeParameters();
@@ -146,12 +145,12 @@ multiplier = "beta"
   ASSERT_EQ(c.columns.num_global() + c.columns.num_local(), 52);
   Eigen::VectorXd z = Eigen::VectorXd::Zero(52);
   for (int j = 0; j < 25; ++j) z[j] = 0.01 * ((j * 7) % 5 - 2);  // CL.alpha_mach
-  for (int j = 25; j < 30; ++j) z[j] = 0.002 * (j - 27);        // CD.alpha
-  z[32] = -0.02;                                                  // Cm.alpha[2]
-  for (int j = 35; j < 40; ++j) z[j] = -3.0;                      // Cm.q
-  z[40] = -0.3;                                                   // Clp
-  z[41] = 0.05;                                                   // Cnb
-  z[42] = 0.9;                                                    // K_e
+  for (int j = 25; j < 30; ++j) z[j] = 0.002 * (j - 27);         // CD.alpha
+  z[32] = -0.02;                                                 // Cm.alpha[2]
+  for (int j = 35; j < 40; ++j) z[j] = -3.0;                     // Cm.q
+  z[40] = -0.3;                                                  // Clp
+  z[41] = 0.05;                                                  // Cnb
+  z[42] = 0.9;                                                   // K_e
   z.tail(9) << 0.3, -0.2, 0.001, 0.002, 0.01, 0.001, 0.2, 0.05, -0.002;
   FilterSettings s = FilterSettings::Uniform(1.0);
   s.prediction = FilterPrediction::kRk4;
@@ -162,8 +161,8 @@ multiplier = "beta"
   ASSERT_TRUE(RunSimpleFilter(c.aircraft, c.model, c.data, s, c.columns, v, true, &r));
   Eigen::MatrixXd analytic(r.residuals.size(), ng + nl);
   analytic << r.jac_global, r.jac_local;
-  const Eigen::MatrixXd numeric = CentralDifferenceJacobian(
-      [&](const Eigen::VectorXd& p) { return c.Residuals(s, p); }, z);
+  const Eigen::MatrixXd numeric =
+      CentralDifferenceJacobian([&](const Eigen::VectorXd& p) { return c.Residuals(s, p); }, z);
   EXPECT_LT(MaxRelativeError(analytic, numeric), 2e-5);
   EXPECT_GT(analytic.leftCols(25).cwiseAbs().maxCoeff(), 1.0);  // the spline columns move
 }
@@ -211,7 +210,8 @@ TEST(SimpleFilter, Rk4PredictionWithTheCubicInputsIsTheGenericRk4OnTheLagrangeCu
   for (int i = 0; i + 1 < 20 && i + 1 < n; ++i) {
     const bool cubic = i >= 1 && i + 2 < n;
     auto u_at = [&](double t) -> InputVector {  // t in [0, dt] from sample i
-      if (!cubic) return c.data.inputs.col(i) + (t / dt) * (c.data.inputs.col(i + 1) - c.data.inputs.col(i));
+      if (!cubic)
+        return c.data.inputs.col(i) + (t / dt) * (c.data.inputs.col(i + 1) - c.data.inputs.col(i));
       InputVector u = InputVector::Zero(c.data.inputs.rows());
       const double s = t / dt;  // nodes at -1, 0, 1, 2
       const std::array<double, 4> nodes = {-1.0, 0.0, 1.0, 2.0};
@@ -227,8 +227,8 @@ TEST(SimpleFilter, Rk4PredictionWithTheCubicInputsIsTheGenericRk4OnTheLagrangeCu
     x = Rk4Step(f, 0.0, x, dt);
     const StateVector xf = trace.states.col(i + 1);
     EXPECT_LT((x - xf).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + x.cwiseAbs().maxCoeff())) << i;
-    const StateVector x_linear = Rk4Step(ac, trace.states.col(i), c.data.inputs.col(i),
-                                         c.data.inputs.col(i + 1), dt);
+    const StateVector x_linear =
+        Rk4Step(ac, trace.states.col(i), c.data.inputs.col(i), c.data.inputs.col(i + 1), dt);
     largest_change = std::max(largest_change, (x_linear - xf).cwiseAbs().maxCoeff());
   }
   EXPECT_GT(largest_change, 1e-12);  // the inputs vary: the cubic is not the line
@@ -278,12 +278,12 @@ TEST(SimpleFilter, DelayedAirDataAreTheUndelayedOutputsReadTauEarlier) {
   FilterValues v{theta, 1.0, {}, {}};
   ManeuverResiduals r;
   FilterTrace plain, late;
-  ASSERT_TRUE(
-      RunSimpleFilter(c.aircraft, c.model, c.data, FilterSettings(), c.columns, v, false, &r, &plain));
+  ASSERT_TRUE(RunSimpleFilter(c.aircraft, c.model, c.data, FilterSettings(), c.columns, v, false,
+                              &r, &plain));
   c.data.sensors.air_data_delay_s = {0.0, 0.07, 0.0};
   // Same start: the delay must not move the initial state.
-  ASSERT_TRUE(
-      RunSimpleFilter(c.aircraft, c.model, c.data, FilterSettings(), c.columns, v, false, &r, &late));
+  ASSERT_TRUE(RunSimpleFilter(c.aircraft, c.model, c.data, FilterSettings(), c.columns, v, false,
+                              &r, &late));
   const double s = 0.07 / c.data.dt;
   const int whole = static_cast<int>(s);
   const double f = s - whole;
@@ -376,6 +376,9 @@ void ExpectStateJacobianMatchesTheFullOne(const Aircraft& ac, const StateVector&
     const int nu = ac.num_inputs();
     ASSERT_EQ(fast.matrix.cols(), full.matrix.cols());
     EXPECT_TRUE(fast.d_inputs().isZero());  // documented: not computed
+    // The coefficients move no Euler angle or position rate: the filter
+    // skips those rows of d_increment (StateJacobian).
+    EXPECT_TRUE((fast.d_increment().middleRows<6>(kStatePhi).array() == 0.0).all());
     for (int c = 0; c < full.matrix.cols(); ++c) {
       if (c >= kStateSize && c < kStateSize + nu) continue;
       const double scale = 1.0 + full.matrix.col(c).cwiseAbs().maxCoeff();
