@@ -45,8 +45,13 @@ int main(int argc, char** argv) {
     const Aircraft aircraft = LoadAircraftConfig(cli.aircraft());
     const EstimateSummary summary = RunEstimate(options, aircraft);
     std::cout << summary.BriefReport() << std::endl;
-    const bool archived = summary.artifact.empty() ||
-                          RegisterStageOutput(summary.artifact, archive, std::cout, std::cerr);
+    bool archived = true;
+    if (summary.written) {  // what was written, registered without reading it back
+      const WrittenModel written{*summary.written, summary.written_provenance};
+      archived = RegisterStageOutput(summary.artifact, archive, std::cout, std::cerr, &written);
+    } else if (!summary.artifact.empty()) {
+      archived = RegisterStageOutput(summary.artifact, archive, std::cout, std::cerr);
+    }
     std::cerr << summary.outcome.FailureLines();
     if (summary.maneuvers == 0) return static_cast<int>(kExitNothingDone);
     return static_cast<int>(summary.outcome.ok() && archived ? kExitOk : kExitSomeFailed);

@@ -19,6 +19,7 @@
 #include "core/channels.h"
 #include "core/error.h"
 #include "core/sha256.h"
+#include "core/version.h"
 #include "estimation/model_artifact.h"
 #include "io/artifact.h"
 #include "io/maneuver_artifact.h"
@@ -139,19 +140,19 @@ std::string FindParent(const ModelVersion& version, const ModelArchive& archive)
   return "";
 }
 
-ModelVersion MakeModelVersion(const std::string& artifact_path, const ModelArchive* archive) {
-  // One open of the artifact for the model and its provenance.
-  const ArtifactReader reader(artifact_path, kModelSchema, kModelSchemaVersion, 1);
-  const ModelArtifact a = ReadModelArtifact(reader);
-  const Provenance p = reader.ReadProvenance();
+namespace {
+
+ModelVersion VersionOf(const std::string& artifact_path, const ModelArtifact& a,
+                       const Provenance& p, const std::string& sha256,
+                       const std::string& tool_version, const ModelArchive* archive) {
   const IncrementModel model = LoadModelStructureString(a.structure_toml, artifact_path);
   ModelVersion v;
-  v.id = Sha256OfFile(artifact_path);
+  v.id = sha256;
   v.aircraft = a.aircraft_name;
   v.structure_name = model.spec().name;
   v.created_utc = NowUtc();
   v.source_path = artifact_path;
-  v.tool_version = reader.aeroid_version();
+  v.tool_version = tool_version;
   v.stage = p.stage;
   v.options_sha256 = OptionsSha256(p);
   v.structure_sha256 = Sha256Hex(a.structure_toml);
@@ -162,6 +163,22 @@ ModelVersion MakeModelVersion(const std::string& artifact_path, const ModelArchi
   if (archive) v.parent = FindParent(v, *archive);
   v.envelope = Envelope(model, v.inputs);
   return v;
+}
+
+}  // namespace
+
+ModelVersion MakeModelVersion(const std::string& artifact_path, const ModelArchive* archive) {
+  // One open of the artifact for the model and its provenance.
+  const ArtifactReader reader(artifact_path, kModelSchema, kModelSchemaVersion, 1);
+  return VersionOf(artifact_path, ReadModelArtifact(reader), reader.ReadProvenance(),
+                   Sha256OfFile(artifact_path), reader.aeroid_version(), archive);
+}
+
+ModelVersion MakeModelVersion(const std::string& artifact_path, const ModelArtifact& artifact,
+                              const Provenance& provenance, const std::string& sha256,
+                              const ModelArchive* archive) {
+  return VersionOf(artifact_path, artifact, provenance, sha256, std::string(kAeroidVersion),
+                   archive);
 }
 
 VersionDiff DiffVersions(const ModelVersion& va, const std::string& a_artifact,

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "archive/model_archive.h"
+#include "estimation/model_artifact.h"
 #include "io/provenance.h"
 
 namespace aeroid {
@@ -21,6 +22,14 @@ namespace aeroid {
 // the version whose structure text is the structure file this one started
 // from (aeroid models export ID --format structure writes it).
 ModelVersion MakeModelVersion(const std::string& artifact_path, const ModelArchive* archive);
+
+// The same version from what was written to `artifact_path` (`artifact` and
+// `provenance` as given to WriteModelArtifact, `sha256` that of the file's
+// bytes), without reading the model back: what a stage registers right
+// after writing. The envelope still reads the maneuvers.
+ModelVersion MakeModelVersion(const std::string& artifact_path, const ModelArtifact& artifact,
+                              const Provenance& provenance, const std::string& sha256,
+                              const ModelArchive* archive);
 
 // The parent of `version` in `archive` (see MakeModelVersion), "" if none.
 std::string FindParent(const ModelVersion& version, const ModelArchive& archive);

@@ -32,7 +32,7 @@ std::string RegistrationSummary::BriefReport() const {
 }
 
 RegistrationSummary RegisterModel(const std::string& artifact_path,
-                                  const RegistrationOptions& options) {
+                                  const RegistrationOptions& options, const WrittenModel* written) {
   RegistrationSummary s;
   if (!options.enabled) {
     s.termination = "disabled";
@@ -47,10 +47,18 @@ RegistrationSummary RegisterModel(const std::string& artifact_path,
     throw InputError(artifact_path, "cannot be read", "Give the model artifact the stage wrote");
   std::ostringstream bytes;
   bytes << in.rdbuf();
-  ModelVersion v = MakeModelVersion(artifact_path, nullptr);
-  if (Sha256Hex(bytes.str()) != v.id)
-    throw InputError(artifact_path, "changed while it was being registered",
-                     "Register it again when nothing writes to it");
+  // What the stage wrote needs no reading back (it was a tenth of the
+  // HFB-320 textbook run); a file from elsewhere is read and checked.
+  ModelVersion v;
+  if (written) {
+    v = MakeModelVersion(artifact_path, written->artifact, written->provenance,
+                         Sha256Hex(bytes.str()), nullptr);
+  } else {
+    v = MakeModelVersion(artifact_path, nullptr);
+    if (Sha256Hex(bytes.str()) != v.id)
+      throw InputError(artifact_path, "changed while it was being registered",
+                       "Register it again when nothing writes to it");
+  }
   ModelArchive archive = ModelArchive::Open(s.archive, true);
   v.parent = FindParent(v, archive);
   s.id = v.id;
@@ -71,12 +79,12 @@ std::string AttachValidationMetrics(const std::string& validation_path,
   ModelArchive archive = ModelArchive::Open(archive_folder, false);
   const auto v = archive.Find(m.model_sha256);
   if (!v)
-    throw InputError(validation_path,
-                     "validated model " + m.model_sha256.substr(0, 12) + ", which is not in " +
-                         archive.folder(),
-                     "Register the model first: aeroid models register MODEL.h5");
-  const std::string what = std::to_string(m.metrics.size()) + " validation metrics of " +
-                           v->id.substr(0, 12);
+    throw InputError(
+        validation_path,
+        "validated model " + m.model_sha256.substr(0, 12) + ", which is not in " + archive.folder(),
+        "Register the model first: aeroid models register MODEL.h5");
+  const std::string what =
+      std::to_string(m.metrics.size()) + " validation metrics of " + v->id.substr(0, 12);
   if (v->metrics_source == m.validation_sha256) return what + " attached already";
   archive.SetMetrics(v->id, m.metrics, m.validation_sha256);
   return what + " attached";
@@ -94,9 +102,9 @@ bool RegistrationOptions::IsValid(std::string* error) const {
 }
 
 bool RegisterStageOutput(const std::string& artifact_path, const RegistrationOptions& options,
-                         std::ostream& out, std::ostream& err) {
+                         std::ostream& out, std::ostream& err, const WrittenModel* written) {
   try {
-    out << RegisterModel(artifact_path, options).BriefReport() << "\n";
+    out << RegisterModel(artifact_path, options, written).BriefReport() << "\n";
     return true;
   } catch (const InputError& e) {
     err << "the model was written but not archived: " << e.what() << "\n";

@@ -13,11 +13,14 @@
 #include <string>
 #include <vector>
 
+#include "estimation/model_artifact.h"
+#include "io/provenance.h"
+
 namespace aeroid {
 
 struct RegistrationOptions {
-  std::string archive;  // archive folder, "" = DefaultArchiveFor(artifact)
-  bool enabled = true;  // false: register nothing
+  std::string archive;            // archive folder, "" = DefaultArchiveFor(artifact)
+  bool enabled = true;            // false: register nothing
   std::vector<std::string> tags;  // given to the version registered (ModelArchive::Tag's rule)
 
   // The keys of a workflow's [archive] table (schemas/workflow.md).
@@ -40,10 +43,18 @@ struct RegistrationSummary {
 // <folder of artifact>/aeroid-archive.
 std::string DefaultArchiveFor(const std::string& artifact_path);
 
+// What a stage has just written to the artifact: given, the version is made
+// from it and the file's bytes, without reading the model back.
+struct WrittenModel {
+  const ModelArtifact& artifact;
+  const Provenance& provenance;
+};
+
 // Throws InputError when the artifact is no model artifact or the archive
 // cannot be opened or written.
 RegistrationSummary RegisterModel(const std::string& artifact_path,
-                                  const RegistrationOptions& options);
+                                  const RegistrationOptions& options,
+                                  const WrittenModel* written = nullptr);
 
 // Attaches the identified model's metrics in a validation artifact to its
 // version in the archive (what `aeroid models metrics` does); nothing is
@@ -56,6 +67,7 @@ std::string AttachValidationMetrics(const std::string& validation_path,
 // the brief report to `out`, or why it could not to `err` ("the model was
 // written but not archived: ..."). Returns false when registration failed.
 bool RegisterStageOutput(const std::string& artifact_path, const RegistrationOptions& options,
-                         std::ostream& out, std::ostream& err);
+                         std::ostream& out, std::ostream& err,
+                         const WrittenModel* written = nullptr);
 
 }  // namespace aeroid

@@ -121,8 +121,8 @@ EstimateSummary RunEstimate(const EstimateOptions& options, const Aircraft& airc
   if (options.maneuvers.empty())
     throw InputError("estimate options: maneuvers", "no maneuver artifacts given",
                      "List the maneuver artifacts written by ingest");
-  const CalibrationUse use = options.sensor_model == "cg" ? CalibrationUse{}
-                                                          : CalibrationUse{false, false};
+  const CalibrationUse use =
+      options.sensor_model == "cg" ? CalibrationUse{} : CalibrationUse{false, false};
   CalibratedManeuvers in = LoadCalibratedManeuvers(options.maneuvers, options.calibration, use);
   const BatchOutcome& read = in.read;
   // The kinematic stage's noise levels are the weights W_j of the channels
@@ -143,8 +143,8 @@ EstimateSummary RunEstimate(const EstimateOptions& options, const Aircraft& airc
     delays_from_zero = !AirDataDelaysTrusted(*in.calibration);
   }
   if (run.velocity_tau_s == 0.0)
-    run.velocity_tau_s = VelocityTauForManeuvers(in.calibration ? &*in.calibration : nullptr,
-                                                 in.maneuvers);
+    run.velocity_tau_s =
+        VelocityTauForManeuvers(in.calibration ? &*in.calibration : nullptr, in.maneuvers);
   std::set<std::string> from_calibration;
   if (in.calibration) {
     for (const auto& [channel, rms] : CalibrationNoiseLevels(*in.calibration)) {
@@ -310,8 +310,7 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
   // Progress: a line as each tau case starts and after each LM iteration.
   const auto schedule_start = std::chrono::steady_clock::now();
   auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - schedule_start)
-        .count();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - schedule_start).count();
   };
   schedule.on_case = [&](int index, double tau_s) {
     ProgressLine(fmt::format("estimate: tau case {} of {}, tau = {:g} s ({:.1f} s)", index + 1,
@@ -368,8 +367,8 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
     const bool flagged =
         std::find(result.flagged.begin(), result.flagged.end(), j) != result.flagged.end();
     const bool held = estimate.global_fixed[j];
-    const bool sensitive = std::find(result.tau_sensitive.begin(), result.tau_sensitive.end(),
-                                     j) != result.tau_sensitive.end();
+    const bool sensitive = std::find(result.tau_sensitive.begin(), result.tau_sensitive.end(), j) !=
+                           result.tau_sensitive.end();
     s.parameters.push_back({names[j], estimate.global[j], st.crlb_white[j], st.crlb_colored[j],
                             flagged, held, exciting[j], result.tau_shift[j], sensitive,
                             result.noise_bias.pairs > 0 ? result.noise_bias.global[j] : 0.0});
@@ -428,10 +427,11 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
     // carries the result and says the artifact is missing.
     try {
       a.summary = s.ResultReport();
-      WriteModelArtifact(
-          options.output, a,
-          Provenance{"estimate", std::move(inputs), ResultOptions(OptionFields(options))});
+      Provenance provenance{"estimate", std::move(inputs), ResultOptions(OptionFields(options))};
+      WriteModelArtifact(options.output, a, provenance);
       s.artifact = options.output;
+      s.written = std::move(a);
+      s.written_provenance = std::move(provenance);
     } catch (const InputError& e) {
       s.outcome.output_failures.push_back({options.output, e.what()});
     }

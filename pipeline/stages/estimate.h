@@ -12,13 +12,15 @@
 #pragma once
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/maneuver.h"
 #include "core/renamed_key.h"
-#include "estimation/maneuver_fit.h"
 #include "estimation/calibration.h"
+#include "estimation/maneuver_fit.h"
+#include "estimation/model_artifact.h"
 #include "estimation/tau_schedule.h"
 #include "estimation/unmodelled_controls.h"
 #include "io/provenance.h"
@@ -33,7 +35,7 @@ struct EstimateOptions : AeroStageOptions {
   std::vector<std::string> maneuvers;  // maneuver artifacts (.h5)
   std::string calibration;             // calibration artifact of the kinematic stage, "" = none
   std::string output;                  // model artifact to write (.h5)
-  std::vector<double> taus_s = {0.05, 0.5, 1.0, 3.0};              // schedule, s, each > 0
+  std::vector<double> taus_s = {0.05, 0.5, 1.0, 3.0};  // schedule, s, each > 0
   // The fitted channels, noise levels, corrections, instrument biases, K_e,
   // prediction, sensor model and delays: AeroStageOptions
   // (stages/aero_stage_options.h), shared with the structure stage.
@@ -159,7 +161,7 @@ struct EstimateSummary {
   std::vector<EstimateParameter> parameters;  // final estimates, K_e last if estimated
   // The taus tau_shift compares (previous 0: a single case).
   double tau_previous_s = 0.0, tau_final_s = 0.0;
-  std::vector<EstimateWeight> weights;        // W_j of the fitted channels
+  std::vector<EstimateWeight> weights;  // W_j of the fitted channels
   // Noise rms of each measured input (SI, from the data) and the number of
   // draws of it the coloured bounds count (0 = inputs taken as exact).
   std::vector<std::pair<std::string, double>> input_noise;
@@ -194,6 +196,10 @@ struct EstimateSummary {
   std::vector<UnmodelledControl> unmodelled_controls;
   double seconds = 0.0;
   std::string artifact;
+  // What was written to `artifact` (when it was), for registering it
+  // without reading it back (archive/registration.h).
+  std::optional<ModelArtifact> written;
+  Provenance written_provenance;
   // Per case: tau, iterations, cost, per-channel rms; then the estimates with
   // bounds (flagged ones marked) and the output-error fits.
   // For the console: with the run time, failures counted (FailureLines on stderr).

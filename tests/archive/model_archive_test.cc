@@ -3,10 +3,10 @@
 // parents; bad archives refused; the diff of two versions.
 #include "archive/model_archive.h"
 
-#include <algorithm>
 #include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <algorithm>
 
 #include <chrono>
 #include <filesystem>
@@ -25,6 +25,7 @@
 #include "core/sha256.h"
 #include "io/artifact.h"
 #include "io/maneuver_artifact.h"
+#include "model/model_structure.h"
 #include "support/test_support.h"
 
 namespace aeroid {
@@ -217,6 +218,78 @@ TEST(Registration, TakesTheEnvelopeFromTheManeuversChannelsAndSkipsAMissingOne) 
   // A channel no maneuver records comes from the knots or the defaults.
   for (const EnvelopeRange& r : v.envelope)
     if (r.variable != "alpha" && r.variable != "airspeed") EXPECT_NE(r.source, "maneuvers");
+}
+
+TEST(Registration, MakesTheSameVersionFromWhatWasWrittenAsFromTheFile) {
+  // A stage registers what it has just written without reading it back:
+  // every field of the version is the one the file gives (but the time).
+  const std::string dir = testing::ScratchDir();
+  const IncrementModel model = testing::RichModel(3);
+  Maneuver m;
+  m.info.id = "m0";
+  m.info.sample_rate = 10.0;
+  m.time = Eigen::VectorXd::LinSpaced(11, 0.0, 1.0);
+  m.channels["alpha"] = Eigen::VectorXd::LinSpaced(11, -0.02, 0.15);
+  const std::string maneuver = dir + "/m0.h5";
+  WriteManeuverArtifact(maneuver, m, Provenance{"test", {}, {}});
+  const int n = model.parameter_count();
+  ModelArtifact a;
+  a.aircraft_name = "test aircraft";
+  a.aircraft_source = "aircraft.toml";
+  a.structure_toml = WriteModelStructureToml(model);
+  a.parameter_names = model.parameter_names();
+  a.parameter_values = Eigen::Map<const Eigen::VectorXd>(model.parameter_values().data(), n);
+  a.parameter_free.assign(n, 1);
+  a.estimate_names = {a.parameter_names.front(), a.parameter_names.back()};
+  a.estimate_values = Eigen::Vector2d(0.1, -0.2);
+  a.crlb_white = Eigen::Vector2d(0.01, 0.02);
+  a.crlb_colored = 2.0 * a.crlb_white;
+  a.covariance_white = a.crlb_white.array().square().matrix().asDiagonal();
+  a.covariance_colored = a.crlb_colored.array().square().matrix().asDiagonal();
+  a.correlation = Eigen::MatrixXd::Identity(2, 2);
+  a.rank = 2;
+  a.local_values.resize(0, 0);
+  a.summary = "a summary\nof two lines";
+  Provenance p{"estimate",
+               {{maneuver, Sha256OfFile(maneuver), "maneuver"},
+                {dir + "/structure.toml", Sha256Hex("structure"), "structure"}},
+               {}};
+  p.options.push_back({"taus_s", "", "[0.05, inf]", "s", ""});
+  p.options.push_back({"weights", "", "ml", "", ""});
+  const std::string out = dir + "/model.h5";
+  WriteModelArtifact(out, a, p);
+  const ModelVersion from_file = MakeModelVersion(out, nullptr);
+  const ModelVersion written = MakeModelVersion(out, a, p, Sha256OfFile(out), nullptr);
+  EXPECT_EQ(written.id, from_file.id);
+  EXPECT_EQ(written.aircraft, from_file.aircraft);
+  EXPECT_EQ(written.structure_name, from_file.structure_name);
+  EXPECT_EQ(written.source_path, from_file.source_path);
+  EXPECT_EQ(written.tool_version, from_file.tool_version);
+  EXPECT_EQ(written.stage, from_file.stage);
+  EXPECT_EQ(written.options_sha256, from_file.options_sha256);
+  EXPECT_EQ(written.structure_sha256, from_file.structure_sha256);
+  EXPECT_EQ(written.parameters, from_file.parameters);
+  EXPECT_EQ(written.estimates, from_file.estimates);
+  EXPECT_EQ(written.summary, from_file.summary);
+  ASSERT_EQ(written.inputs.size(), from_file.inputs.size());
+  for (size_t k = 0; k < written.inputs.size(); ++k) {
+    EXPECT_EQ(written.inputs[k].role, from_file.inputs[k].role);
+    EXPECT_EQ(written.inputs[k].path, from_file.inputs[k].path);
+    EXPECT_EQ(written.inputs[k].sha256, from_file.inputs[k].sha256);
+  }
+  ASSERT_EQ(written.envelope.size(), from_file.envelope.size());
+  for (size_t k = 0; k < written.envelope.size(); ++k) {
+    EXPECT_EQ(written.envelope[k].variable, from_file.envelope[k].variable);
+    EXPECT_EQ(written.envelope[k].min, from_file.envelope[k].min);
+    EXPECT_EQ(written.envelope[k].max, from_file.envelope[k].max);
+    EXPECT_EQ(written.envelope[k].source, from_file.envelope[k].source);
+  }
+  // And registered so, the archive holds the file's bytes under that id.
+  RegistrationOptions r;
+  const WrittenModel w{a, p};
+  const RegistrationSummary s = RegisterModel(out, r, &w);
+  EXPECT_EQ(s.id, from_file.id);
+  EXPECT_EQ(FileBytes(ModelArchive::Open(s.archive, false).ModelPath(s.id)), FileBytes(out));
 }
 
 TEST(Registration, GivesTheOptionsTagsOnceAndRefusesATagThatReadsAsAnId) {
