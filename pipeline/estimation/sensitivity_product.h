@@ -121,15 +121,26 @@ AEROID_VECTOR_CLONES void SparseTimesOf(const M& m, const Sensitivities& s, int 
       }
     }
   } else {
+    // Bit t of nonzero[r]: m(r, live[t]) != 0 (a NaN counts), from whole
+    // columns of m at a time (they are contiguous); then each row's entries
+    // in ascending t, as testing them one by one gave them.
+    constexpr int kRows = M::RowsAtCompileTime;
+    static_assert(kRows > 0 && kRows <= kStateSize && !M::IsRowMajor);
+    std::array<uint64_t, kRows> nonzero{};
+    for (int t = 0; t < num_live; ++t) {
+      const double* col = m.data() + static_cast<Eigen::Index>(live[t]) * m.outerStride();
+      const uint64_t bit = uint64_t{1} << t;
+      for (int r = 0; r < kRows; ++r)
+        nonzero[r] |= (0 - static_cast<uint64_t>(col[r] != 0.0)) & bit;
+    }
     std::array<int, kStateSize> ks;
     std::array<double, kStateSize> as;
-    for (int r = 0; r < m.rows(); ++r) {
+    for (int r = 0; r < kRows; ++r) {
       int np = 0;  // the row's non-zero entries on live rows of s
-      for (int t = 0; t < num_live; ++t) {
-        const double a = m(r, live[t]);
-        if (a == 0.0) continue;
-        ks[np] = live[t];
-        as[np++] = a;
+      for (uint64_t bits = nonzero[r]; bits != 0; bits &= bits - 1) {
+        const int k = live[std::countr_zero(bits)];
+        ks[np] = k;
+        as[np++] = m(r, k);
       }
       SumRow<kCols>(ks, as, np, s, out->row(r).data());
     }
