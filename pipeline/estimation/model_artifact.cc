@@ -19,7 +19,10 @@ Eigen::VectorXd ToVector(const std::vector<double>& v) {
 
 void WriteModelArtifact(const std::string& path, const ModelArtifact& a,
                         const Provenance& provenance) {
-  ArtifactWriter w(path, kModelSchema, kModelSchemaVersion, provenance);
+  // In 64 KB steps: a model artifact is tens of KB, and the 1 MB first step
+  // was 256 pages the process touched for nothing (a sixth of the HFB-320
+  // run's page faults). The image written is the same either way.
+  ArtifactWriter w(path, kModelSchema, kModelSchemaVersion, provenance, ArtifactStorage::kInMemory);
   w.CreateGroup("/aircraft");
   w.SetAttribute("/aircraft", "name", a.aircraft_name);
   w.SetAttribute("/aircraft", "source", a.aircraft_source);

@@ -52,8 +52,9 @@ struct DatasetOptions {
 // never meets a full disk, whose error paths leave file state behind that
 // crashes it at exit (seen as SIGSEGV in H5F__close_cb). kOnDisk (the
 // default, for artifacts of any size) grows the image in 1 MB steps;
-// kInMemory in 64 KB steps, for small artifacts written many at a time
-// (maneuvers). The names are historical: kOnDisk once wrote as it went.
+// kInMemory in 64 KB steps, for small artifacts (maneuvers, written many at
+// a time, and models). The step changes no byte of the file written. The
+// names are historical: kOnDisk once wrote as it went.
 enum class ArtifactStorage { kOnDisk, kInMemory };
 
 class ArtifactWriter {
