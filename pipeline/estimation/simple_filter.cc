@@ -3,13 +3,16 @@
 #include "estimation/simple_filter.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <utility>
 
 #include "core/error.h"
 #include "estimation/increment_binding.h"
 #include "estimation/increment_point.h"
 #include "estimation/rk4_transition.h"
+#include "estimation/sensitivity_product.h"
 #include "model/equations_of_motion.h"
 #include "model/frames.h"
 #include "model/increment_forces.h"
@@ -22,93 +25,7 @@ namespace {
 // Jacobians (nothing depends on north and east; a rate or attitude output
 // reads one state).
 using Sens = Sensitivities;
-
-// The products run on 4 doubles at a time where the processor has AVX2 (a
-// clone per instruction set, picked at load time); the arithmetic per
-// element is the same in every clone (no FMA, no reassociation).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define AEROID_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define AEROID_VECTOR_CLONES
-#endif
-
-// out = m * s over the non-zero entries of m and of s's rows (a
-// longitudinal case's lateral sensitivities stay zero), on the raw rows:
-// Eigen's dynamic-size row expressions cost more than the arithmetic of a
-// row of a dozen columns. Up to 16 columns the row length is a constant the
-// compiler unrolls, and each output row is summed in registers over the
-// row's non-zero entries in ascending order: the same sums, in the same
-// order, as adding into the stored row one entry at a time, which loaded
-// and stored the row again for every entry.
-// o = sum over t < np of as[t] * row ks[t] of s, kWidth columns.
-template <int kWidth>
-[[gnu::always_inline]] inline void SumRow(const std::array<int, kStateSize>& ks,
-                                          const std::array<double, kStateSize>& as, int np,
-                                          const Sens& s, double* __restrict o) {
-  double acc[kWidth];
-  for (int j = 0; j < kWidth; ++j) acc[j] = 0.0;
-  for (int t = 0; t < np; ++t) {
-    const double a = as[t];
-    const double* __restrict sk = s.row(ks[t]).data();
-    for (int j = 0; j < kWidth; ++j) acc[j] += a * sk[j];
-  }
-  for (int j = 0; j < kWidth; ++j) o[j] = acc[j];
-}
-
-template <int kCols, typename M, typename Out>
-AEROID_VECTOR_CLONES void SparseTimesOf(const M& m, const Sens& s, int nc, Out* out) {
-  const int n = kCols > 0 ? kCols : nc;
-  std::array<int, kStateSize> live;  // the rows of s with a non-zero
-  int num_live = 0;
-  for (int k = 0; k < kStateSize; ++k) {
-    const double* sk = s.row(k).data();
-    for (int c = 0; c < n; ++c)
-      if (sk[c] != 0.0) {
-        live[num_live++] = k;
-        break;
-      }
-  }
-  if constexpr (kCols == 0) {  // a long row: into the stored row, entry by entry
-    for (int r = 0; r < m.rows(); ++r) {
-      double* __restrict o = out->row(r).data();
-      for (int c = 0; c < n; ++c) o[c] = 0.0;
-      for (int t = 0; t < num_live; ++t) {
-        const int k = live[t];
-        const double a = m(r, k);
-        if (a == 0.0) continue;
-        const double* __restrict sk = s.row(k).data();
-        for (int c = 0; c < n; ++c) o[c] += a * sk[c];
-      }
-    }
-  } else {
-    std::array<int, kStateSize> ks;
-    std::array<double, kStateSize> as;
-    for (int r = 0; r < m.rows(); ++r) {
-      int np = 0;  // the row's non-zero entries on live rows of s
-      for (int t = 0; t < num_live; ++t) {
-        const double a = m(r, live[t]);
-        if (a == 0.0) continue;
-        ks[np] = live[t];
-        as[np++] = a;
-      }
-      SumRow<kCols>(ks, as, np, s, out->row(r).data());
-    }
-  }
-}
-
-// The kernels for 0 (any length) to 16 columns.
-template <typename M, typename Out, int... kN>
-constexpr auto SparseTimesKernels(std::integer_sequence<int, kN...>) {
-  return std::array{&SparseTimesOf<kN, M, Out>...};
-}
-
-template <typename M, typename Out>
-void SparseTimes(const M& m, const Sens& s, Out* out) {
-  static constexpr auto kKernels =
-      SparseTimesKernels<M, Out>(std::make_integer_sequence<int, 17>());
-  const int nc = static_cast<int>(s.cols());
-  kKernels[nc < static_cast<int>(kKernels.size()) ? nc : 0](m, s, nc, out);
-}
+using internal::SparseTimes;
 
 // RK4's sensitivities go by the step's transition (rk4_transition.h) from
 // this many columns on, for nd directions: per step the stagewise form
@@ -118,6 +35,43 @@ void SparseTimes(const M& m, const Sens& s, Out* out) {
 // transition costs more instructions, on bench_estimate's 90 columns
 // (nd = 6) far fewer (BENCHMARKS.md, bench_estimate).
 int TransitionMinColumns(int nd) { return 2 * (Rk4Transition::kMaxLive + 2 * nd); }
+
+// The RK4 sensitivities' sums over the n entries of the row-major
+// matrices, element by element: the very operations of the Eigen
+// expressions they stand for (rk = a; m = s + h a; rk += w b; s += c (rk +
+// 1 b)), fused into one pass per stage and run 4 at a time where there is
+// AVX2.
+AEROID_VECTOR_CLONES void FirstStageSums(const double* __restrict s, const double* __restrict a,
+                                         double h, int n, double* __restrict rk,
+                                         double* __restrict m) {
+  for (int e = 0; e < n; ++e) {
+    rk[e] = a[e];
+    m[e] = s[e] + h * a[e];
+  }
+}
+AEROID_VECTOR_CLONES void MidStageSums(const double* __restrict s, const double* __restrict b,
+                                       double w, double h, int n, double* __restrict rk,
+                                       double* __restrict m) {
+  for (int e = 0; e < n; ++e) {
+    rk[e] = rk[e] + w * b[e];
+    m[e] = s[e] + h * b[e];
+  }
+}
+AEROID_VECTOR_CLONES void LastStageSums(const double* __restrict rk, const double* __restrict b,
+                                        double c, int n, double* __restrict s) {
+  for (int e = 0; e < n; ++e) s[e] = s[e] + c * (rk[e] + 1.0 * b[e]);
+}
+
+// Whether the n doubles at v are all finite, by their bits: adding one to
+// the exponent field of a magnitude sets its top bit exactly for an
+// infinity or a NaN. Integer ORs vectorise; Eigen's allFinite() went
+// element by element at every stage point.
+bool AllFinite(const double* v, int n) {
+  uint64_t top = 0;
+  for (int e = 0; e < n; ++e)
+    top |= (std::bit_cast<uint64_t>(v[e]) & 0x7fffffffffffffffULL) + 0x0010000000000000ULL;
+  return (top & 0x8000000000000000ULL) == 0;
+}
 
 constexpr double kMinAirspeed = 1.0;     // m/s
 constexpr double kMaxAbsTheta = 1.5533;  // rad, 89 deg
@@ -341,7 +295,8 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
       yhat.segment<3>(kFirstAngularAccelerationOutput) =
           xdot_out->segment<3>(kStateP) + bias.segment<3>(kFirstAngularAccelerationOutput);
     }
-    if (!xdot_out->allFinite() || !yhat.allFinite()) return false;
+    if (!AllFinite(xdot_out->data(), kStateSize) || !AllFinite(yhat.data(), kAeroOutputCount))
+      return false;
     if (!want_jacobians) return true;
     const IncrementEvaluation& eval = point.evaluation();
     const CoefficientRotation& t = point.rotation();
@@ -391,7 +346,9 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
       }
     };
     if (!rates_only || (accel && rate_rows)) {
-      const int first = rates_only ? kStateP : 0, end = rates_only ? kStateP + 3 : kStateSize;
+      // The rows of the Euler angles and the position are +0 in d_stab
+      // (StateJacobian::d_increment), so they would add nothing.
+      const int first = rates_only ? kStateP : 0, end = kStateP + 3;
       for (int r = first; r < end; ++r) add_increment_columns(r, sdot->row(r).data());
     }
     if (accel)
@@ -531,7 +488,6 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
         // Jacobian stays exact for the discrete filter.
         const double h2 = 0.5 * data.dt;
         StateVector k_sum = xdot, k_stage;
-        if (want_jacobians && !use_transition) rk_sum = a_sens;
         if (settings.cubic_inputs && i >= 1 && i + 2 < n)
           u = (9.0 * (data.inputs.col(i) + data.inputs.col(i + 1)) - data.inputs.col(i - 1) -
                data.inputs.col(i + 2)) /
@@ -539,7 +495,6 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
         else
           u = 0.5 * (data.inputs.col(i) + data.inputs.col(i + 1));
         const StateVector* k_prev = &xdot;
-        const Sens* sk_prev = &a_sens;
         if (use_transition) {
           for (int stage = 1; stage <= 3; ++stage) {
             const double step = stage == 3 ? data.dt : h2;
@@ -559,24 +514,32 @@ bool RunSimpleFilter(const Aircraft& aircraft, const IncrementModel& model, cons
                            &s_next);
           sens.swap(s_next);
         } else {
+          // The sensitivities' sums of each stage in one pass over the
+          // entries: rk_sum = A1 S + B1 and S + h/2 K1 first, then per stage
+          // rk_sum += w K and the next stage's S + step K, and at the last
+          // S += dt/6 rk_sum.
+          const int ns = static_cast<int>(sens.size());
+          if (want_jacobians)
+            FirstStageSums(sens.data(), a_sens.data(), h2, ns, rk_sum.data(), s_mid.data());
           for (int stage = 1; stage <= 3; ++stage) {
             const double step = stage == 3 ? data.dt : h2;
             if (stage == 3) u = data.inputs.col(i + 1);
             x_mid = x + step * *k_prev;
-            // s_mid is formed before the stage overwrites b_sens, so the
-            // previous stage's rate is read in place.
-            if (want_jacobians) s_mid = sens + step * *sk_prev;
             if (StageDiverged(x_mid, wind) || !dynamics(x_mid, s_mid, &k_stage, &b_sens, false, -1))
               return false;
             const double w = stage == 3 ? 1.0 : 2.0;
             k_sum += w * k_stage;
-            if (want_jacobians) rk_sum += w * b_sens;
+            if (want_jacobians) {
+              if (stage < 3)
+                MidStageSums(sens.data(), b_sens.data(), w, stage == 2 ? data.dt : h2, ns,
+                             rk_sum.data(), s_mid.data());
+              else
+                LastStageSums(rk_sum.data(), b_sens.data(), data.dt / 6.0, ns, sens.data());
+            }
             rk_k = k_stage;
             k_prev = &rk_k;
-            sk_prev = &b_sens;
           }
           x += (data.dt / 6.0) * k_sum;
-          if (want_jacobians) sens += (data.dt / 6.0) * rk_sum;
         }
       }
     }
