@@ -166,31 +166,49 @@ EstimateSummary RunEstimate(const EstimateOptions& options, const Aircraft& airc
                                              in.calibration ? &*in.calibration : nullptr);
   for (EstimateWeight& w : s.weights)
     if (from_calibration.count(w.channel)) w.source = "calibration";
+  // A delay neither estimated here nor known (after a turbulent calibration,
+  // or held at 0 by the model a recalibration took its delays from): neither
+  // mode identifies the airspeed's in turbulence, and a real one biases the
+  // lift and drag (BENCHMARKS.md, "The lift and drag bias at scale: the
+  // airspeed delay").
+  const auto& d = run.instrument_delays;
+  const bool tied = std::find(d.begin(), d.end(), "air_data") != d.end();
+  auto unknown_held = [&](auto is_unknown) {
+    std::vector<std::string> held;
+    const char* channels[3] = {"airspeed", "alpha", "beta"};
+    for (int c = 0; c < 3; ++c)
+      if (!tied && std::find(d.begin(), d.end(), channels[c]) == d.end() && is_unknown(c))
+        held.push_back(channels[c]);
+    if (held.empty()) return std::string();
+    return fmt::format(
+        "\n  HELD AT 0: the {} delay{}, which the data do not give here; a real one biases "
+        "the estimates beyond their bounds (0.04 s of airspeed delay put lift and drag 3 % low "
+        "at 15-25 deg on the demo's F-16): where the air data share one latency, estimate "
+        "instrument_delays = [\"air_data\"]; else give air_data_delays_s from a calm-air "
+        "calibration",
+        fmt::join(held, ", "), held.size() > 1 ? "s" : "");
+  };
   if (delays_from_zero) {
     s.delay_start =
         "the calibration's were made in turbulence and are late: not used; those estimated "
-        "start from 0, the others are held at 0";
-    // A held airspeed delay: neither mode identifies it in turbulence, and a
-    // real one biases the lift and drag (BENCHMARKS.md, "The lift and drag
-    // bias at scale: the airspeed delay").
-    const auto& d = run.instrument_delays;
-    const bool tied = std::find(d.begin(), d.end(), "air_data") != d.end();
-    std::vector<std::string> held;
-    for (const char* c : {"airspeed", "alpha", "beta"})
-      if (!tied && std::find(d.begin(), d.end(), c) == d.end()) held.push_back(c);
-    if (!held.empty())
-      s.delay_start += fmt::format(
-          "\n  HELD AT 0: the {} delay{}, which the data do not give here; a real one biases "
-          "the estimates beyond their bounds (0.04 s of airspeed delay put lift and drag 3 % low "
-          "at 15-25 deg on the demo's F-16): where the air data share one latency, estimate "
-          "instrument_delays = [\"air_data\"]; else give air_data_delays_s from a calm-air "
-          "calibration",
-          fmt::join(held, ", "), held.size() > 1 ? "s" : "");
+        "start from 0, the others are held at 0" +
+        unknown_held([](int) { return true; });
+  } else if (in.calibration && !in.calibration->delays_model.empty()) {
+    const Calibration& cal = *in.calibration;
+    const char* taus[3] = {"tau_V", "tau_alpha", "tau_beta"};
+    s.delay_start =
+        "the calibration's, held there at the aerodynamic mode's of " +
+        std::filesystem::path(cal.delays_model).filename().string() +
+        (run.instrument_delays.empty() ? "" : "; those estimated start there") +
+        (run.air_data_delays_s.size() == 3 && options.air_data_delays_s.empty() &&
+                 CalibrationSawTurbulence(cal)
+             ? unknown_held([&](int c) {
+                 const int g = FindKinematicGlobal(taus[c]);
+                 // the model held it at 0 too (no bound)
+                 return cal.from_model[g] && cal.value[g] == 0.0 && cal.crlb_colored[g] == 0.0;
+               })
+             : std::string());
   }
-  else if (in.calibration && !in.calibration->delays_model.empty())
-    s.delay_start = "the calibration's, held there at the aerodynamic mode's of " +
-                    std::filesystem::path(in.calibration->delays_model).filename().string() +
-                    (run.instrument_delays.empty() ? "" : "; those estimated start there");
   else if (!run.instrument_delays.empty())
     s.delay_start = "estimated from the calibration's (or air_data_delays_s)";
   s.outcome.items += read.failures.size();

@@ -290,6 +290,27 @@ TEST(Estimate, SaysWhichAirDataDelaysItHoldsAtZeroAfterATurbulentCalibration) {
   options.instrument_delays = {};
   const std::string none = RunEstimate(options, testing_aero::Baseline()).BriefReport();
   EXPECT_NE(none.find("HELD AT 0: the airspeed, alpha, beta delays"), std::string::npos) << none;
+
+  // The second calibration holds a first model's delays: the airspeed's,
+  // which that model held at 0 too, is still unknown; the vanes' are not.
+  for (const char* name : {"tau_V", "tau_alpha", "tau_beta"}) {
+    const int g = FindKinematicGlobal(name);
+    cal.free[g] = 0;
+    cal.from_model[g] = 1;
+    cal.value[g] = std::string(name) == "tau_V" ? 0.0 : 0.04;
+    cal.crlb_colored[g] = std::string(name) == "tau_V" ? 0.0 : 0.001;
+  }
+  cal.delays_model = dir + "/model_first.h5";
+  WriteCalibrationArtifact(options.calibration, cal, Provenance{"test", {}, {}});
+  options.instrument_delays = {"alpha", "beta"};
+  const std::string second = RunEstimate(options, testing_aero::Baseline()).BriefReport();
+  EXPECT_NE(second.find("held there at the aerodynamic mode's of model_first.h5"),
+            std::string::npos)
+      << second;
+  EXPECT_NE(second.find("HELD AT 0: the airspeed delay,"), std::string::npos) << second;
+  options.instrument_delays = {};
+  const std::string held = RunEstimate(options, testing_aero::Baseline()).BriefReport();
+  EXPECT_NE(held.find("HELD AT 0: the airspeed delay,"), std::string::npos) << held;
 }
 
 TEST(Estimate, ReportsAnAprioriModelThatDivergesInsteadOfACostOfZero) {
