@@ -28,6 +28,7 @@ add_library(aeroid_estimation
   rk4_transition.cc
   simple_filter.cc
   aero_problem.cc
+  exciting_samples.cc
   evaluation_memo.cc
   maneuver_fit.cc
   ml_noise.cc

@@ -17,6 +17,7 @@
 #include "core/progress.h"
 #include "core/sha256.h"
 #include "estimation/calibration.h"
+#include "estimation/exciting_samples.h"
 #include "estimation/model_artifact.h"
 #include "estimation/structure_artifact.h"
 #include "io/maneuver_artifact.h"

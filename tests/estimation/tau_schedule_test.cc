@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "estimation/aero_test_case.h"
+#include "estimation/exciting_samples.h"
 
 namespace aeroid {
 namespace {
