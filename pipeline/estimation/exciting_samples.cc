@@ -2,10 +2,14 @@
 // (exciting_samples.h).
 #include "estimation/exciting_samples.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include <fmt/format.h>
+
 #include "core/parallel.h"
+#include "core/units.h"
 #include "estimation/increment_binding.h"
 
 namespace aeroid {
@@ -22,11 +26,30 @@ bool InKnotSupport(const SplineInput& in, int i, double x) {
   return x >= lo && x <= hi;
 }
 
+// The increment's variables at sample i of `d`, from the measured state (as
+// CountExcitingSamples uses them, before the Mach switch's freeze); false
+// where the sample has no air data or a variable is not finite.
+bool MeasuredVariables(const AeroProblem& problem, const FilterData& d, int i,
+                       IncrementVariables* v) {
+  const Aircraft& ac = problem.aircraft();
+  const Eigen::Matrix<double, kStateOutputCount, 1> z = d.measured.col(i).head<kStateOutputCount>();
+  const MeasuredState m = MeasuredStateFromOutputs(z, ac.wind_ned);
+  if (!m.measured[kStateU] || !m.measured[kStateW]) return false;  // no air data here
+  StateVector x = d.default_state;
+  for (int s = 0; s < kStateSize; ++s)
+    if (m.measured[s]) x[s] = m.x[s];
+  const InputVector u = d.inputs.col(i);
+  const FlightCondition<double> fc = AircraftFlightCondition(ac, x.data(), u.data());
+  *v = IncrementVariablesAt(ac, problem.model(), fc, u);
+  for (double e : v->value)
+    if (!std::isfinite(e)) return false;
+  return true;
+}
+
 }  // namespace
 
 std::vector<long> CountExcitingSamples(const AeroProblem& problem, int num_threads) {
   const IncrementModel& model = problem.model();
-  const Aircraft& ac = problem.aircraft();
   const FilterColumns& cols = problem.columns();
   const int nm = problem.num_maneuvers(), ng = cols.num_global();
   const int ninc = static_cast<int>(cols.increment_parameters.size());
@@ -37,19 +60,8 @@ std::vector<long> CountExcitingSamples(const AeroProblem& problem, int num_threa
     IncrementEvaluation eval = model.MakeEvaluation();
     std::vector<long>& count = per[k];
     for (int i = 0; i < d.num_samples(); ++i) {
-      const Eigen::Matrix<double, kStateOutputCount, 1> z =
-          d.measured.col(i).head<kStateOutputCount>();
-      const MeasuredState m = MeasuredStateFromOutputs(z, ac.wind_ned);
-      if (!m.measured[kStateU] || !m.measured[kStateW]) continue;  // no air data here
-      StateVector x = d.default_state;
-      for (int s = 0; s < kStateSize; ++s)
-        if (m.measured[s]) x[s] = m.x[s];
-      const InputVector u = d.inputs.col(i);
-      const FlightCondition<double> fc = AircraftFlightCondition(ac, x.data(), u.data());
-      IncrementVariables v = IncrementVariablesAt(ac, model, fc, u);
-      bool finite = true;
-      for (double e : v.value) finite = finite && std::isfinite(e);
-      if (!finite) continue;
+      IncrementVariables v;
+      if (!MeasuredVariables(problem, d, i, &v)) continue;
       model.Evaluate(v, theta, &eval);
       if (model.spec().mach_switch && v[IncrementVariable::kMach] <= *model.spec().mach_switch)
         v[IncrementVariable::kMach] = *model.spec().mach_switch;  // the frozen Mach the terms see
@@ -91,6 +103,79 @@ std::vector<long> CountExcitingSamples(const AeroProblem& problem, int num_threa
   for (const std::vector<long>& c : per)
     for (int j = 0; j < ng; ++j) total[j] += c[j];
   return total;
+}
+
+FlownEnvelope FindFlownEnvelope(const AeroProblem& problem, double tail_share, int num_threads) {
+  const IncrementModel& model = problem.model();
+  FlownEnvelope e;
+  e.tail_share = tail_share;
+  for (int t = 0; t < model.term_count(); ++t)
+    for (const SplineInput& in : model.term(t).inputs)
+      if (std::find(e.variables.begin(), e.variables.end(), in.variable) == e.variables.end())
+        e.variables.push_back(in.variable);
+  const int nv = static_cast<int>(e.variables.size()), nm = problem.num_maneuvers();
+  // Per maneuver, then joined in maneuver order: the same values whatever the
+  // thread count.
+  std::vector<std::vector<std::vector<double>>> per(nm, std::vector<std::vector<double>>(nv));
+  ParallelFor(nm, num_threads, [&](int k) {
+    const FilterData& d = problem.data(k);
+    for (int i = 0; i < d.num_samples(); ++i) {
+      IncrementVariables v;
+      if (!MeasuredVariables(problem, d, i, &v)) continue;
+      if (model.spec().mach_switch && v[IncrementVariable::kMach] <= *model.spec().mach_switch)
+        v[IncrementVariable::kMach] = *model.spec().mach_switch;  // the frozen Mach the terms see
+      for (int j = 0; j < nv; ++j) per[k][j].push_back(v[e.variables[j]]);
+    }
+  });
+  for (int j = 0; j < nv; ++j) {
+    std::vector<double> all;
+    for (const auto& m : per) all.insert(all.end(), m[j].begin(), m[j].end());
+    e.samples = static_cast<long>(all.size());
+    if (all.empty()) {  // no air data: no envelope, every knot inside
+      e.low.push_back(-std::numeric_limits<double>::infinity());
+      e.high.push_back(std::numeric_limits<double>::infinity());
+      continue;
+    }
+    std::sort(all.begin(), all.end());
+    const double n = static_cast<double>(all.size() - 1);
+    e.low.push_back(all[static_cast<size_t>(std::floor(tail_share * n))]);
+    e.high.push_back(all[static_cast<size_t>(std::ceil((1.0 - tail_share) * n))]);
+  }
+  return e;
+}
+
+std::string FlownEnvelope::Text() const {
+  std::string s;
+  for (size_t j = 0; j < variables.size(); ++j) {
+    const IncrementVariableInfo& info = VariableInfo(variables[j]);
+    const bool angle = info.unit == "rad";
+    const double scale = angle ? 1.0 / kDegToRad : 1.0;
+    s += fmt::format("{}{} {:.3g} to {:.3g}{}", j ? ", " : "", info.name, low[j] * scale,
+                     high[j] * scale, angle ? " deg" : (info.unit == "1" ? "" : " " + std::string(info.unit)));
+  }
+  return s;
+}
+
+std::vector<bool> KnotsBeyondEnvelope(const IncrementModel& model, const FlownEnvelope& envelope) {
+  std::vector<bool> beyond(model.parameter_count(), false);
+  auto outside = [&](const SplineInput& in, int i) {
+    const auto it = std::find(envelope.variables.begin(), envelope.variables.end(), in.variable);
+    if (it == envelope.variables.end()) return false;
+    const size_t j = static_cast<size_t>(it - envelope.variables.begin());
+    return in.knots[i] < envelope.low[j] || in.knots[i] > envelope.high[j];
+  };
+  for (int p = 0; p < model.parameter_count(); ++p) {
+    const int t = model.parameter_term(p);
+    const IncrementTermSpec& term = model.term(t);
+    const int local = p - model.term_first_parameter(t);
+    if (term.inputs.size() == 1) {
+      beyond[p] = outside(term.inputs[0], local);
+    } else if (term.inputs.size() == 2) {
+      const int n1 = static_cast<int>(term.inputs[1].knots.size());
+      beyond[p] = outside(term.inputs[0], local / n1) || outside(term.inputs[1], local % n1);
+    }
+  }
+  return beyond;
 }
 
 }  // namespace aeroid

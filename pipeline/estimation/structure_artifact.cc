@@ -230,6 +230,8 @@ void WriteStructureArtifact(const std::string& path, const StructureArtifact& a,
   w.WriteStrings("/equation_order", names);
   for (const EquationSelection& e : a.equations) WriteEquation(w, e);
   w.WriteStrings("/selected", a.selected);
+  w.WriteString("/envelope", a.envelope);
+  w.WriteStrings("/kept_beyond_envelope", a.kept_beyond_envelope);
   w.WriteString("/report", a.report);
   w.Commit();
 }
@@ -254,6 +256,10 @@ StructureArtifact ReadStructureArtifact(const std::string& path) {
     a.equations.push_back(ReadEquation(r, name, a.column_names));
   }
   a.selected = r.ReadStrings("/selected");
+  if (r.Has("/kept_beyond_envelope")) {  // absent in artifacts written before it
+    a.envelope = r.ReadString("/envelope");
+    a.kept_beyond_envelope = r.ReadStrings("/kept_beyond_envelope");
+  }
   a.report = r.ReadString("/report");
   return a;
 }

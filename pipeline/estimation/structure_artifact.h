@@ -41,6 +41,11 @@ struct StructureArtifact {
   // the same bytes); `column_names` of each is the list above.
   std::vector<EquationSelection> equations;
   std::vector<std::string> selected;  // the free-parameter set, model order
+  // The flown envelope of the spline inputs and the knots beyond it that
+  // `selected` holds with their terms (StructureOptions::keep_knots_beyond_envelope);
+  // empty in artifacts written before them.
+  std::string envelope;
+  std::vector<std::string> kept_beyond_envelope;
   std::string report;                 // every equation's table
 };
 

@@ -15,6 +15,7 @@
 #include "core/progress.h"
 #include "core/sha256.h"
 #include "estimation/calibration.h"
+#include "estimation/exciting_samples.h"
 #include "estimation/increment_binding.h"
 #include "estimation/model_artifact.h"
 #include "estimation/multi_maneuver_lm.h"
@@ -121,6 +122,8 @@ bool StructureOptions::IsValid(std::string* error) const {
   if (num_threads < 0) return fail("num_threads must be >= 0");
   if (fit_iterations < 0 || fit_iterations > 1000) return fail("fit_iterations must be in 0..1000");
   if (!(fit_tolerance > 0.0 && fit_tolerance < 1.0)) return fail("fit_tolerance must be in (0, 1)");
+  if (!(envelope_tail_share >= 0.0 && envelope_tail_share < 0.5))
+    return fail("envelope_tail_share must be in [0, 0.5)");
   if (!Selection().IsValid(error)) return false;
   try {
     ValidateAeroProblemConfig(ProblemConfig(*this), "structure options");
@@ -188,6 +191,58 @@ StructureSummary RunStructure(const StructureOptions& options, const Aircraft& a
   s.outcome.failures.insert(s.outcome.failures.begin(), read.failures.begin(), read.failures.end());
   return s;
 }
+
+namespace {
+
+// An excitation share at or below this is no information (rounding).
+constexpr double kNoInformationShare = 1e-12;
+
+// The knots beyond the flown envelope of every term that has a knot in
+// `chosen`, where the search or the excitation rule left them out (but not
+// the dependence test, nor a knot without information):
+// StructureOptions::keep_knots_beyond_envelope.
+// `envelope` receives the envelope's text.
+std::vector<int> KnotsToKeepBeyondEnvelope(const AeroProblem& problem,
+                                           const StructureOptions& options,
+                                           const std::vector<CandidateGroup>& groups,
+                                           const std::vector<EquationSelection>& equations,
+                                           const std::vector<int>& chosen, std::string* envelope) {
+  const IncrementModel& m = problem.model();
+  const FlownEnvelope e =
+      FindFlownEnvelope(problem, options.envelope_tail_share, options.num_threads);
+  *envelope = e.Text();
+  const std::vector<bool> beyond = KnotsBeyondEnvelope(m, e);
+  const std::set<int> in(chosen.begin(), chosen.end());
+  std::set<int> kept_terms;
+  for (int j : chosen)
+    if (j < m.parameter_count()) kept_terms.insert(m.parameter_term(j));
+  auto listed = [](const std::vector<int>& v, int j) {
+    return std::find(v.begin(), v.end(), j) != v.end();
+  };
+  // A knot the excitation rule left out is kept too (its small share is what
+  // being beyond the envelope means; held at zero it bends the spline as
+  // much), unless the data hold nothing of it at all.
+  auto no_information = [](const EquationSelection& e, int j) {
+    for (size_t i = 0; i < e.not_excited.size(); ++i)
+      if (e.not_excited[i] == j) return !(e.not_excited_share[i] > kNoInformationShare);
+    return false;
+  };
+  std::vector<int> keep;
+  for (const CandidateGroup& g : groups) {
+    const auto sel = std::find_if(equations.begin(), equations.end(),
+                                  [&](const EquationSelection& x) { return x.name == g.name; });
+    for (int j : g.columns) {
+      if (!beyond[j] || in.count(j) || !kept_terms.count(m.parameter_term(j))) continue;
+      if (sel != equations.end() && (no_information(*sel, j) || listed(sel->dependent, j)))
+        continue;
+      keep.push_back(j);
+    }
+  }
+  std::sort(keep.begin(), keep.end());
+  return keep;
+}
+
+}  // namespace
 
 StructureSummary RunStructureOnManeuvers(const StructureOptions& options,
                                          const Aircraft& apriori_aircraft,
@@ -339,6 +394,12 @@ StructureSummary RunStructureOnManeuvers(const StructureOptions& options,
   }
   for (int j : forced)
     if (j < num_increment) chosen.push_back(j);
+  if (options.keep_knots_beyond_envelope)
+    for (int j : KnotsToKeepBeyondEnvelope(problem, options, groups, s.selection.equations, chosen,
+                                           &s.envelope)) {
+      chosen.push_back(j);
+      s.kept_beyond_envelope.push_back(names[j]);
+    }
   std::sort(chosen.begin(), chosen.end());
   for (int j : chosen) s.selected.push_back(names[j]);
   if (options.whole_problem) {
@@ -368,6 +429,8 @@ StructureSummary RunStructureOnManeuvers(const StructureOptions& options,
     a.column_equations = column_equations;
     a.equations = s.selection.equations;
     a.selected = s.selected;
+    a.envelope = s.envelope;
+    a.kept_beyond_envelope = s.kept_beyond_envelope;
     for (const EquationSelection& e : a.equations) a.report += e.Table() + "\n";
     // A write that fails now (disk full) must not lose the search: the
     // summary carries the result and says the artifact is missing.

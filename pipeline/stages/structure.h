@@ -103,6 +103,17 @@ struct StructureOptions : AeroStageOptions {
   // spline (calm coverage benchmark, 5 seeds: 58.6 % -> 83.3 % of the
   // estimates within 2 bounds). BIC then decides, as for any candidate.
   double min_excitation = 1e-4;
+  // A term the search keeps keeps its knots beyond the flown envelope (a
+  // coordinate outside the range holding all but envelope_tail_share of the
+  // samples at either end; estimation/exciting_samples.h). Such a knot has no
+  // data beyond it, so the search sees little loss in holding it at zero, but
+  // zero bends the natural spline inside the envelope too: on 100 clean
+  // turbulent maneuvers of the general preset, the dropped 25 deg knots put
+  // the 15 deg knots of CD and Cm 4-5 bounds off, and the estimate with them
+  // kept had 171 of 181 estimates within 3 bounds against 100 of 126
+  // (BENCHMARKS.md, "Knots beyond the flown envelope").
+  bool keep_knots_beyond_envelope = true;
+  double envelope_tail_share = 0.005;  // [0, 0.5)
   // The analyst's sizes, overruling the criterion: "CL=4", "Cm=2", ...
   std::vector<std::string> sizes;
   int num_threads = 0;  // worker threads, 0 = all cores
@@ -139,6 +150,14 @@ struct StructureOptions : AeroStageOptions {
       "candidates below this share of their term's best-excited knot's information are not "
       "searched, [0, 1)",
       "1");
+    v("keep_knots_beyond_envelope", keep_knots_beyond_envelope,
+      "a term the search keeps keeps its knots beyond the flown envelope (held at zero they bend "
+      "its spline inside)",
+      "");
+    v("envelope_tail_share", envelope_tail_share,
+      "share of the samples at either end of each spline input outside the flown envelope, "
+      "[0, 0.5)",
+      "1");
     v("sizes", sizes, "sizes set by the analyst, e.g. [\"CL=4\"]", "");
     v("num_threads", num_threads, "worker threads, 0 = all cores", "");
   }
@@ -156,6 +175,11 @@ struct StructureSummary {
   std::string linearisation_point;
   SubsetSelectionSummary selection;   // per equation; "all" last if searched
   std::vector<std::string> selected;  // the free-parameter set, model order
+  // The flown envelope of the spline inputs, and the knots beyond it that
+  // `selected` holds because their term is kept though the search left them
+  // out (keep_knots_beyond_envelope), model order.
+  std::string envelope;
+  std::vector<std::string> kept_beyond_envelope;
   // Controls that move in the maneuvers but that no candidate term uses.
   std::vector<UnmodelledControl> unmodelled_controls;
   BatchOutcome outcome;               // per maneuver

@@ -22,6 +22,18 @@ std::string StructureSummary::Report(bool console) const {
   s += fmt::format("  {} parameters selected:", selected.size());
   for (const std::string& n : selected) s += " " + n;
   s += "\n";
+  if (!kept_beyond_envelope.empty()) {
+    s += fmt::format(
+        "  {} of them kept with their terms beyond the flown envelope ({}): the search left them "
+        "out, but held at zero they would bend their splines inside the envelope; their values "
+        "are the splines' extrapolation of the data:",
+        kept_beyond_envelope.size(), envelope);
+    for (size_t i = 0; i < kept_beyond_envelope.size() && i < 12; ++i)
+      s += " " + kept_beyond_envelope[i];
+    if (kept_beyond_envelope.size() > 12)
+      s += fmt::format(" and {} more", kept_beyond_envelope.size() - 12);
+    s += "\n";
+  }
   s += UnmodelledControlsNote(unmodelled_controls, "  ");
   if (!selection.all_proven)
     s += "  some sizes are only the best found within the time budget (see the tables)\n";

@@ -318,5 +318,76 @@ multiplier = "delta_sb"
   EXPECT_EQ(count[6], samples);  // K_e
 }
 
+// The flown envelope against the measured alpha itself: about tail_share of
+// the samples lie below its low end and above its high end; a knot outside
+// it is beyond, constants never are; 1 and 2 threads give the same bits.
+TEST(ExcitingSamples, FindTheFlownEnvelopeAndTheKnotsBeyondIt) {
+  Archive archive;
+  const char* structure = R"(
+format = "aeroid-model-structure-1"
+name = "knot beyond the envelope"
+[reference]
+wing_area = 50.0
+span = 20.0
+chord = 2.7
+[knots]
+alpha = {values = [-10, 0, 4, 8, 30], unit = "deg"}
+[[term]]
+coefficient = "CL"
+name = "alpha"
+inputs = ["alpha"]
+knots = ["alpha"]
+[[term]]
+coefficient = "CD"
+name = "CD0"
+)";
+  std::vector<FilterData> data;
+  const Aircraft ac = testing_aero::Baseline();
+  for (const Maneuver& m : archive.maneuvers)
+    data.push_back(MakeFilterData(m, ac, archive.config, archive.weights));
+  AeroProblem problem(ac, LoadModelStructureString(structure, "beyond"), std::move(data),
+                      archive.config);
+  const double tail = 0.01;
+  const FlownEnvelope e = FindFlownEnvelope(problem, tail, 2);
+  ASSERT_EQ(e.variables.size(), 1u);
+  EXPECT_EQ(e.variables[0], IncrementVariable::kAlpha);
+  long below = 0, above = 0, samples = 0;
+  std::vector<double> all;
+  for (const Maneuver& m : archive.maneuvers) {
+    const Eigen::VectorXd& alpha = m.at("alpha");
+    for (Eigen::Index i = 0; i < alpha.size(); ++i) {
+      below += alpha[i] < e.low[0];
+      above += alpha[i] > e.high[0];
+      all.push_back(alpha[i]);
+    }
+    samples += alpha.size();
+  }
+  EXPECT_EQ(e.samples, samples);
+  EXPECT_NEAR(static_cast<double>(below) / samples, tail, 0.002);
+  EXPECT_NEAR(static_cast<double>(above) / samples, tail, 0.002);
+  const auto [lo, hi] = std::minmax_element(all.begin(), all.end());
+  EXPECT_GT(e.low[0], *lo);
+  EXPECT_LT(e.high[0], *hi);
+  EXPECT_NE(e.Text().find("alpha"), std::string::npos);
+
+  const std::vector<bool> beyond = KnotsBeyondEnvelope(problem.model(), e);
+  ASSERT_EQ(beyond.size(), 6u);  // 5 knots, CD0
+  const double deg = M_PI / 180.0, knots[5] = {-10, 0, 4, 8, 30};
+  for (int k = 0; k < 5; ++k)
+    EXPECT_EQ(beyond[k], knots[k] * deg < e.low[0] || knots[k] * deg > e.high[0]) << "knot " << k;
+  EXPECT_TRUE(beyond[0]);   // -10 deg
+  EXPECT_TRUE(beyond[4]);   // 30 deg
+  EXPECT_FALSE(beyond[2]);  // 4 deg: flown
+  EXPECT_FALSE(beyond[5]);  // a constant
+
+  const FlownEnvelope one = FindFlownEnvelope(problem, tail, 1);
+  EXPECT_EQ(one.low, e.low);
+  EXPECT_EQ(one.high, e.high);
+  // No tail: the envelope is the flown range.
+  const FlownEnvelope whole = FindFlownEnvelope(problem, 0.0, 2);
+  EXPECT_LE(whole.low[0], e.low[0]);
+  EXPECT_GE(whole.high[0], e.high[0]);
+}
+
 }  // namespace
 }  // namespace aeroid

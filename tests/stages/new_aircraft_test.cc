@@ -209,10 +209,19 @@ TEST(NewAircraft, TheDefaultCriterionSelectsExactlyTheTrueTermsInLightTurbulence
   for (size_t j = 0; j < truth.parameter_names().size(); ++j)
     if (truth.parameter_values()[j] != 0.0) expected.push_back(truth.parameter_names()[j]);
   ASSERT_EQ(expected.size(), 8u);
-  std::vector<std::string> selected = r.structure.selected;
+  // The search's choice: the selection less the knots beyond the flown
+  // envelope that it keeps with their terms (keep_knots_beyond_envelope; here
+  // the -5 deg knots of CL.alpha and Cm.alpha, zero in the truth).
+  std::vector<std::string> selected;
+  for (const std::string& n : r.structure.selected)
+    if (std::find(r.structure.kept_beyond_envelope.begin(), r.structure.kept_beyond_envelope.end(),
+                  n) == r.structure.kept_beyond_envelope.end())
+      selected.push_back(n);
   std::sort(expected.begin(), expected.end());
   std::sort(selected.begin(), selected.end());
   EXPECT_EQ(selected, expected) << r.structure.FullReport();
+  for (const std::string& n : r.structure.kept_beyond_envelope)
+    EXPECT_NE(n.find("alpha["), std::string::npos) << n << ": not a knot of a kept alpha spline";
   EXPECT_FALSE(Selected(r, "Cm.de")) << "the spurious Cm.de is back";
 }
 

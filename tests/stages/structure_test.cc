@@ -5,6 +5,7 @@
 // give clear errors.
 #include "stages/structure.h"
 
+#include <algorithm>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -391,6 +392,65 @@ TEST(Structure, GivesTheSameNumbersWhateverTheThreadCount) {
   }
 }
 
+// A CL(alpha) spline with a knot at 10 deg, beyond the archive's envelope
+// (all but a few of its samples below it) and where the truth is zero: the search
+// leaves that knot out, and held at zero it still holds the spline's end.
+// With keep_knots_beyond_envelope (the default) the kept term keeps it, the
+// summary and the artifact name it, and the estimate stage estimates it; off,
+// the selection is the search's alone.
+TEST(Structure, AKeptSplineKeepsItsKnotsBeyondTheFlownEnvelope) {
+  std::string toml = kCandidateToml;
+  const std::string from = "alpha = {values = [0, 3, 6], unit = \"deg\"}";
+  toml.replace(toml.find(from), from.size(), "alpha = {values = [0, 3, 6, 10], unit = \"deg\"}");
+  IncrementModel truth = LoadModelStructureString(toml, "candidates");
+  std::vector<double> v(truth.parameter_count(), 0.0);
+  for (const auto& [name, value] : kTrueValues) v[*truth.FindParameter(name)] = value;
+  truth.SetParameterValues(v);
+  Case c = MakeCase();
+  std::ofstream(c.structure) << toml;
+  StructureOptions off = Options(c);
+  off.keep_knots_beyond_envelope = false;
+  const StructureSummary s_off = RunStructureOnManeuvers(
+      off, testing_aero::Baseline(), testing_aero::SyntheticArchive(truth, 4, 20.0));
+  auto has = [](const std::vector<std::string>& v, const std::string& n) {
+    return std::find(v.begin(), v.end(), n) != v.end();
+  };
+  EXPECT_TRUE(has(s_off.selected, "CL.alpha[1]")) << s_off.FullReport();
+  EXPECT_FALSE(has(s_off.selected, "CL.alpha[3]")) << s_off.FullReport();
+  EXPECT_TRUE(s_off.kept_beyond_envelope.empty());
+
+  StructureOptions on = Options(c);
+  on.output = c.dir + "/structure.h5";
+  const StructureSummary s = RunStructureOnManeuvers(
+      on, testing_aero::Baseline(), testing_aero::SyntheticArchive(truth, 4, 20.0));
+  EXPECT_TRUE(has(s.selected, "CL.alpha[3]")) << s.FullReport();
+  EXPECT_TRUE(has(s.kept_beyond_envelope, "CL.alpha[3]")) << s.FullReport();
+  for (const std::string& n : s.kept_beyond_envelope) {
+    EXPECT_FALSE(has(s_off.selected, n)) << n;  // only what the search left out
+    EXPECT_EQ(n.rfind("CL.alpha[", 0), 0u) << n;  // of a kept spline: no constant
+  }
+  // Every other name is the search's choice.
+  std::vector<std::string> rest;
+  for (const std::string& n : s.selected)
+    if (!has(s.kept_beyond_envelope, n)) rest.push_back(n);
+  EXPECT_EQ(rest, s_off.selected);
+  EXPECT_NE(s.BriefReport().find("beyond the flown envelope (alpha"), std::string::npos)
+      << s.BriefReport();
+  EXPECT_TRUE(CheckArtifactAgainstSchema(on.output,
+                                         testing::SourcePath("schemas/structure.schema.toml"))
+                  .empty());
+  const StructureArtifact a = ReadStructureArtifact(on.output);
+  EXPECT_EQ(a.kept_beyond_envelope, s.kept_beyond_envelope);
+  EXPECT_EQ(a.envelope, s.envelope);
+  EXPECT_EQ(a.selected, s.selected);
+
+  EstimateOptions estimate = EstimateOnSelection(c, on, 3);
+  const EstimateSummary e = RunEstimateOnManeuvers(
+      estimate, testing_aero::Baseline(), testing_aero::SyntheticArchive(truth, 4, 20.0));
+  EXPECT_TRUE(std::any_of(e.parameters.begin(), e.parameters.end(),
+                          [](const auto& p) { return p.name == "CL.alpha[3]"; }));
+}
+
 TEST(Structure, RejectsBadOptionsWithClearMessages) {
   StructureOptions o;
   o.structure = "x.toml";
@@ -416,6 +476,10 @@ TEST(Structure, RejectsBadOptionsWithClearMessages) {
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_NE(error.find("colored_t_min"), std::string::npos) << error;
   o.colored_t_min = 3.0;
+  o.envelope_tail_share = 0.5;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("envelope_tail_share"), std::string::npos) << error;
+  o.envelope_tail_share = 0.005;
   o.recommend = "cv";
   o.output_biases = {"nz"};
   EXPECT_FALSE(o.IsValid(&error));
