@@ -194,6 +194,11 @@ EstimateSummary RunEstimate(const EstimateOptions& options, const Aircraft& airc
         "the calibration's were made in turbulence and are late: not used; those estimated "
         "start from 0, the others are held at 0" +
         unknown_held([](int) { return true; });
+  } else if (!options.air_data_delays_s.empty()) {
+    s.delay_start = fmt::format(
+        "given (air_data_delays_s): airspeed {:.4g} s, alpha {:.4g} s, beta {:.4g} s{}",
+        options.air_data_delays_s[0], options.air_data_delays_s[1], options.air_data_delays_s[2],
+        run.instrument_delays.empty() ? ", held" : "; those estimated start there");
   } else if (in.calibration && !in.calibration->delays_model.empty()) {
     const Calibration& cal = *in.calibration;
     const char* taus[3] = {"tau_V", "tau_alpha", "tau_beta"};

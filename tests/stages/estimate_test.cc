@@ -311,6 +311,16 @@ TEST(Estimate, SaysWhichAirDataDelaysItHoldsAtZeroAfterATurbulentCalibration) {
   options.instrument_delays = {};
   const std::string held = RunEstimate(options, testing_aero::Baseline()).BriefReport();
   EXPECT_NE(held.find("HELD AT 0: the airspeed delay,"), std::string::npos) << held;
+
+  // Delays given in the options are the ones used, and the summary says so
+  // (it named the calibration's).
+  options.air_data_delays_s = {0.04, 0.04, 0.04};
+  const std::string given = RunEstimate(options, testing_aero::Baseline()).BriefReport();
+  EXPECT_NE(given.find("given (air_data_delays_s): airspeed 0.04 s, alpha 0.04 s, beta 0.04 s, "
+                       "held"),
+            std::string::npos)
+      << given;
+  EXPECT_EQ(given.find("held there at the aerodynamic mode's"), std::string::npos) << given;
 }
 
 TEST(Estimate, ReportsAnAprioriModelThatDivergesInsteadOfACostOfZero) {
