@@ -46,6 +46,8 @@ void WriteModelArtifact(const std::string& path, const ModelArtifact& a,
   w.SetAttribute("/estimates", "noise_bias_pairs", a.noise_bias_pairs);
   w.WriteIntVector("/estimates/unidentifiable", a.unidentifiable, "1");
   w.WriteIntVector("/estimates/not_excited", a.not_excited, "1");
+  w.WriteIntVector("/estimates/beyond_envelope", a.beyond_envelope, "1");
+  w.WriteString("/estimates/envelope", a.envelope);
   w.WriteIntVector("/estimates/exciting_samples", a.exciting_samples, "1");
   w.SetAttribute("/estimates", "rank", a.rank);
   w.SetAttribute("/estimates", "residual_variance", a.residual_variance);
@@ -120,6 +122,10 @@ ModelArtifact ReadModelArtifact(const ArtifactReader& r) {
   if (r.Has("/estimates/not_excited")) {  // absent in artifacts written before
     a.not_excited = r.ReadIntVector("/estimates/not_excited", "1");
     a.exciting_samples = r.ReadIntVector("/estimates/exciting_samples", "1");
+  }
+  if (r.Has("/estimates/beyond_envelope")) {  // absent in artifacts written before
+    a.beyond_envelope = r.ReadIntVector("/estimates/beyond_envelope", "1");
+    a.envelope = r.ReadString("/estimates/envelope");
   }
   a.rank = r.ReadIntAttribute("/estimates", "rank");
   const int cases = r.ReadIntAttribute("/schedule", "cases");

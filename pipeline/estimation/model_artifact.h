@@ -70,6 +70,12 @@ struct ModelArtifact {
   // CountExcitingSamples): held at their start value, not estimated.
   std::vector<int> not_excited;
   std::vector<int> exciting_samples;  // per estimate
+  // Knots beyond the flown envelope (estimation/exciting_samples.h,
+  // KnotsBeyondEnvelope), indices of estimates: their values are the
+  // spline's extrapolation of the data, their bounds assume its shape; and
+  // the envelope ("" without any). Empty in artifacts written before them.
+  std::vector<int> beyond_envelope;
+  std::string envelope;
   int rank = 0;
   double residual_variance = 0.0;  // 2L / (N - p)
   int num_residuals = 0;           // N: real measurements (0 in a version 1 file)

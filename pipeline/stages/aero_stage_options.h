@@ -51,6 +51,12 @@ struct AeroStageOptions {
   // coloured bounds; 96 % with 0.1 s), while in calm air 0.1 s biased
   // CL(alpha) and CD(alpha) by several bounds (14 seeds: 70 %).
   double velocity_tau_s = 0.0;
+  // The flown envelope: each spline input's range holding all but this share
+  // of the samples at either end (estimation/exciting_samples.h). A knot
+  // beyond it has no data beyond it: the structure stage keeps it with its
+  // term (keep_knots_beyond_envelope), the estimate stage marks its value as
+  // the spline's extrapolation. [0, 0.5).
+  double envelope_tail_share = 0.005;
   // Where the outputs are modelled: "instruments" (the default: air data at
   // their probe and vanes with their delays, accelerations at the
   // accelerometer; the calibration only removes biases and scale factors)
@@ -89,6 +95,10 @@ struct AeroStageOptions {
       "time constant of the velocity states in the filter-error cases, at most the case's tau, "
       ">= 0 (0 = from the calibration's gust estimate, inf = the case's, the paper's uniform tau)",
       "s");
+    v("envelope_tail_share", envelope_tail_share,
+      "share of the samples at either end of each spline input outside the flown envelope, "
+      "[0, 0.5)",
+      "1");
     v("sensor_model", sensor_model,
       "outputs modelled at the instruments (positions, delays) or at the cg: instruments or cg", "");
     v("air_data_delays_s", air_data_delays_s,
@@ -113,6 +123,8 @@ struct AeroStageOptions {
       return fail("sensor_model: '" + sensor_model + "' is not instruments or cg");
     if (!air_data_delays_s.empty() && air_data_delays_s.size() != 3)
       return fail("air_data_delays_s: give three delays (airspeed, alpha, beta) or none");
+    if (!(envelope_tail_share >= 0.0 && envelope_tail_share < 0.5))
+      return fail("envelope_tail_share must be in [0, 0.5)");
     return true;
   }
 

@@ -311,6 +311,15 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
   const MultiManeuverEstimate apriori = estimate;
   // Knots the maneuvers never reach stay at their start value.
   const std::vector<long> exciting = CountExcitingSamples(problem, options.num_threads);
+  // Knots beyond the flown envelope, by estimate: marked, not held.
+  const FlownEnvelope envelope =
+      FindFlownEnvelope(problem, options.envelope_tail_share, options.num_threads);
+  std::vector<bool> beyond(problem.num_global(), false);
+  {
+    const std::vector<bool> knot = KnotsBeyondEnvelope(problem.model(), envelope);
+    const std::vector<int>& inc = problem.columns().increment_parameters;
+    for (size_t c = 0; c < inc.size(); ++c) beyond[c] = knot[inc[c]];
+  }
   std::vector<int> not_excited;
   estimate.global_fixed.assign(problem.num_global(), false);
   // A structure selection has already judged each knot on its information
@@ -418,8 +427,11 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
                            result.tau_sensitive.end();
     s.parameters.push_back({names[j], estimate.global[j], st.crlb_white[j], st.crlb_colored[j],
                             flagged, held, exciting[j], result.tau_shift[j], sensitive,
-                            result.noise_bias.pairs > 0 ? result.noise_bias.global[j] : 0.0});
+                            result.noise_bias.pairs > 0 ? result.noise_bias.global[j] : 0.0,
+                            beyond[j] && !held});
+    if (beyond[j] && !held) a.beyond_envelope.push_back(j);
   }
+  if (!a.beyond_envelope.empty()) a.envelope = s.envelope = envelope.Text();
   s.tau_previous_s = result.tau_previous_s;
   s.tau_final_s = result.cases[result.final_case].tau_s;
   // The identified fits first: an output-error schedule's last simulation was

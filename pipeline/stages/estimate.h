@@ -134,6 +134,9 @@ struct EstimateParameter {
   double tau_shift = std::numeric_limits<double>::quiet_NaN();
   bool tau_sensitive = false;
   double noise_bias = 0.0;  // removed from the value (SI; 0 when none was)
+  // A knot beyond the flown envelope (KnotsBeyondEnvelope): its value is the
+  // spline's extrapolation of the data, its bound assumes the spline's shape.
+  bool beyond_envelope = false;
 };
 
 // The weight W_j of one fitted channel and where it came from: "given"
@@ -160,6 +163,7 @@ struct EstimateSummary {
   long samples = 0;
   std::vector<EstimateCase> cases;
   std::vector<EstimateParameter> parameters;  // final estimates, K_e last if estimated
+  std::string envelope;  // the flown envelope, "" when no estimate lies beyond it
   // The taus tau_shift compares (previous 0: a single case).
   double tau_previous_s = 0.0, tau_final_s = 0.0;
   std::vector<EstimateWeight> weights;  // W_j of the fitted channels

@@ -83,7 +83,7 @@ std::string EstimateSummary::Report(bool console) const {
   s += fmt::format("    {:<24} {:>13} {:>13} {:>13}{}{}\n", "", "value", "colored", "white",
                    shifts ? fmt::format(" {:>9}", "tau move") : "",
                    biases ? fmt::format(" {:>10}", "noise bias") : "");
-  int held = 0;
+  int held = 0, beyond = 0;
   std::vector<const EstimateParameter*> sensitive;
   for (const EstimateParameter& p : parameters) {
     if (p.not_excited) {
@@ -98,7 +98,9 @@ std::string EstimateSummary::Report(bool console) const {
       move += p.crlb_colored > 0.0 && std::isfinite(p.crlb_colored)
                   ? fmt::format(" {:>+10.2f}", p.noise_bias / p.crlb_colored)
                   : fmt::format(" {:>10}", "-");
-    std::string marks = std::string(p.flagged ? " *" : "") + (p.tau_sensitive ? " ~" : "");
+    std::string marks = std::string(p.flagged ? " *" : "") + (p.tau_sensitive ? " ~" : "") +
+                        (p.beyond_envelope ? " e" : "");
+    beyond += p.beyond_envelope;
     s += fmt::format("    {:<24} {:>13.6g} {:>13.3g} {:>13.3g}{}{}\n", p.name, p.value,
                      p.crlb_colored, p.crlb_white, move, marks);
     if (p.tau_sensitive) sensitive.push_back(&p);
@@ -120,6 +122,12 @@ std::string EstimateSummary::Report(bool console) const {
     if (sensitive.size() > kShown) s += fmt::format(" and {} more (~ above)", sensitive.size() - kShown);
     s += "\n";
   }
+  if (beyond > 0)
+    s += fmt::format(
+        "  beyond the flown envelope ({}): {} estimates (e above) are knots with no data beyond "
+        "them; their values are the splines' extrapolation of the data, and their bounds hold only "
+        "as far as the splines' shape does\n",
+        envelope, beyond);
   if (held > 0) {
     s += fmt::format("  not excited by the data, held at their start value ({}):\n", held);
     for (const EstimateParameter& p : parameters)

@@ -122,8 +122,6 @@ bool StructureOptions::IsValid(std::string* error) const {
   if (num_threads < 0) return fail("num_threads must be >= 0");
   if (fit_iterations < 0 || fit_iterations > 1000) return fail("fit_iterations must be in 0..1000");
   if (!(fit_tolerance > 0.0 && fit_tolerance < 1.0)) return fail("fit_tolerance must be in (0, 1)");
-  if (!(envelope_tail_share >= 0.0 && envelope_tail_share < 0.5))
-    return fail("envelope_tail_share must be in [0, 0.5)");
   if (!Selection().IsValid(error)) return false;
   try {
     ValidateAeroProblemConfig(ProblemConfig(*this), "structure options");

@@ -112,8 +112,7 @@ struct StructureOptions : AeroStageOptions {
   // the 15 deg knots of CD and Cm 4-5 bounds off, and the estimate with them
   // kept had 171 of 181 estimates within 3 bounds against 100 of 126
   // (BENCHMARKS.md, "Knots beyond the flown envelope").
-  bool keep_knots_beyond_envelope = true;
-  double envelope_tail_share = 0.005;  // [0, 0.5)
+  bool keep_knots_beyond_envelope = true;  // the envelope: envelope_tail_share (shared)
   // The analyst's sizes, overruling the criterion: "CL=4", "Cm=2", ...
   std::vector<std::string> sizes;
   int num_threads = 0;  // worker threads, 0 = all cores
@@ -154,10 +153,6 @@ struct StructureOptions : AeroStageOptions {
       "a term the search keeps keeps its knots beyond the flown envelope (held at zero they bend "
       "its spline inside)",
       "");
-    v("envelope_tail_share", envelope_tail_share,
-      "share of the samples at either end of each spline input outside the flown envelope, "
-      "[0, 0.5)",
-      "1");
     v("sizes", sizes, "sizes set by the analyst, e.g. [\"CL=4\"]", "");
     v("num_threads", num_threads, "worker threads, 0 = all cores", "");
   }

@@ -90,6 +90,8 @@ std::vector<GradedEstimate> GradeModelAgainstTruth(const std::string& model_arti
     g.name = model.estimate_names[j];
     g.tau_sensitive = std::find(model.tau_sensitive.begin(), model.tau_sensitive.end(),
                                 static_cast<int>(j)) != model.tau_sensitive.end();
+    g.beyond_envelope = std::find(model.beyond_envelope.begin(), model.beyond_envelope.end(),
+                                  static_cast<int>(j)) != model.beyond_envelope.end();
     const bool increment =
         std::find(model.parameter_names.begin(), model.parameter_names.end(), g.name) !=
         model.parameter_names.end();
@@ -155,7 +157,8 @@ std::string GradingReport(const std::string& title, const std::vector<GradedEsti
                           const std::vector<std::string>& no_truth) {
   std::string s = fmt::format("{} against the archive's truth:\n  {:<24} {:>12} {:>13}   {:<10} {:>8}\n",
                               title, "estimate", "truth", "identified", "bound", "off by");
-  int within2 = 0, within3 = 0, flagged = 0, sensitive = 0, at_knot = 0;
+  int within2 = 0, within3 = 0, flagged = 0, sensitive = 0, at_knot = 0, beyond = 0,
+      beyond_missed = 0;
   for (const GradedEstimate& g : graded) {
     const double off = g.off_by();
     within2 += off <= 2.0;
@@ -163,10 +166,13 @@ std::string GradingReport(const std::string& title, const std::vector<GradedEsti
     flagged += g.flagged;
     sensitive += g.tau_sensitive;
     at_knot += g.at_knot;
-    s += fmt::format("  {:<24} {:>12.6g} {:>13.6g} +- {:<10.3g} {:>7.1f}{}{}{}\n", g.name,
+    beyond += g.beyond_envelope;
+    beyond_missed += g.beyond_envelope && off > 3.0;
+    s += fmt::format("  {:<24} {:>12.6g} {:>13.6g} +- {:<10.3g} {:>7.1f}{}{}{}{}\n", g.name,
                      g.truth, g.value, g.bound(), off, off > 3.0 ? "  <-- outside 3 bounds" : "",
                      g.flagged ? " (flagged BIASED by the stage)" : "",
-                     g.tau_sensitive ? " (tau-sensitive)" : "");
+                     g.tau_sensitive ? " (tau-sensitive)" : "",
+                     g.beyond_envelope ? " (beyond the envelope)" : "");
   }
   s += fmt::format("  {} of {} within 2 bounds, {} of {} within 3 ({} bounds)\n", within2,
                    graded.size(), within3, graded.size(),
@@ -180,6 +186,11 @@ std::string GradingReport(const std::string& title, const std::vector<GradedEsti
         "  {} of them tau-sensitive: the stage saw them move by more than their bound between "
         "its last two tau cases (their bounds may be too small)\n",
         sensitive);
+  if (beyond > 0)
+    s += fmt::format(
+        "  {} of them beyond the flown envelope, as the stage marked them: the splines' "
+        "extrapolation of the data ({} of them outside 3 bounds)\n",
+        beyond, beyond_missed);
   if (at_knot > 0)
     s += fmt::format(
         "  {} of them of another basis than the truth increment's, graded against its value at "

@@ -20,6 +20,9 @@ struct GradedEstimate {
   // The estimate stage found it tau-sensitive (moved by more than its bound
   // between the schedule's last two cases): its bound may be too small.
   bool tau_sensitive = false;
+  // A knot beyond the flown envelope (the stage's /estimates/beyond_envelope):
+  // the spline's extrapolation, its bound not the data's.
+  bool beyond_envelope = false;
   // Its truth is the truth increment's value at its knot (truth_at_knot.h): a
   // parameter of another basis than the truth's.
   bool at_knot = false;

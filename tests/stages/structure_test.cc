@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "estimation/aero_test_case.h"
+#include "estimation/model_artifact.h"
 #include "estimation/structure_artifact.h"
 #include "io/schema_check.h"
 #include "stages/estimate.h"
@@ -447,8 +448,34 @@ TEST(Structure, AKeptSplineKeepsItsKnotsBeyondTheFlownEnvelope) {
   EstimateOptions estimate = EstimateOnSelection(c, on, 3);
   const EstimateSummary e = RunEstimateOnManeuvers(
       estimate, testing_aero::Baseline(), testing_aero::SyntheticArchive(truth, 4, 20.0));
-  EXPECT_TRUE(std::any_of(e.parameters.begin(), e.parameters.end(),
-                          [](const auto& p) { return p.name == "CL.alpha[3]"; }));
+  // The estimate marks it as the spline's extrapolation, and only the knots
+  // beyond the envelope.
+  const std::vector<bool> beyond_knot = [&] {
+    std::vector<bool> b;
+    for (const EstimateParameter& p : e.parameters) b.push_back(p.beyond_envelope);
+    return b;
+  }();
+  for (size_t j = 0; j < e.parameters.size(); ++j) {
+    const std::string& n = e.parameters[j].name;
+    EXPECT_EQ(beyond_knot[j], has(s.kept_beyond_envelope, n) ||
+                                  (n.rfind("CL.alpha[", 0) == 0 && e.parameters[j].beyond_envelope))
+        << n;
+    if (n.rfind("CL.alpha[", 0) != 0) EXPECT_FALSE(beyond_knot[j]) << n;
+  }
+  const auto it = std::find_if(e.parameters.begin(), e.parameters.end(),
+                               [](const auto& p) { return p.name == "CL.alpha[3]"; });
+  ASSERT_NE(it, e.parameters.end());
+  EXPECT_TRUE(it->beyond_envelope);
+  EXPECT_NE(e.BriefReport().find("beyond the flown envelope (alpha"), std::string::npos)
+      << e.BriefReport();
+  const ModelArtifact model = ReadModelArtifact(estimate.output);
+  const int index = static_cast<int>(it - e.parameters.begin());
+  EXPECT_NE(std::find(model.beyond_envelope.begin(), model.beyond_envelope.end(), index),
+            model.beyond_envelope.end());
+  EXPECT_EQ(model.envelope, e.envelope);
+  EXPECT_TRUE(CheckArtifactAgainstSchema(estimate.output,
+                                         testing::SourcePath("schemas/model.schema.toml"))
+                  .empty());
 }
 
 TEST(Structure, RejectsBadOptionsWithClearMessages) {
