@@ -37,7 +37,9 @@ namespace aeroid::internal {
 // The rows of s (n columns) with a non-zero entry, ascending; returns their
 // number. A live row mostly shows it in its first entry; the others are
 // tested by ORs of the entries' bits without the sign (zero only for +-0),
-// which vectorise (comparisons of doubles into bools did not).
+// which vectorise (comparisons of doubles into bools did not), four at a
+// time: the last four overlap the others when n is not a multiple of four
+// (an entry ORed twice changes nothing), instead of a scalar tail.
 template <int kCols>
 [[gnu::always_inline]] inline int LiveRows(const Sensitivities& s, int nc,
                                            std::array<int, kStateSize>* live) {
@@ -56,8 +58,15 @@ template <int kCols>
         std::memcpy(&x, sk + 4 * q, sizeof x);
         bits4 |= x & kMagnitude;
       }
+      const bool overlap = n >= 4 && n % 4 != 0;
+      if (overlap) {
+        U4 x;
+        std::memcpy(&x, sk + n - 4, sizeof x);
+        bits4 |= x & kMagnitude;
+      }
       uint64_t bits = bits4[0] | bits4[1] | bits4[2] | bits4[3];
-      for (int c = 4 * fours; c < n; ++c) bits |= std::bit_cast<uint64_t>(sk[c]) & kMagnitude;
+      if (!overlap)
+        for (int c = 4 * fours; c < n; ++c) bits |= std::bit_cast<uint64_t>(sk[c]) & kMagnitude;
       nonzero = bits != 0;
     }
     if (nonzero) (*live)[num_live++] = k;
