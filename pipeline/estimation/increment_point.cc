@@ -47,6 +47,20 @@ IncrementAtPoint::IncrementAtPoint(const Aircraft& aircraft, const IncrementMode
     if (var_used[i]) used_variables_.push_back(static_cast<IncrementVariable>(i));
   for (int k = 0; k < kCoefficientCount; ++k)
     if (coef_used[k]) used_coefficients_.push_back(k);
+  // The columns Evaluate's switch below adds to, variable by variable.
+  using F = FlightVariable;
+  flight_columns_ = FlightColumn(F::kAlpha);  // the rotation's turn
+  for (IncrementVariable iv : used_variables_) {
+    for (const auto& [primary, fv] : kFlightVariables)
+      if (iv == primary) flight_columns_ |= FlightColumn(fv);
+    if (iv == V::kPHat) flight_columns_ |= FlightColumn(F::kP) | FlightColumn(F::kAirspeed);
+    if (iv == V::kQHat) flight_columns_ |= FlightColumn(F::kQ) | FlightColumn(F::kAirspeed);
+    if (iv == V::kRHat) flight_columns_ |= FlightColumn(F::kR) | FlightColumn(F::kAirspeed);
+    if (iv == V::kVRatio) flight_columns_ |= FlightColumn(F::kAirspeed);
+    if (iv == V::kPStabHat || iv == V::kRStabHat)
+      flight_columns_ |= FlightColumn(F::kP) | FlightColumn(F::kR) | FlightColumn(F::kAlpha) |
+                         FlightColumn(F::kAirspeed);
+  }
 }
 
 void IncrementAtPoint::Evaluate(const FlightCondition<double>& fc, const InputVector& u,

@@ -35,6 +35,9 @@ class IncrementAtPoint final : public PointIncrement {
   // Of the last Evaluate.
   const IncrementEvaluation& evaluation() const { return eval_; }
   const CoefficientRotation& rotation() const { return rotation_; }
+  // The flight variables the used variables move (the chain rule's targets
+  // in Evaluate) and alpha (the rotation's own turn).
+  FlightColumns flight_columns() const override { return flight_columns_; }
 
  private:
   const IncrementModel& model_;
@@ -45,6 +48,7 @@ class IncrementAtPoint final : public PointIncrement {
   // variable Jacobian.
   std::vector<IncrementVariable> used_variables_;
   std::vector<int> used_coefficients_;
+  FlightColumns flight_columns_ = 0;
   IncrementEvaluation eval_;
   CoefficientRotation rotation_;
 };

@@ -15,6 +15,8 @@
 // the state Jacobian the filters propagate is the same in closed form.
 #pragma once
 
+#include <cstdint>
+
 #include <Eigen/Core>
 
 #include "model/aircraft.h"
@@ -63,6 +65,13 @@ StateVector StateDerivativeWithJacobian(const Aircraft& aircraft, const StateVec
 // aircraft's bound one: the filter's spline increment, whose parameter
 // gradients come from the same evaluation (one evaluation per point instead
 // of two).
+// Flight variables as a bit mask, bit j for FlightVariable j.
+using FlightColumns = uint32_t;
+inline constexpr FlightColumns kAllFlightColumns = (FlightColumns{1} << kFlightVariableCount) - 1;
+inline constexpr FlightColumns FlightColumn(FlightVariable v) {
+  return FlightColumns{1} << static_cast<int>(v);
+}
+
 class PointIncrement {
  public:
   virtual ~PointIncrement() = default;
@@ -72,6 +81,10 @@ class PointIncrement {
   virtual void Evaluate(const FlightCondition<double>& fc, const InputVector& u,
                         Eigen::Matrix<double, 6, 1>* coefficients,
                         Eigen::Matrix<double, 6, kFlightVariableCount>* d_flight) = 0;
+  // The columns of d_flight Evaluate may make other than +0 (it sets the
+  // others to +0): the state Jacobian's chain to the state visits these
+  // alone.
+  virtual FlightColumns flight_columns() const { return kAllFlightColumns; }
 };
 
 // The same Jacobian without its input columns (left zero), for filters that

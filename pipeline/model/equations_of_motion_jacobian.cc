@@ -8,6 +8,7 @@
 // reference (tests/model/equations_of_motion_jacobian_test.cc).
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <vector>
 
@@ -161,10 +162,12 @@ void FlightConditionStateJacobian(const Aircraft& ac, const EulerTrig& trig,
 // Evaluates the wanted outputs of a bound model (out[k] for b.outputs[k]) and
 // their derivatives with respect to the flight variables, row k of
 // `d_flight`, from the model's own Jacobian and the bindings' scales. Inputs
-// bound to input channels or constants do not move with the state.
-void EvaluateBoundWithFlightJacobian(const BoundModel& b, const FlightCondition<double>& fc,
-                                     const InputVector& u, double* out,
-                                     Eigen::Matrix<double, 6, kFlightVariableCount>* d_flight) {
+// bound to input channels or constants do not move with the state. Returns
+// the columns of d_flight that may be other than +0 (those of the flight
+// variables bound to inputs).
+FlightColumns EvaluateBoundWithFlightJacobian(
+    const BoundModel& b, const FlightCondition<double>& fc, const InputVector& u, double* out,
+    Eigen::Matrix<double, 6, kFlightVariableCount>* d_flight) {
   const int ni = b.model->num_inputs(), no = b.model->num_outputs();
   AEROID_CHECK(ni <= kMaxModelInputs && no <= kMaxModelOutputs);
   std::array<double, kMaxModelInputs> in;
@@ -187,6 +190,8 @@ void EvaluateBoundWithFlightJacobian(const BoundModel& b, const FlightCondition<
   jac.resize(static_cast<size_t>(nw) * no);
   b.model->EvaluateWithJacobianOf(in.data(), all_out.data(), wanted.data(), nw, jac.data());
   d_flight->setZero();
+  FlightColumns columns = 0;
+  for (int q = 0; q < nw; ++q) columns |= FlightColumns{1} << b.sources[wanted[q]].index;
   for (size_t k = 0; k < b.outputs.size(); ++k) {
     const int o = b.outputs[k];
     out[k] = all_out[o];
@@ -196,6 +201,7 @@ void EvaluateBoundWithFlightJacobian(const BoundModel& b, const FlightCondition<
       if (g != 0.0) (*d_flight)(static_cast<int>(k), s.index) += g * s.scale;
     }
   }
+  return columns;
 }
 
 // Stability-axis coefficients (CD CY CL Cl_s Cm Cn_s) in body axes, in place,
@@ -226,10 +232,15 @@ void StabilityToBody(double alpha, double* c, Eigen::Matrix<double, 6, kFlightVa
 // d outputs / d x = d outputs / d fc * d fc / d x over the flight variables
 // the outputs depend on and the states those depend on (a few of 15 and of
 // 12: a general 6 x 15 by 15 x 12 product was a tenth of a simulation).
+// `columns` holds every column of d_flight that is not +0 (the models say
+// which they write), so the others, which the zero test skipped, are not
+// visited; the rest go in ascending order as before.
 Eigen::Matrix<double, 6, kStateSize> ChainToState(
-    const Eigen::Matrix<double, 6, kFlightVariableCount>& d_flight, const FlightJacobian& dfc) {
+    const Eigen::Matrix<double, 6, kFlightVariableCount>& d_flight, const FlightJacobian& dfc,
+    FlightColumns columns) {
   Eigen::Matrix<double, 6, kStateSize> out = Eigen::Matrix<double, 6, kStateSize>::Zero();
-  for (int j = 0; j < kFlightVariableCount; ++j) {
+  for (; columns != 0; columns &= columns - 1) {
+    const int j = std::countr_zero(columns);
     if (d_flight.col(j).isZero()) continue;
     for (int k = 0; k < kStateSize; ++k)
       if (dfc(j, k) != 0.0) out.col(k) += d_flight.col(j) * dfc(j, k);
@@ -295,6 +306,7 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
   // The first model writes the sums, the next add to them.
   Eigen::Matrix<double, 6, 1> cb = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, kFlightVariableCount> dcb_dfc, part;
+  FlightColumns dcb_columns = 0;  // of dcb_dfc that may be other than +0
   bool first = true;
   auto add = [&](const Eigen::Matrix<double, 6, 1>& c) {
     cb += c;
@@ -304,8 +316,11 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
   auto add_model = [&](const BoundModel& b, CoefficientAxes axes) {
     Eigen::Matrix<double, 6, 1> c;
     Eigen::Matrix<double, 6, kFlightVariableCount>* d = first ? &dcb_dfc : &part;
-    EvaluateBoundWithFlightJacobian(b, fc, u, c.data(), d);
-    if (axes == CoefficientAxes::kStability) StabilityToBody(alpha, c.data(), d);
+    dcb_columns |= EvaluateBoundWithFlightJacobian(b, fc, u, c.data(), d);
+    if (axes == CoefficientAxes::kStability) {
+      StabilityToBody(alpha, c.data(), d);
+      dcb_columns |= FlightColumn(FlightVariable::kAlpha);
+    }
     add(c);
   };
   // A null baseline adds nothing (and +0 to the sums, so skipping it keeps
@@ -315,12 +330,13 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
   if (increment) {
     Eigen::Matrix<double, 6, 1> ci;
     increment->Evaluate(fc, u, &ci, first ? &dcb_dfc : &part);
+    dcb_columns |= increment->flight_columns();
     add(ci);
   } else if (ac.increment.bound()) {
     add_model(ac.increment, ac.increment_axes);
   }
   if (first) dcb_dfc.setZero();
-  const Eigen::Matrix<double, 6, kStateSize> dcb = ChainToState(dcb_dfc, dfc);
+  const Eigen::Matrix<double, 6, kStateSize> dcb = ChainToState(dcb_dfc, dfc, dcb_columns);
 
   const AircraftGeometry& g = ac.geometry;
   const double qs = fc[FlightVariable::kQbar] * g.wing_area_m2;
@@ -341,8 +357,9 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
   Block3 deng_f = Block3::Zero(), deng_m = Block3::Zero();
   if (ac.engine.kind == EngineModel::Kind::kModel) {
     std::array<double, 6> e;
-    EvaluateBoundWithFlightJacobian(ac.engine.model, fc, u, e.data(), &part);
-    const Eigen::Matrix<double, 6, kStateSize> de = ChainToState(part, dfc);
+    const FlightColumns engine_columns =
+        EvaluateBoundWithFlightJacobian(ac.engine.model, fc, u, e.data(), &part);
+    const Eigen::Matrix<double, 6, kStateSize> de = ChainToState(part, dfc, engine_columns);
     const Eigen::Vector3d r_eng = ac.engine.model_reference_rel_cg_m;
     eng_f = Eigen::Vector3d(e[0], e[1], e[2]);
     eng_m = Eigen::Vector3d(e[3], e[4], e[5]) + r_eng.cross(eng_f);

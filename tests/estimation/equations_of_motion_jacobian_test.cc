@@ -9,11 +9,16 @@
 // the textbook's linear increment), each with and without wind, a measured
 // temperature, the atmosphere's density, an inclined thrust line and a
 // moment reference away from the CG; the increment bound into the aircraft
-// and evaluated by the filter's IncrementAtPoint.
+// and evaluated by the filter's IncrementAtPoint; and the chain to the state
+// over the flight columns the models write held to visiting every column,
+// bit for bit.
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <random>
 #include <string>
@@ -283,6 +288,100 @@ TEST(ClosedFormStateJacobian, SkipsTheNullBaselineWithTheBitsOfEvaluatingIt) {
     }
   }
   EXPECT_EQ(points, 100);
+}
+
+// The filter's IncrementAtPoint with the flight columns of PointIncrement's
+// default (every one), or with those of `drop` taken out of its own: the
+// references its flight-column mask is held to.
+class MaskedPoint final : public PointIncrement {
+ public:
+  MaskedPoint(IncrementAtPoint* point, FlightColumns drop) : point_(point), drop_(drop) {}
+  void Evaluate(const FlightCondition<double>& fc, const InputVector& u,
+                Eigen::Matrix<double, 6, 1>* coefficients,
+                Eigen::Matrix<double, 6, kFlightVariableCount>* d_flight) override {
+    point_->Evaluate(fc, u, coefficients, d_flight);
+  }
+  FlightColumns flight_columns() const override {
+    return drop_ == 0 ? kAllFlightColumns : point_->flight_columns() & ~drop_;
+  }
+
+ private:
+  IncrementAtPoint* point_;
+  FlightColumns drop_;
+};
+
+void ExpectSameStateJacobian(const StateJacobian& a, const StateJacobian& b,
+                             const std::string& where) {
+  EXPECT_TRUE(SameBits(a.d_state, b.d_state)) << where;
+  EXPECT_TRUE(SameBits(a.d_specific_force, b.d_specific_force)) << where;
+  EXPECT_TRUE(SameBits(a.d_engine_scale, b.d_engine_scale)) << where;
+  EXPECT_TRUE(SameBits(a.d_increment, b.d_increment)) << where;
+}
+
+// The chain to the state visits only the flight columns the increment says
+// it writes (IncrementAtPoint::flight_columns): every other column of its
+// d_flight is +0, and the state Jacobian has every bit it has when every
+// column is visited, on the shipped aircraft in every variant.
+TEST(ClosedFormStateJacobian, VisitsTheIncrementsFlightColumnsWithTheBitsOfVisitingAll) {
+  std::mt19937 rng(23);
+  int points = 0;
+  for (const Shipped& sh : kShipped) {
+    if (std::string(sh.aircraft) == "f16.toml" && !HaveF16()) continue;
+    for (const Variant& v : kVariants) {
+      AircraftCase s;
+      MakeSetup(sh.aircraft, sh.structure, sh.speed, v, &rng, &s);
+      IncrementAtPoint point(s.aircraft, s.model, s.theta);
+      MaskedPoint every_column(&point, 0);
+      if (std::string(sh.aircraft) == "hfb320.toml") {
+        EXPECT_NE(point.flight_columns(), kAllFlightColumns);  // alpha, V and q only
+      }
+      for (int trial = 0; trial < 12; ++trial, ++points) {
+        StateVector x;
+        InputVector u;
+        RandomPoint(s, &rng, &x, &u);
+        const std::string where =
+            std::string(sh.aircraft) + ", " + v.name + ", trial " + std::to_string(trial);
+        StateJacobian masked, all;
+        DynamicsOutputs o_masked, o_all;
+        const StateVector a =
+            StateDerivativeWithStateJacobian(s.aircraft, x, u, &masked, &o_masked, &point);
+        const StateVector b =
+            StateDerivativeWithStateJacobian(s.aircraft, x, u, &all, &o_all, &every_column);
+        EXPECT_TRUE(SameBits(a, b)) << where;
+        ExpectSameStateJacobian(masked, all, where);
+        Eigen::Matrix<double, 6, 1> c;
+        Eigen::Matrix<double, 6, kFlightVariableCount> d;
+        d.setConstant(std::numeric_limits<double>::quiet_NaN());
+        point.Evaluate(o_masked.flight_condition, u, &c, &d);
+        for (int j = 0; j < kFlightVariableCount; ++j) {
+          if ((point.flight_columns() >> j) & 1) continue;
+          for (int r = 0; r < 6; ++r)
+            EXPECT_EQ(std::bit_cast<uint64_t>(d(r, j)), 0u) << where << ", flight variable " << j;
+        }
+      }
+    }
+  }
+  EXPECT_GE(points, 2 * 6 * 12);
+}
+
+// The test above has teeth: a mask without one of the columns the HFB-320
+// model's increment writes (alpha, airspeed, q) gives another Jacobian.
+TEST(ClosedFormStateJacobian, ComesOutOtherWithoutAFlightColumnTheIncrementWrites) {
+  std::mt19937 rng(29);
+  AircraftCase s;
+  MakeSetup("hfb320.toml", "hfb320_linear_textbook_start.toml", 106.0, kVariants[0], &rng, &s);
+  IncrementAtPoint point(s.aircraft, s.model, s.theta);
+  for (FlightVariable f : {FlightVariable::kAlpha, FlightVariable::kAirspeed, FlightVariable::kQ}) {
+    ASSERT_TRUE(point.flight_columns() & FlightColumn(f));
+    MaskedPoint wrong(&point, FlightColumn(f));
+    StateVector x;
+    InputVector u;
+    RandomPoint(s, &rng, &x, &u);
+    StateJacobian right_jac, wrong_jac;
+    StateDerivativeWithStateJacobian(s.aircraft, x, u, &right_jac, nullptr, &point);
+    StateDerivativeWithStateJacobian(s.aircraft, x, u, &wrong_jac, nullptr, &wrong);
+    EXPECT_FALSE(SameBits(right_jac.d_state, wrong_jac.d_state)) << FlightVariableName(f);
+  }
 }
 
 }  // namespace
