@@ -69,10 +69,10 @@ void IncrementAtPoint::Evaluate(const FlightCondition<double>& fc, const InputVe
   IncrementVariables v;
   for (const auto& [iv, fv] : kFlightVariables) v[iv] = fc[fv];
   for (const auto& [iv, input] : controls_) v[iv] = u[input];
-  model_.FillDerivedVariables(&v);
-  model_.Evaluate(v, theta_, &eval_);
   const double alpha = v[V::kAlpha];
   const double ca = std::cos(alpha), sa = std::sin(alpha);
+  FillDerivedVariables(model_.reference(), ca, sa, &v);
+  model_.Evaluate(v, theta_, &eval_);
   rotation_ = BodyFromCoefficients(ca, sa);
   const Eigen::Map<const Eigen::Matrix<double, kCoefficientCount, 1>> c(eval_.coefficient.data());
   *coefficients = rotation_ * c;

@@ -23,9 +23,11 @@ constexpr std::array<IncrementVariableInfo, kIncrementVariableCount> kTable = {{
     {V::kRHat, "r_hat", "1", true, "dimensionless yaw rate r b / (2 V)"},
     {V::kVRatio, "v_ratio", "1", true, "airspeed over the reference speed, V / V0"},
     {V::kPStabHat, "p_stab_hat", "1", true,
-     "dimensionless stability-axis roll rate (p cos(alpha) + r sin(alpha)) b / (2 V), the paper's p'"},
+     "dimensionless stability-axis roll rate (p cos(alpha) + r sin(alpha)) b / (2 V), the paper's "
+     "p'"},
     {V::kRStabHat, "r_stab_hat", "1", true,
-     "dimensionless stability-axis yaw rate (r cos(alpha) - p sin(alpha)) b / (2 V), the paper's r'"},
+     "dimensionless stability-axis yaw rate (r cos(alpha) - p sin(alpha)) b / (2 V), the paper's "
+     "r'"},
     {V::kDeltaE, "delta_e", "rad", false, "elevator / symmetric tail"},
     {V::kDeltaA, "delta_a", "rad", false, "aileron / differential tail"},
     {V::kDeltaR, "delta_r", "rad", false, "rudder"},
@@ -53,13 +55,17 @@ std::optional<IncrementVariable> FindIncrementVariable(std::string_view name) {
 }
 
 void FillDerivedVariables(const ReferenceGeometry& g, IncrementVariables* v) {
+  const double alpha = (*v)[V::kAlpha];
+  FillDerivedVariables(g, std::cos(alpha), std::sin(alpha), v);
+}
+
+void FillDerivedVariables(const ReferenceGeometry& g, double ca, double sa, IncrementVariables* v) {
   IncrementVariables& x = *v;
   const double airspeed = x[V::kAirspeed];
   x[V::kPHat] = x[V::kP] * g.span / (2.0 * airspeed);
   x[V::kQHat] = x[V::kQ] * g.chord / (2.0 * airspeed);
   x[V::kRHat] = x[V::kR] * g.span / (2.0 * airspeed);
   x[V::kVRatio] = g.reference_speed > 0.0 ? airspeed / g.reference_speed : 0.0;
-  const double ca = std::cos(x[V::kAlpha]), sa = std::sin(x[V::kAlpha]);
   x[V::kPStabHat] = (x[V::kP] * ca + x[V::kR] * sa) * g.span / (2.0 * airspeed);
   x[V::kRStabHat] = (x[V::kR] * ca - x[V::kP] * sa) * g.span / (2.0 * airspeed);
 }

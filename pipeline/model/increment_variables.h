@@ -93,6 +93,10 @@ struct ReferenceGeometry {
 // Sets p_hat, q_hat, r_hat, v_ratio, p_stab_hat and r_stab_hat from p, q, r,
 // alpha and airspeed (which must be positive). Geometry values that are not given leave their variables 0.
 void FillDerivedVariables(const ReferenceGeometry& geometry, IncrementVariables* v);
+// The same with the cosine and sine of v's alpha at hand (the filter's point
+// evaluation needs them for the rotation too: one sincos instead of two).
+void FillDerivedVariables(const ReferenceGeometry& geometry, double cos_alpha, double sin_alpha,
+                          IncrementVariables* v);
 
 // `jacobian` has one column per variable (kIncrementVariableCount columns).
 // Moves the columns of the derived variables onto p, q, r, alpha and airspeed by the

@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cmath>
+#include <cstdint>
 #include <random>
 
 #include "core/numeric_diff.h"
@@ -37,6 +40,26 @@ IncrementVariables Flight(const IncrementModel& model, double alpha, double mach
   v[V::kDeltaSb] = 0.2, v[V::kDeltaSweep] = 0.05, v[V::kGear] = 0.0;
   model.FillDerivedVariables(&v);
   return v;
+}
+
+// The filter's point evaluation passes the cosine and sine of alpha it has
+// computed for the rotation: the derived variables keep every bit.
+TEST(DerivedVariables, AreTheSameBitsWithTheTrigOfAlphaAtHand) {
+  const IncrementModel model = F14();
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    IncrementVariables a = Flight(model, 0.4 * u(rng), 0.5 + 0.3 * u(rng));
+    a[V::kP] = u(rng), a[V::kQ] = u(rng), a[V::kR] = u(rng);
+    a[V::kAirspeed] = 150.0 + 100.0 * u(rng);
+    IncrementVariables b = a;
+    FillDerivedVariables(model.reference(), &a);
+    const double alpha = b[V::kAlpha];
+    FillDerivedVariables(model.reference(), std::cos(alpha), std::sin(alpha), &b);
+    for (int i = 0; i < kIncrementVariableCount; ++i)
+      EXPECT_EQ(std::bit_cast<uint64_t>(a.value[i]), std::bit_cast<uint64_t>(b.value[i]))
+          << VariableInfo(static_cast<V>(i)).name;
+  }
 }
 
 TEST(BodyFromStabilityCoefficients, RotatesLikeTheStabilityFrame) {
