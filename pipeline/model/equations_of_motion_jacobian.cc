@@ -102,10 +102,13 @@ std::array<Eigen::Matrix3d, 3> BodyFromNedRates(const EulerTrig& e) {
   return d;
 }
 
-// d fc / d x at x (fc its flight condition).
+// d fc / d x at x (fc its flight condition), the rows of `rows` (those the
+// models read and qbar's; the others are left zero).
 void FlightConditionStateJacobian(const Aircraft& ac, const EulerTrig& trig,
-                                  const FlightCondition<double>& fc, FlightJacobian* d) {
+                                  const FlightCondition<double>& fc, FlightColumns rows,
+                                  FlightJacobian* d) {
   d->setZero();
+  auto wanted = [&](FlightVariable f) { return (rows & FlightColumn(f)) != 0; };
   // d vel_air_body / d x: identity on u v w, and -dR/d(euler) wind in a
   // wind (the only other columns).
   const bool wind = !ac.wind_ned.isZero();
@@ -122,15 +125,20 @@ void FlightConditionStateJacobian(const Aircraft& ac, const EulerTrig& trig,
   };
   const Eigen::Vector3d& va = fc.vel_air_body;
   const double v = fc[FlightVariable::kAirspeed];
-  const double xz2 = va.x() * va.x() + va.z() * va.z(), xz = std::sqrt(xz2);
+  const double xz2 = va.x() * va.x() + va.z() * va.z();
   const Eigen::RowVector3d dv_dva = va.transpose() / v;
-  const Eigen::RowVector3d dalpha_dva(-va.z() / xz2, 0.0, va.x() / xz2);
-  const Eigen::RowVector3d dbeta_dva =
-      Eigen::RowVector3d(-va.y() * va.x(), xz2, -va.y() * va.z()) / (v * v * xz);
   const Row dv = chain(dv_dva);
   d->row(Fv(FlightVariable::kAirspeed)) = dv;
-  d->row(Fv(FlightVariable::kAlpha)) = chain(dalpha_dva);
-  d->row(Fv(FlightVariable::kBeta)) = chain(dbeta_dva);
+  if (wanted(FlightVariable::kAlpha)) {
+    const Eigen::RowVector3d dalpha_dva(-va.z() / xz2, 0.0, va.x() / xz2);
+    d->row(Fv(FlightVariable::kAlpha)) = chain(dalpha_dva);
+  }
+  if (wanted(FlightVariable::kBeta)) {
+    const double xz = std::sqrt(xz2);
+    const Eigen::RowVector3d dbeta_dva =
+        Eigen::RowVector3d(-va.y() * va.x(), xz2, -va.y() * va.z()) / (v * v * xz);
+    d->row(Fv(FlightVariable::kBeta)) = chain(dbeta_dva);
+  }
   const double half_b = ac.geometry.span_m / 2.0, half_c = ac.geometry.chord_m / 2.0;
   const StateIndex rate[3] = {kStateP, kStateQ, kStateR};
   const FlightVariable hat[3] = {FlightVariable::kPHat, FlightVariable::kQHat,
@@ -138,23 +146,33 @@ void FlightConditionStateJacobian(const Aircraft& ac, const EulerTrig& trig,
   const double half_len[3] = {half_b, half_c, half_b};
   for (int k = 0; k < 3; ++k) {
     (*d)(Fv(FlightVariable::kP) + k, rate[k]) = 1.0;
+    if (!wanted(hat[k])) continue;
     d->row(Fv(hat[k])) = -fc[hat[k]] / v * dv;
     (*d)(Fv(hat[k]), rate[k]) += half_len[k] / v;
   }
-  // Atmosphere: altitude = -down.
+  // Atmosphere: altitude = -down. Its rates only where a row wanted needs
+  // them (a held density leaves qbar's without).
+  const bool density_held = ac.density_input >= 0 || ac.fixed_density_kg_m3 > 0.0;
+  const FlightColumns atmosphere_rows =
+      FlightColumn(FlightVariable::kTemperature) | FlightColumn(FlightVariable::kStaticPressure) |
+      FlightColumn(FlightVariable::kDensity) | FlightColumn(FlightVariable::kMach) |
+      (density_held ? 0 : FlightColumn(FlightVariable::kQbar));
   const double z = fc[FlightVariable::kAltitude];
-  const AtmosphereRates atm = AtmosphereAltitudeRates(z, fc, ac.temperature_input >= 0);
+  const AtmosphereRates atm = (rows & atmosphere_rows) != 0
+                                  ? AtmosphereAltitudeRates(z, fc, ac.temperature_input >= 0)
+                                  : AtmosphereRates{};
   (*d)(Fv(FlightVariable::kAltitude), kStateDown) = -1.0;
   (*d)(Fv(FlightVariable::kTemperature), kStateDown) = -atm.temperature;
   (*d)(Fv(FlightVariable::kStaticPressure), kStateDown) = -atm.pressure;
-  const bool density_held = ac.density_input >= 0 || ac.fixed_density_kg_m3 > 0.0;
   const double rho = fc[FlightVariable::kDensity];
   const double drho_dz = density_held ? 0.0 : atm.density;
   (*d)(Fv(FlightVariable::kDensity), kStateDown) = -drho_dz;
   // Mach = V / a, with a = V / Mach.
-  const double a = v / fc[FlightVariable::kMach];
-  d->row(Fv(FlightVariable::kMach)) = dv / a;
-  (*d)(Fv(FlightVariable::kMach), kStateDown) += v / (a * a) * atm.speed_of_sound;
+  if (wanted(FlightVariable::kMach)) {
+    const double a = v / fc[FlightVariable::kMach];
+    d->row(Fv(FlightVariable::kMach)) = dv / a;
+    (*d)(Fv(FlightVariable::kMach), kStateDown) += v / (a * a) * atm.speed_of_sound;
+  }
   d->row(Fv(FlightVariable::kQbar)) = rho * v * dv;
   (*d)(Fv(FlightVariable::kQbar), kStateDown) -= 0.5 * v * v * drho_dz;
 }
@@ -298,8 +316,6 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
   const EulerTrig trig(x);
   const Eigen::Matrix3d body_from_ned = BodyFromNedOf(trig);
   const FlightCondition<double> fc = FlightConditionOf(ac, x, u, body_from_ned);
-  FlightJacobian dfc;
-  FlightConditionStateJacobian(ac, trig, fc, &dfc);
   const double alpha = fc[FlightVariable::kAlpha];
 
   // Aerodynamic coefficients, body axes, and d / d flight variables.
@@ -336,6 +352,16 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
     add_model(ac.increment, ac.increment_axes);
   }
   if (first) dcb_dfc.setZero();
+  // The engine's outputs, unscaled, and their flight-variable Jacobian.
+  std::array<double, 6> e;
+  Eigen::Matrix<double, 6, kFlightVariableCount> engine_dfc;
+  FlightColumns engine_columns = 0;
+  if (ac.engine.kind == EngineModel::Kind::kModel)
+    engine_columns = EvaluateBoundWithFlightJacobian(ac.engine.model, fc, u, e.data(), &engine_dfc);
+  // d fc / d x on the rows the models read, and qbar's.
+  FlightJacobian dfc;
+  FlightConditionStateJacobian(
+      ac, trig, fc, dcb_columns | engine_columns | FlightColumn(FlightVariable::kQbar), &dfc);
   const Eigen::Matrix<double, 6, kStateSize> dcb = ChainToState(dcb_dfc, dfc, dcb_columns);
 
   const AircraftGeometry& g = ac.geometry;
@@ -356,10 +382,7 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
   Eigen::Vector3d eng_f = Eigen::Vector3d::Zero(), eng_m = Eigen::Vector3d::Zero();
   Block3 deng_f = Block3::Zero(), deng_m = Block3::Zero();
   if (ac.engine.kind == EngineModel::Kind::kModel) {
-    std::array<double, 6> e;
-    const FlightColumns engine_columns =
-        EvaluateBoundWithFlightJacobian(ac.engine.model, fc, u, e.data(), &part);
-    const Eigen::Matrix<double, 6, kStateSize> de = ChainToState(part, dfc, engine_columns);
+    const Eigen::Matrix<double, 6, kStateSize> de = ChainToState(engine_dfc, dfc, engine_columns);
     const Eigen::Vector3d r_eng = ac.engine.model_reference_rel_cg_m;
     eng_f = Eigen::Vector3d(e[0], e[1], e[2]);
     eng_m = Eigen::Vector3d(e[3], e[4], e[5]) + r_eng.cross(eng_f);

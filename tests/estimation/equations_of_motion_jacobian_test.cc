@@ -319,9 +319,10 @@ void ExpectSameStateJacobian(const StateJacobian& a, const StateJacobian& b,
 }
 
 // The chain to the state visits only the flight columns the increment says
-// it writes (IncrementAtPoint::flight_columns): every other column of its
-// d_flight is +0, and the state Jacobian has every bit it has when every
-// column is visited, on the shipped aircraft in every variant.
+// it writes (IncrementAtPoint::flight_columns), and d fc / d x is formed on
+// those rows only: every other column of its d_flight is +0, and the state
+// Jacobian has every bit it has when every column is visited (and every row
+// formed), on the shipped aircraft in every variant.
 TEST(ClosedFormStateJacobian, VisitsTheIncrementsFlightColumnsWithTheBitsOfVisitingAll) {
   std::mt19937 rng(23);
   int points = 0;
