@@ -247,21 +247,53 @@ void StabilityToBody(double alpha, double* c, Eigen::Matrix<double, 6, kFlightVa
   (*d)(5, al) += ca * m0 - sa * m2;
 }
 
+// The state columns FlightConditionStateJacobian may write in each row (bit
+// k for state k), by flight variable: the air data move with u, v, w (and
+// the Euler angles in a wind), the rates with their own state, the
+// normalised rates with both, the atmosphere with the altitude, Mach and
+// qbar with the air data and the altitude.
+using RowColumns = std::array<uint32_t, kFlightVariableCount>;
+RowColumns FlightJacobianColumns(bool wind) {
+  auto bit = [](int k) { return uint32_t{1} << k; };
+  const uint32_t air = bit(kStateU) | bit(kStateV) | bit(kStateW) |
+                       (wind ? bit(kStatePhi) | bit(kStateTheta) | bit(kStatePsi) : 0);
+  RowColumns c{};
+  auto set = [&](FlightVariable f, uint32_t columns) { c[Fv(f)] = columns; };
+  set(FlightVariable::kAirspeed, air);
+  set(FlightVariable::kAlpha, air);
+  set(FlightVariable::kBeta, air);
+  set(FlightVariable::kP, bit(kStateP));
+  set(FlightVariable::kQ, bit(kStateQ));
+  set(FlightVariable::kR, bit(kStateR));
+  set(FlightVariable::kPHat, air | bit(kStateP));
+  set(FlightVariable::kQHat, air | bit(kStateQ));
+  set(FlightVariable::kRHat, air | bit(kStateR));
+  for (FlightVariable f : {FlightVariable::kAltitude, FlightVariable::kTemperature,
+                           FlightVariable::kStaticPressure, FlightVariable::kDensity})
+    set(f, bit(kStateDown));
+  set(FlightVariable::kMach, air | bit(kStateDown));
+  set(FlightVariable::kQbar, air | bit(kStateDown));
+  return c;
+}
+
 // d outputs / d x = d outputs / d fc * d fc / d x over the flight variables
 // the outputs depend on and the states those depend on (a few of 15 and of
 // 12: a general 6 x 15 by 15 x 12 product was a tenth of a simulation).
 // `columns` holds every column of d_flight that is not +0 (the models say
 // which they write), so the others, which the zero test skipped, are not
-// visited; the rest go in ascending order as before.
+// visited; the rest go in ascending order as before. Likewise the states
+// of each row of dfc outside `row_columns` (exact zeros) are not tested.
 Eigen::Matrix<double, 6, kStateSize> ChainToState(
     const Eigen::Matrix<double, 6, kFlightVariableCount>& d_flight, const FlightJacobian& dfc,
-    FlightColumns columns) {
+    FlightColumns columns, const RowColumns& row_columns) {
   Eigen::Matrix<double, 6, kStateSize> out = Eigen::Matrix<double, 6, kStateSize>::Zero();
   for (; columns != 0; columns &= columns - 1) {
     const int j = std::countr_zero(columns);
     if (d_flight.col(j).isZero()) continue;
-    for (int k = 0; k < kStateSize; ++k)
+    for (uint32_t states = row_columns[j]; states != 0; states &= states - 1) {
+      const int k = std::countr_zero(states);
       if (dfc(j, k) != 0.0) out.col(k) += d_flight.col(j) * dfc(j, k);
+    }
   }
   return out;
 }
@@ -362,7 +394,9 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
   FlightJacobian dfc;
   FlightConditionStateJacobian(
       ac, trig, fc, dcb_columns | engine_columns | FlightColumn(FlightVariable::kQbar), &dfc);
-  const Eigen::Matrix<double, 6, kStateSize> dcb = ChainToState(dcb_dfc, dfc, dcb_columns);
+  const RowColumns row_columns = FlightJacobianColumns(!ac.wind_ned.isZero());
+  const Eigen::Matrix<double, 6, kStateSize> dcb =
+      ChainToState(dcb_dfc, dfc, dcb_columns, row_columns);
 
   const AircraftGeometry& g = ac.geometry;
   const double qs = fc[FlightVariable::kQbar] * g.wing_area_m2;
@@ -382,7 +416,8 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
   Eigen::Vector3d eng_f = Eigen::Vector3d::Zero(), eng_m = Eigen::Vector3d::Zero();
   Block3 deng_f = Block3::Zero(), deng_m = Block3::Zero();
   if (ac.engine.kind == EngineModel::Kind::kModel) {
-    const Eigen::Matrix<double, 6, kStateSize> de = ChainToState(engine_dfc, dfc, engine_columns);
+    const Eigen::Matrix<double, 6, kStateSize> de =
+        ChainToState(engine_dfc, dfc, engine_columns, row_columns);
     const Eigen::Vector3d r_eng = ac.engine.model_reference_rel_cg_m;
     eng_f = Eigen::Vector3d(e[0], e[1], e[2]);
     eng_m = Eigen::Vector3d(e[3], e[4], e[5]) + r_eng.cross(eng_f);
