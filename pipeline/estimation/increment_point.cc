@@ -47,6 +47,20 @@ IncrementAtPoint::IncrementAtPoint(const Aircraft& aircraft, const IncrementMode
     if (var_used[i]) used_variables_.push_back(static_cast<IncrementVariable>(i));
   for (int k = 0; k < kCoefficientCount; ++k)
     if (coef_used[k]) used_coefficients_.push_back(k);
+  // The columns Evaluate's switch below adds to, variable by variable.
+  using F = FlightVariable;
+  flight_columns_ = FlightColumn(F::kAlpha);  // the rotation's turn
+  for (IncrementVariable iv : used_variables_) {
+    for (const auto& [primary, fv] : kFlightVariables)
+      if (iv == primary) flight_columns_ |= FlightColumn(fv);
+    if (iv == V::kPHat) flight_columns_ |= FlightColumn(F::kP) | FlightColumn(F::kAirspeed);
+    if (iv == V::kQHat) flight_columns_ |= FlightColumn(F::kQ) | FlightColumn(F::kAirspeed);
+    if (iv == V::kRHat) flight_columns_ |= FlightColumn(F::kR) | FlightColumn(F::kAirspeed);
+    if (iv == V::kVRatio) flight_columns_ |= FlightColumn(F::kAirspeed);
+    if (iv == V::kPStabHat || iv == V::kRStabHat)
+      flight_columns_ |= FlightColumn(F::kP) | FlightColumn(F::kR) | FlightColumn(F::kAlpha) |
+                         FlightColumn(F::kAirspeed);
+  }
 }
 
 void IncrementAtPoint::Evaluate(const FlightCondition<double>& fc, const InputVector& u,
@@ -55,10 +69,10 @@ void IncrementAtPoint::Evaluate(const FlightCondition<double>& fc, const InputVe
   IncrementVariables v;
   for (const auto& [iv, fv] : kFlightVariables) v[iv] = fc[fv];
   for (const auto& [iv, input] : controls_) v[iv] = u[input];
-  model_.FillDerivedVariables(&v);
-  model_.Evaluate(v, theta_, &eval_);
   const double alpha = v[V::kAlpha];
   const double ca = std::cos(alpha), sa = std::sin(alpha);
+  FillDerivedVariables(model_.reference(), ca, sa, &v);
+  model_.Evaluate(v, theta_, &eval_);
   rotation_ = BodyFromCoefficients(ca, sa);
   const Eigen::Map<const Eigen::Matrix<double, kCoefficientCount, 1>> c(eval_.coefficient.data());
   *coefficients = rotation_ * c;

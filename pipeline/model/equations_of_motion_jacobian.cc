@@ -8,6 +8,7 @@
 // reference (tests/model/equations_of_motion_jacobian_test.cc).
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <vector>
 
@@ -101,10 +102,13 @@ std::array<Eigen::Matrix3d, 3> BodyFromNedRates(const EulerTrig& e) {
   return d;
 }
 
-// d fc / d x at x (fc its flight condition).
+// d fc / d x at x (fc its flight condition), the rows of `rows` (those the
+// models read and qbar's; the others are left zero).
 void FlightConditionStateJacobian(const Aircraft& ac, const EulerTrig& trig,
-                                  const FlightCondition<double>& fc, FlightJacobian* d) {
+                                  const FlightCondition<double>& fc, FlightColumns rows,
+                                  FlightJacobian* d) {
   d->setZero();
+  auto wanted = [&](FlightVariable f) { return (rows & FlightColumn(f)) != 0; };
   // d vel_air_body / d x: identity on u v w, and -dR/d(euler) wind in a
   // wind (the only other columns).
   const bool wind = !ac.wind_ned.isZero();
@@ -121,15 +125,20 @@ void FlightConditionStateJacobian(const Aircraft& ac, const EulerTrig& trig,
   };
   const Eigen::Vector3d& va = fc.vel_air_body;
   const double v = fc[FlightVariable::kAirspeed];
-  const double xz2 = va.x() * va.x() + va.z() * va.z(), xz = std::sqrt(xz2);
+  const double xz2 = va.x() * va.x() + va.z() * va.z();
   const Eigen::RowVector3d dv_dva = va.transpose() / v;
-  const Eigen::RowVector3d dalpha_dva(-va.z() / xz2, 0.0, va.x() / xz2);
-  const Eigen::RowVector3d dbeta_dva =
-      Eigen::RowVector3d(-va.y() * va.x(), xz2, -va.y() * va.z()) / (v * v * xz);
   const Row dv = chain(dv_dva);
   d->row(Fv(FlightVariable::kAirspeed)) = dv;
-  d->row(Fv(FlightVariable::kAlpha)) = chain(dalpha_dva);
-  d->row(Fv(FlightVariable::kBeta)) = chain(dbeta_dva);
+  if (wanted(FlightVariable::kAlpha)) {
+    const Eigen::RowVector3d dalpha_dva(-va.z() / xz2, 0.0, va.x() / xz2);
+    d->row(Fv(FlightVariable::kAlpha)) = chain(dalpha_dva);
+  }
+  if (wanted(FlightVariable::kBeta)) {
+    const double xz = std::sqrt(xz2);
+    const Eigen::RowVector3d dbeta_dva =
+        Eigen::RowVector3d(-va.y() * va.x(), xz2, -va.y() * va.z()) / (v * v * xz);
+    d->row(Fv(FlightVariable::kBeta)) = chain(dbeta_dva);
+  }
   const double half_b = ac.geometry.span_m / 2.0, half_c = ac.geometry.chord_m / 2.0;
   const StateIndex rate[3] = {kStateP, kStateQ, kStateR};
   const FlightVariable hat[3] = {FlightVariable::kPHat, FlightVariable::kQHat,
@@ -137,23 +146,33 @@ void FlightConditionStateJacobian(const Aircraft& ac, const EulerTrig& trig,
   const double half_len[3] = {half_b, half_c, half_b};
   for (int k = 0; k < 3; ++k) {
     (*d)(Fv(FlightVariable::kP) + k, rate[k]) = 1.0;
+    if (!wanted(hat[k])) continue;
     d->row(Fv(hat[k])) = -fc[hat[k]] / v * dv;
     (*d)(Fv(hat[k]), rate[k]) += half_len[k] / v;
   }
-  // Atmosphere: altitude = -down.
+  // Atmosphere: altitude = -down. Its rates only where a row wanted needs
+  // them (a held density leaves qbar's without).
+  const bool density_held = ac.density_input >= 0 || ac.fixed_density_kg_m3 > 0.0;
+  const FlightColumns atmosphere_rows =
+      FlightColumn(FlightVariable::kTemperature) | FlightColumn(FlightVariable::kStaticPressure) |
+      FlightColumn(FlightVariable::kDensity) | FlightColumn(FlightVariable::kMach) |
+      (density_held ? 0 : FlightColumn(FlightVariable::kQbar));
   const double z = fc[FlightVariable::kAltitude];
-  const AtmosphereRates atm = AtmosphereAltitudeRates(z, fc, ac.temperature_input >= 0);
+  const AtmosphereRates atm = (rows & atmosphere_rows) != 0
+                                  ? AtmosphereAltitudeRates(z, fc, ac.temperature_input >= 0)
+                                  : AtmosphereRates{};
   (*d)(Fv(FlightVariable::kAltitude), kStateDown) = -1.0;
   (*d)(Fv(FlightVariable::kTemperature), kStateDown) = -atm.temperature;
   (*d)(Fv(FlightVariable::kStaticPressure), kStateDown) = -atm.pressure;
-  const bool density_held = ac.density_input >= 0 || ac.fixed_density_kg_m3 > 0.0;
   const double rho = fc[FlightVariable::kDensity];
   const double drho_dz = density_held ? 0.0 : atm.density;
   (*d)(Fv(FlightVariable::kDensity), kStateDown) = -drho_dz;
   // Mach = V / a, with a = V / Mach.
-  const double a = v / fc[FlightVariable::kMach];
-  d->row(Fv(FlightVariable::kMach)) = dv / a;
-  (*d)(Fv(FlightVariable::kMach), kStateDown) += v / (a * a) * atm.speed_of_sound;
+  if (wanted(FlightVariable::kMach)) {
+    const double a = v / fc[FlightVariable::kMach];
+    d->row(Fv(FlightVariable::kMach)) = dv / a;
+    (*d)(Fv(FlightVariable::kMach), kStateDown) += v / (a * a) * atm.speed_of_sound;
+  }
   d->row(Fv(FlightVariable::kQbar)) = rho * v * dv;
   (*d)(Fv(FlightVariable::kQbar), kStateDown) -= 0.5 * v * v * drho_dz;
 }
@@ -161,10 +180,12 @@ void FlightConditionStateJacobian(const Aircraft& ac, const EulerTrig& trig,
 // Evaluates the wanted outputs of a bound model (out[k] for b.outputs[k]) and
 // their derivatives with respect to the flight variables, row k of
 // `d_flight`, from the model's own Jacobian and the bindings' scales. Inputs
-// bound to input channels or constants do not move with the state.
-void EvaluateBoundWithFlightJacobian(const BoundModel& b, const FlightCondition<double>& fc,
-                                     const InputVector& u, double* out,
-                                     Eigen::Matrix<double, 6, kFlightVariableCount>* d_flight) {
+// bound to input channels or constants do not move with the state. Returns
+// the columns of d_flight that may be other than +0 (those of the flight
+// variables bound to inputs).
+FlightColumns EvaluateBoundWithFlightJacobian(
+    const BoundModel& b, const FlightCondition<double>& fc, const InputVector& u, double* out,
+    Eigen::Matrix<double, 6, kFlightVariableCount>* d_flight) {
   const int ni = b.model->num_inputs(), no = b.model->num_outputs();
   AEROID_CHECK(ni <= kMaxModelInputs && no <= kMaxModelOutputs);
   std::array<double, kMaxModelInputs> in;
@@ -187,6 +208,8 @@ void EvaluateBoundWithFlightJacobian(const BoundModel& b, const FlightCondition<
   jac.resize(static_cast<size_t>(nw) * no);
   b.model->EvaluateWithJacobianOf(in.data(), all_out.data(), wanted.data(), nw, jac.data());
   d_flight->setZero();
+  FlightColumns columns = 0;
+  for (int q = 0; q < nw; ++q) columns |= FlightColumns{1} << b.sources[wanted[q]].index;
   for (size_t k = 0; k < b.outputs.size(); ++k) {
     const int o = b.outputs[k];
     out[k] = all_out[o];
@@ -196,6 +219,7 @@ void EvaluateBoundWithFlightJacobian(const BoundModel& b, const FlightCondition<
       if (g != 0.0) (*d_flight)(static_cast<int>(k), s.index) += g * s.scale;
     }
   }
+  return columns;
 }
 
 // Stability-axis coefficients (CD CY CL Cl_s Cm Cn_s) in body axes, in place,
@@ -223,16 +247,53 @@ void StabilityToBody(double alpha, double* c, Eigen::Matrix<double, 6, kFlightVa
   (*d)(5, al) += ca * m0 - sa * m2;
 }
 
+// The state columns FlightConditionStateJacobian may write in each row (bit
+// k for state k), by flight variable: the air data move with u, v, w (and
+// the Euler angles in a wind), the rates with their own state, the
+// normalised rates with both, the atmosphere with the altitude, Mach and
+// qbar with the air data and the altitude.
+using RowColumns = std::array<uint32_t, kFlightVariableCount>;
+RowColumns FlightJacobianColumns(bool wind) {
+  auto bit = [](int k) { return uint32_t{1} << k; };
+  const uint32_t air = bit(kStateU) | bit(kStateV) | bit(kStateW) |
+                       (wind ? bit(kStatePhi) | bit(kStateTheta) | bit(kStatePsi) : 0);
+  RowColumns c{};
+  auto set = [&](FlightVariable f, uint32_t columns) { c[Fv(f)] = columns; };
+  set(FlightVariable::kAirspeed, air);
+  set(FlightVariable::kAlpha, air);
+  set(FlightVariable::kBeta, air);
+  set(FlightVariable::kP, bit(kStateP));
+  set(FlightVariable::kQ, bit(kStateQ));
+  set(FlightVariable::kR, bit(kStateR));
+  set(FlightVariable::kPHat, air | bit(kStateP));
+  set(FlightVariable::kQHat, air | bit(kStateQ));
+  set(FlightVariable::kRHat, air | bit(kStateR));
+  for (FlightVariable f : {FlightVariable::kAltitude, FlightVariable::kTemperature,
+                           FlightVariable::kStaticPressure, FlightVariable::kDensity})
+    set(f, bit(kStateDown));
+  set(FlightVariable::kMach, air | bit(kStateDown));
+  set(FlightVariable::kQbar, air | bit(kStateDown));
+  return c;
+}
+
 // d outputs / d x = d outputs / d fc * d fc / d x over the flight variables
 // the outputs depend on and the states those depend on (a few of 15 and of
 // 12: a general 6 x 15 by 15 x 12 product was a tenth of a simulation).
+// `columns` holds every column of d_flight that is not +0 (the models say
+// which they write), so the others, which the zero test skipped, are not
+// visited; the rest go in ascending order as before. Likewise the states
+// of each row of dfc outside `row_columns` (exact zeros) are not tested.
 Eigen::Matrix<double, 6, kStateSize> ChainToState(
-    const Eigen::Matrix<double, 6, kFlightVariableCount>& d_flight, const FlightJacobian& dfc) {
+    const Eigen::Matrix<double, 6, kFlightVariableCount>& d_flight, const FlightJacobian& dfc,
+    FlightColumns columns, const RowColumns& row_columns) {
   Eigen::Matrix<double, 6, kStateSize> out = Eigen::Matrix<double, 6, kStateSize>::Zero();
-  for (int j = 0; j < kFlightVariableCount; ++j) {
+  for (; columns != 0; columns &= columns - 1) {
+    const int j = std::countr_zero(columns);
     if (d_flight.col(j).isZero()) continue;
-    for (int k = 0; k < kStateSize; ++k)
+    for (uint32_t states = row_columns[j]; states != 0; states &= states - 1) {
+      const int k = std::countr_zero(states);
       if (dfc(j, k) != 0.0) out.col(k) += d_flight.col(j) * dfc(j, k);
+    }
   }
   return out;
 }
@@ -287,14 +348,13 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
   const EulerTrig trig(x);
   const Eigen::Matrix3d body_from_ned = BodyFromNedOf(trig);
   const FlightCondition<double> fc = FlightConditionOf(ac, x, u, body_from_ned);
-  FlightJacobian dfc;
-  FlightConditionStateJacobian(ac, trig, fc, &dfc);
   const double alpha = fc[FlightVariable::kAlpha];
 
   // Aerodynamic coefficients, body axes, and d / d flight variables.
   // The first model writes the sums, the next add to them.
   Eigen::Matrix<double, 6, 1> cb = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, kFlightVariableCount> dcb_dfc, part;
+  FlightColumns dcb_columns = 0;  // of dcb_dfc that may be other than +0
   bool first = true;
   auto add = [&](const Eigen::Matrix<double, 6, 1>& c) {
     cb += c;
@@ -304,8 +364,11 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
   auto add_model = [&](const BoundModel& b, CoefficientAxes axes) {
     Eigen::Matrix<double, 6, 1> c;
     Eigen::Matrix<double, 6, kFlightVariableCount>* d = first ? &dcb_dfc : &part;
-    EvaluateBoundWithFlightJacobian(b, fc, u, c.data(), d);
-    if (axes == CoefficientAxes::kStability) StabilityToBody(alpha, c.data(), d);
+    dcb_columns |= EvaluateBoundWithFlightJacobian(b, fc, u, c.data(), d);
+    if (axes == CoefficientAxes::kStability) {
+      StabilityToBody(alpha, c.data(), d);
+      dcb_columns |= FlightColumn(FlightVariable::kAlpha);
+    }
     add(c);
   };
   // A null baseline adds nothing (and +0 to the sums, so skipping it keeps
@@ -315,12 +378,25 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
   if (increment) {
     Eigen::Matrix<double, 6, 1> ci;
     increment->Evaluate(fc, u, &ci, first ? &dcb_dfc : &part);
+    dcb_columns |= increment->flight_columns();
     add(ci);
   } else if (ac.increment.bound()) {
     add_model(ac.increment, ac.increment_axes);
   }
   if (first) dcb_dfc.setZero();
-  const Eigen::Matrix<double, 6, kStateSize> dcb = ChainToState(dcb_dfc, dfc);
+  // The engine's outputs, unscaled, and their flight-variable Jacobian.
+  std::array<double, 6> e;
+  Eigen::Matrix<double, 6, kFlightVariableCount> engine_dfc;
+  FlightColumns engine_columns = 0;
+  if (ac.engine.kind == EngineModel::Kind::kModel)
+    engine_columns = EvaluateBoundWithFlightJacobian(ac.engine.model, fc, u, e.data(), &engine_dfc);
+  // d fc / d x on the rows the models read, and qbar's.
+  FlightJacobian dfc;
+  FlightConditionStateJacobian(
+      ac, trig, fc, dcb_columns | engine_columns | FlightColumn(FlightVariable::kQbar), &dfc);
+  const RowColumns row_columns = FlightJacobianColumns(!ac.wind_ned.isZero());
+  const Eigen::Matrix<double, 6, kStateSize> dcb =
+      ChainToState(dcb_dfc, dfc, dcb_columns, row_columns);
 
   const AircraftGeometry& g = ac.geometry;
   const double qs = fc[FlightVariable::kQbar] * g.wing_area_m2;
@@ -340,9 +416,8 @@ StateVector StateDerivativeWithStateJacobian(const Aircraft& ac, const StateVect
   Eigen::Vector3d eng_f = Eigen::Vector3d::Zero(), eng_m = Eigen::Vector3d::Zero();
   Block3 deng_f = Block3::Zero(), deng_m = Block3::Zero();
   if (ac.engine.kind == EngineModel::Kind::kModel) {
-    std::array<double, 6> e;
-    EvaluateBoundWithFlightJacobian(ac.engine.model, fc, u, e.data(), &part);
-    const Eigen::Matrix<double, 6, kStateSize> de = ChainToState(part, dfc);
+    const Eigen::Matrix<double, 6, kStateSize> de =
+        ChainToState(engine_dfc, dfc, engine_columns, row_columns);
     const Eigen::Vector3d r_eng = ac.engine.model_reference_rel_cg_m;
     eng_f = Eigen::Vector3d(e[0], e[1], e[2]);
     eng_m = Eigen::Vector3d(e[3], e[4], e[5]) + r_eng.cross(eng_f);
