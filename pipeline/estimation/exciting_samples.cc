@@ -114,6 +114,7 @@ FlownEnvelope FindFlownEnvelope(const AeroProblem& problem, double tail_share, i
       if (std::find(e.variables.begin(), e.variables.end(), in.variable) == e.variables.end())
         e.variables.push_back(in.variable);
   const int nv = static_cast<int>(e.variables.size()), nm = problem.num_maneuvers();
+  if (nv == 0) return e;  // no spline: nothing to bound (the textbook models)
   // Per maneuver, then joined in maneuver order: the same values whatever the
   // thread count.
   std::vector<std::vector<std::vector<double>>> per(nm, std::vector<std::vector<double>>(nv));
