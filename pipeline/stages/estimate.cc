@@ -328,9 +328,22 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
   // one at its start instead biases the rest of its natural spline, whose
   // knots all reach every sample (demo calm seed 4: Cm.alpha[3] held at 0 put
   // Cm.alpha[2] 24 bounds off).
+  // So is a knot beyond the flown envelope when its term has a knot the data
+  // do excite: its value is then the spline's extrapolation, estimated and
+  // marked, not a zero that bends the flown knots (the ideal archive's first
+  // 5 maneuvers, none reaching 25 deg: held at 0, the 25 deg knots put
+  // Cm.alpha[2] 27 bounds off; Ablation.AnUnflownKnotHeldAtZero...).
   const bool by_selection = !options.structure_selection.empty();
+  const IncrementModel& m = problem.model();
+  const std::vector<int>& inc = problem.columns().increment_parameters;
+  std::vector<bool> term_excited(m.term_count(), false);
+  for (size_t c = 0; c < inc.size(); ++c)
+    if (exciting[c] >= options.min_exciting_samples) term_excited[m.parameter_term(inc[c])] = true;
   for (int j = 0; j < problem.num_global(); ++j) {
-    if (!by_selection && exciting[j] < options.min_exciting_samples) {
+    const bool extrapolated = j < static_cast<int>(inc.size()) && beyond[j] &&
+                              exciting[j] < options.min_exciting_samples &&
+                              term_excited[m.parameter_term(inc[j])];
+    if (!by_selection && exciting[j] < options.min_exciting_samples && !extrapolated) {
       estimate.global_fixed[j] = true;
       not_excited.push_back(j);
     }

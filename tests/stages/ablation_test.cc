@@ -121,15 +121,14 @@ TEST(Ablation, IdealArchiveSensorsAtTheCgNoInstrumentErrorsCalm) {
   ExpectTruthWithinThreeColouredBounds(Step::kIdeal);
 }
 
-// Disabled: the ideal archive with the test block's first 5 maneuvers (one
-// flight condition; none reaches the 25 deg knot, which the estimate stage
-// holds at its start, zero, as not excited). The held knot's error moves its
-// flown neighbours through the cubic spline, and their bounds do not count
-// it. Measured at b1d778e: CL.alpha[2] 0.0640 +- 0.0015 for 0.07 (3.9
-// bounds), CD.alpha[2] 0.00894 +- 0.00031 for 0.012 (9.7), Cm.alpha[2]
-// -0.01351 +- 0.000054 for -0.015 (27.3); at e312ff3 4.3, 9.0 and 30.7. Run
-// with --gtest_also_run_disabled_tests.
-TEST(Ablation, DISABLED_AnUnflownKnotHeldAtZeroDoesNotBiasItsFlownNeighbours) {
+// The ideal archive with the test block's first 5 maneuvers (one flight
+// condition; none reaches the 25 deg knot). Held at its start, zero, as not
+// excited, the knot's error moved its flown neighbours through the cubic
+// spline, and their bounds did not count it: at e312ff3 CL.alpha[2],
+// CD.alpha[2] and Cm.alpha[2] 4.3, 9.0 and 30.7 bounds off. The estimate
+// stage now estimates a knot beyond the flown envelope of a spline whose
+// other knots the data excite, and marks it.
+TEST(Ablation, AnUnflownKnotHeldAtZeroDoesNotBiasItsFlownNeighbours) {
   AEROID_REQUIRE_DEMO_AIRCRAFT();
   ExpectTruthWithinThreeColouredBounds(Step::kIdeal, {}, 5);
 }

@@ -6,6 +6,7 @@
 // workflow config.
 #include "stages/estimate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -346,12 +347,18 @@ TEST(Estimate, ReportsAnAprioriModelThatDivergesInsteadOfACostOfZero) {
       << s.BriefReport();
 }
 
-TEST(Estimate, HoldsAKnotTheManeuversNeverReachAndSaysSo) {
+// A knot at 30 deg, which the maneuvers never reach, of a term whose other
+// knots they do excite: estimated as the spline's extrapolation and marked
+// beyond the envelope (held at zero it bent the flown knots). A term the
+// data never excite at all (a speed brake never deployed) is held at its
+// start, and the summary says so.
+TEST(Estimate, EstimatesAnUnreachedKnotOfAFlownSplineAndHoldsATermNeverExcited) {
   const std::string dir = testing::ScratchDir();
   const std::string structure = dir + "/structure.toml";
   std::string text = testing_aero::kStructureToml;
   const std::string knots = "values = [0, 5, 10]";
   text.replace(text.find(knots), knots.size(), "values = [0, 5, 10, 30]");
+  text += "[[term]]\ncoefficient = \"CD\"\nname = \"dsb\"\nmultiplier = \"delta_sb\"\n";
   std::ofstream(structure) << text;
   EstimateOptions options;
   options.structure = structure;
@@ -362,27 +369,37 @@ TEST(Estimate, HoldsAKnotTheManeuversNeverReachAndSaysSo) {
       testing_aero::SyntheticArchive(2, 10.0);
   const EstimateSummary s =
       RunEstimateOnManeuvers(options, testing_aero::Baseline(), std::move(archive));
-  int held = -1;
+  int held = -1, unreached = -1;
   for (size_t j = 0; j < s.parameters.size(); ++j) {
     const EstimateParameter& p = s.parameters[j];
-    if (p.name == "CL.alpha[3]") {
+    if (p.name == "CD.dsb") {
       held = static_cast<int>(j);
       EXPECT_TRUE(p.not_excited);
       EXPECT_EQ(p.exciting_samples, 0);
       EXPECT_EQ(p.value, 0.0);  // its start value
       EXPECT_EQ(p.crlb_colored, 0.0);
       EXPECT_EQ(p.crlb_white, 0.0);
+    } else if (p.name == "CL.alpha[3]") {
+      unreached = static_cast<int>(j);
+      EXPECT_FALSE(p.not_excited);
+      EXPECT_EQ(p.exciting_samples, 0);
+      EXPECT_TRUE(p.beyond_envelope);
+      EXPECT_GT(p.crlb_colored, 0.0);
     } else {
       EXPECT_FALSE(p.not_excited) << p.name;
       EXPECT_GT(p.exciting_samples, 0) << p.name;
     }
   }
   ASSERT_GE(held, 0);
+  ASSERT_GE(unreached, 0);
   const std::string report = s.BriefReport();
   EXPECT_NE(report.find("not excited by the data"), std::string::npos) << report;
+  EXPECT_NE(report.find("beyond the flown envelope"), std::string::npos) << report;
   const ModelArtifact a = ReadModelArtifact(options.output);
   ASSERT_EQ(a.not_excited.size(), 1u);
   EXPECT_EQ(a.not_excited[0], held);
+  EXPECT_NE(std::find(a.beyond_envelope.begin(), a.beyond_envelope.end(), unreached),
+            a.beyond_envelope.end());
   EXPECT_EQ(a.exciting_samples.size(), s.parameters.size());
   EXPECT_EQ(a.exciting_samples[held], 0);
 }
