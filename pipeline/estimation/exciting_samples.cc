@@ -26,6 +26,21 @@ bool InKnotSupport(const SplineInput& in, int i, double x) {
   return x >= lo && x <= hi;
 }
 
+// The knot index along input `axis` of a term's parameter `local` (its
+// position in the term; a 2-D term's parameters run over the second input's
+// knots fastest).
+int KnotIndex(const IncrementTermSpec& term, int local, int axis) {
+  if (term.inputs.size() < 2) return local;
+  const int n1 = static_cast<int>(term.inputs[1].knots.size());
+  return axis == 0 ? local / n1 : local % n1;
+}
+
+// The Mach the terms see: frozen at the Mach switch below it.
+void FreezeMach(const IncrementModel& model, IncrementVariables* v) {
+  if (model.spec().mach_switch && (*v)[IncrementVariable::kMach] <= *model.spec().mach_switch)
+    (*v)[IncrementVariable::kMach] = *model.spec().mach_switch;
+}
+
 // The increment's variables at sample i of `d`, from the measured state (as
 // CountExcitingSamples uses them, before the Mach switch's freeze); false
 // where the sample has no air data or a variable is not finite.
@@ -63,8 +78,7 @@ std::vector<long> CountExcitingSamples(const AeroProblem& problem, int num_threa
       IncrementVariables v;
       if (!MeasuredVariables(problem, d, i, &v)) continue;
       model.Evaluate(v, theta, &eval);
-      if (model.spec().mach_switch && v[IncrementVariable::kMach] <= *model.spec().mach_switch)
-        v[IncrementVariable::kMach] = *model.spec().mach_switch;  // the frozen Mach the terms see
+      FreezeMach(model, &v);
       for (int c = 0; c < ninc; ++c) {
         const int j = cols.increment_parameters[c];
         if (eval.d_coefficient_d_parameter[j] == 0.0) continue;
@@ -72,13 +86,9 @@ std::vector<long> CountExcitingSamples(const AeroProblem& problem, int num_threa
         const IncrementTermSpec& term = model.term(t);
         const int local = j - model.term_first_parameter(t);
         bool inside = true;
-        if (term.inputs.size() == 1) {
-          inside = InKnotSupport(term.inputs[0], local, v[term.inputs[0].variable]);
-        } else if (term.inputs.size() == 2) {
-          const int n1 = static_cast<int>(term.inputs[1].knots.size());
-          inside = InKnotSupport(term.inputs[0], local / n1, v[term.inputs[0].variable]) &&
-                   InKnotSupport(term.inputs[1], local % n1, v[term.inputs[1].variable]);
-        }
+        for (size_t a = 0; a < term.inputs.size(); ++a)
+          inside = inside && InKnotSupport(term.inputs[a], KnotIndex(term, local, a),
+                                           v[term.inputs[a].variable]);
         if (inside) ++count[c];
       }
       if (cols.engine_scale) ++count[ninc];
@@ -123,8 +133,7 @@ FlownEnvelope FindFlownEnvelope(const AeroProblem& problem, double tail_share, i
     for (int i = 0; i < d.num_samples(); ++i) {
       IncrementVariables v;
       if (!MeasuredVariables(problem, d, i, &v)) continue;
-      if (model.spec().mach_switch && v[IncrementVariable::kMach] <= *model.spec().mach_switch)
-        v[IncrementVariable::kMach] = *model.spec().mach_switch;  // the frozen Mach the terms see
+      FreezeMach(model, &v);
       for (int j = 0; j < nv; ++j) per[k][j].push_back(v[e.variables[j]]);
     }
   });
@@ -169,12 +178,8 @@ std::vector<bool> KnotsBeyondEnvelope(const IncrementModel& model, const FlownEn
     const int t = model.parameter_term(p);
     const IncrementTermSpec& term = model.term(t);
     const int local = p - model.term_first_parameter(t);
-    if (term.inputs.size() == 1) {
-      beyond[p] = outside(term.inputs[0], local);
-    } else if (term.inputs.size() == 2) {
-      const int n1 = static_cast<int>(term.inputs[1].knots.size());
-      beyond[p] = outside(term.inputs[0], local / n1) || outside(term.inputs[1], local % n1);
-    }
+    for (size_t a = 0; a < term.inputs.size(); ++a)
+      beyond[p] = beyond[p] || outside(term.inputs[a], KnotIndex(term, local, a));
   }
   return beyond;
 }

@@ -314,12 +314,11 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
   // Knots beyond the flown envelope, by estimate: marked, not held.
   const FlownEnvelope envelope =
       FindFlownEnvelope(problem, options.envelope_tail_share, options.num_threads);
+  const IncrementModel& m = problem.model();
+  const std::vector<int>& inc = problem.columns().increment_parameters;
   std::vector<bool> beyond(problem.num_global(), false);
-  {
-    const std::vector<bool> knot = KnotsBeyondEnvelope(problem.model(), envelope);
-    const std::vector<int>& inc = problem.columns().increment_parameters;
-    for (size_t c = 0; c < inc.size(); ++c) beyond[c] = knot[inc[c]];
-  }
+  const std::vector<bool> knot_beyond = KnotsBeyondEnvelope(m, envelope);
+  for (size_t c = 0; c < inc.size(); ++c) beyond[c] = knot_beyond[inc[c]];
   std::vector<int> not_excited;
   estimate.global_fixed.assign(problem.num_global(), false);
   // A structure selection has already judged each knot on its information
@@ -334,8 +333,6 @@ EstimateSummary RunEstimateOnManeuvers(const EstimateOptions& options,
   // 5 maneuvers, none reaching 25 deg: held at 0, the 25 deg knots put
   // Cm.alpha[2] 27 bounds off; Ablation.AnUnflownKnotHeldAtZero...).
   const bool by_selection = !options.structure_selection.empty();
-  const IncrementModel& m = problem.model();
-  const std::vector<int>& inc = problem.columns().increment_parameters;
   std::vector<bool> term_excited(m.term_count(), false);
   for (size_t c = 0; c < inc.size(); ++c)
     if (exciting[c] >= options.min_exciting_samples) term_excited[m.parameter_term(inc[c])] = true;

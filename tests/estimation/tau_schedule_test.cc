@@ -261,6 +261,15 @@ TEST(TauSchedule, RejectsANonPositiveTau) {
   EXPECT_THROW(RunTauSchedule(problem.get(), options, &estimate), InputError);
 }
 
+// The archive's maneuvers posed with the increment structure `toml`.
+AeroProblem ProblemOf(const Archive& archive, const char* toml, const std::string& name) {
+  std::vector<FilterData> data;
+  const Aircraft ac = testing_aero::Baseline();
+  for (const Maneuver& m : archive.maneuvers)
+    data.push_back(MakeFilterData(m, ac, archive.config, archive.weights));
+  return AeroProblem(ac, LoadModelStructureString(toml, name), std::move(data), archive.config);
+}
+
 // The support count against a brute-force count on the measured alpha: a
 // sample excites knot i of the CL(alpha) spline when its alpha lies between
 // knots i-1 and i+1 (an end knot: beyond it too); constants count every
@@ -289,12 +298,7 @@ coefficient = "CD"
 name = "dsb"
 multiplier = "delta_sb"
 )";
-  std::vector<FilterData> data;
-  const Aircraft ac = testing_aero::Baseline();
-  for (const Maneuver& m : archive.maneuvers)
-    data.push_back(MakeFilterData(m, ac, archive.config, archive.weights));
-  AeroProblem problem(ac, LoadModelStructureString(structure, "unflown"), std::move(data),
-                      archive.config);
+  const AeroProblem problem = ProblemOf(archive, structure, "unflown");
   const std::vector<long> count = CountExcitingSamples(problem, 2);
   ASSERT_EQ(count.size(), 4u + 2u + 1u);  // 4 knots, CD0, dsb, K_e
 
@@ -341,12 +345,7 @@ knots = ["alpha"]
 coefficient = "CD"
 name = "CD0"
 )";
-  std::vector<FilterData> data;
-  const Aircraft ac = testing_aero::Baseline();
-  for (const Maneuver& m : archive.maneuvers)
-    data.push_back(MakeFilterData(m, ac, archive.config, archive.weights));
-  AeroProblem problem(ac, LoadModelStructureString(structure, "beyond"), std::move(data),
-                      archive.config);
+  const AeroProblem problem = ProblemOf(archive, structure, "beyond");
   const double tail = 0.01;
   const FlownEnvelope e = FindFlownEnvelope(problem, tail, 2);
   ASSERT_EQ(e.variables.size(), 1u);
